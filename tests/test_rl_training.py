@@ -47,23 +47,6 @@ def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every
     _same_outputs(tmp_path, "a", "b")
 
 
-def test_subprocess_environments_give_the_same_run(tmp_path):
-    """PPO's two environments stepped in worker processes: the same curve, episodes and model bytes as
-    stepped in this process, and a run interrupted at a checkpoint resumes to the same result."""
-    _run(tmp_path, "ppo", "dummy", total_timesteps=4096, checkpoint_every=2048, hp_overrides={"vec_env": "dummy"})
-    _run(tmp_path, "ppo", "sub", total_timesteps=4096, checkpoint_every=2048, hp_overrides={"vec_env": "subproc"})
-    _same_outputs(tmp_path, "dummy", "sub")
-    kw = dict(total_timesteps=4096, checkpoint_every=2048, hp_overrides={"vec_env": "subproc"})
-    assert _run(tmp_path, "ppo", "sub-killed", kill_after_checkpoint=2048, **kw)["killed"]
-    _run(tmp_path, "ppo", "sub-killed", **kw)
-    _same_outputs(tmp_path, "dummy", "sub-killed")
-
-
-def test_unknown_vec_env_is_refused(tmp_path):
-    with pytest.raises(ValueError, match="vec_env"):
-        rt.make_vec_env(2, tmp_path, vec_env="threads")
-
-
 def test_lr_schedule_switches_at_three_quarters():
     s = rt.StepLR(3e-4, 3e-5, 750_000, 1_000_000)
     assert s(1.0) == 3e-4 and s(0.26) == 3e-4 and s(0.25) == 3e-5 and s(0.0) == 3e-5

@@ -83,49 +83,20 @@ def _algo_class(name: str):
     return {"PPO": sb3.PPO, "SAC": sb3.SAC, "TD3": sb3.TD3, "DDPG": sb3.DDPG}[name]
 
 
-def _monitor_class():
+def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False):
     from stable_baselines3.common.monitor import Monitor
-
-    class CkptMonitor(Monitor):
-        """SB3's Monitor with its checkpoint state as methods, so that it can be saved and restored
-        through VecEnv.env_method in the same process (DummyVecEnv) or in a worker (SubprocVecEnv)."""
-
-        def ckpt_state(self) -> dict:
-            self.results_writer.file_handler.flush()
-            return {"env": self.unwrapped.get_state(),
-                    "monitor": {a: pickle.loads(pickle.dumps(getattr(self, a))) for a in _MONITOR_ATTRS},
-                    "monitor_bytes": self.results_writer.file_handler.tell()}
-
-        def restore_ckpt(self, st: dict) -> None:
-            self.unwrapped.set_state(st["env"])
-            for a, v in st["monitor"].items():
-                setattr(self, a, v)
-    return CkptMonitor
-
-
-def _make_env(i: int, monitor_dir: str, append: bool):
-    return _monitor_class()(SnakeTrackingEnv(), str(Path(monitor_dir) / f"env{i}"), override_existing=not append)
-
-
-def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False, vec_env: str = "dummy"):
-    """n_envs environments, each in its Monitor; vec_env "dummy" steps them in this process, "subproc"
-    in one worker process each (the same numbers: every environment is deterministic given its seed)."""
-    import functools
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv
     monitor_dir.mkdir(parents=True, exist_ok=True)
-    fns = [functools.partial(_make_env, i, str(monitor_dir), append) for i in range(n_envs)]
-    if vec_env == "subproc" and n_envs > 1:
-        return SubprocVecEnv(fns, start_method="forkserver")
-    if vec_env not in ("dummy", "subproc"):
-        raise ValueError(f"vec_env must be 'dummy' or 'subproc', got {vec_env!r}")
-    return DummyVecEnv(fns)
+
+    def factory(i):
+        return lambda: Monitor(SnakeTrackingEnv(), str(monitor_dir / f"env{i}"), override_existing=not append)
+    return DummyVecEnv([factory(i) for i in range(n_envs)])
 
 
 def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     import torch
     from stable_baselines3.common.noise import NormalActionNoise
-    skip = {"algo", "total_timesteps", "n_envs", "vec_env", "lr", "net_arch", "activation", "log_every",
-            "action_noise_sigma"}
+    skip = {"algo", "total_timesteps", "n_envs", "lr", "net_arch", "activation", "log_every", "action_noise_sigma"}
     kwargs = {k: v for k, v in hp.items() if k not in skip}
     lr = hp["lr"]
     kwargs["learning_rate"] = StepLR(lr["initial"], lr["final"], lr["switch_at"], hp["total_timesteps"])
@@ -163,7 +134,12 @@ def save_checkpoint(model, venv, ckpt: Path, extra: dict) -> None:
     model.save(tmp / "model.zip")
     if hasattr(model, "replay_buffer") and model.replay_buffer is not None:
         model.save_replay_buffer(tmp / "replay_buffer.pkl")
-    envs = venv.env_method("ckpt_state")
+    envs = []
+    for mon in venv.envs:
+        mon.results_writer.file_handler.flush()
+        envs.append({"env": mon.unwrapped.get_state(),
+                     "monitor": {a: pickle.loads(pickle.dumps(getattr(mon, a))) for a in _MONITOR_ATTRS},
+                     "monitor_bytes": mon.results_writer.file_handler.tell()})
     noise = getattr(model, "action_noise", None)
     state = {"envs": envs, "rng": _rng_state(model), "extra": extra,
              "noise": pickle.dumps(noise) if noise is not None else None}
@@ -182,13 +158,15 @@ def load_checkpoint(hp: dict, ckpt: Path, monitor_dir: Path, tb_dir: Path | None
         if p.exists():
             with open(p, "r+b") as f:
                 f.truncate(e["monitor_bytes"])
-    venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, append=True, vec_env=hp.get("vec_env", "dummy"))
+    venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, append=True)
     model = _algo_class(hp["algo"]).load(ckpt / "model.zip", env=venv, device="cpu", force_reset=False,
                                           tensorboard_log=str(tb_dir) if tb_dir else None)
     if (ckpt / "replay_buffer.pkl").exists():
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
-    for i, e in enumerate(state["envs"]):
-        venv.env_method("restore_ckpt", e, indices=[i])
+    for mon, e in zip(venv.envs, state["envs"]):
+        mon.unwrapped.set_state(e["env"])
+        for a, v in e["monitor"].items():
+            setattr(mon, a, v)
     if state["noise"] is not None:
         model.action_noise = pickle.loads(state["noise"])
     _set_rng_state(model, state["rng"])
@@ -281,7 +259,7 @@ def train(algo: str, seed: int, *, task_id: str, data_dir: Path, models_dir: Pat
     if not (resume and (ckpt / "state.pkl").exists()):
         shutil.rmtree(work, ignore_errors=True)
         set_random_seed(seed)
-        venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, vec_env=hp.get("vec_env", "dummy"))
+        venv = make_vec_env(hp.get("n_envs", 1), monitor_dir)
         model = build_model(hp, venv, seed, tb_dir)
         extra = {"curve": [], "episodes": [], "next_ckpt": checkpoint_every, "wall_s": 0.0, "steps": 0,
                  "fingerprint": fp}

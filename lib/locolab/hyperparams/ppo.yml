@@ -2,9 +2,8 @@
 # except: total_timesteps, n_envs, lr (schedule), net_arch, activation (policy_kwargs).
 algo: PPO
 total_timesteps: 1000000
-n_envs: 2              # two environments, 1024 steps each = the paper's 2048-step rollouts
+n_envs: 2              # two environments in one process, 1024 steps each = the paper's 2048-step rollouts
 n_steps: 1024
-vec_env: subproc       # each environment in its own process (the same numbers as in one: tests/test_rl_training.py)
 batch_size: 64
 n_epochs: 10
 gamma: 0.99
