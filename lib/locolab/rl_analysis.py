@@ -273,23 +273,36 @@ def _time_env(n_steps: int = 3000):
     return t_env / n_steps, t_bare / n_steps
 
 
-def bench() -> list:
+def _training_rate(algo: str, warm: int, n: int) -> float:
+    """Training steps per second of `algo` with its YAML settings, steady state: the model is built and
+    trained `warm` steps (imports, first rollout, replay warm-up) before `n` more steps are timed."""
     import tempfile
-    from .registry import BenchResult
+    import torch
+    from stable_baselines3.common.utils import set_random_seed
     from . import rl_training
+    torch.set_num_threads(1)
+    hp = rl_training.load_hparams(algo)
+    with tempfile.TemporaryDirectory() as tmp:
+        set_random_seed(0)
+        venv = rl_training.make_vec_env(hp.get("n_envs", 1), Path(tmp) / "monitor")
+        model = rl_training.build_model(hp, venv, 0, None)
+        model.learn(warm)
+        t0 = time.perf_counter()
+        model.learn(n, reset_num_timesteps=False)
+        dt = time.perf_counter() - t0
+        venv.close()
+    return n / dt
+
+
+def bench() -> list:
+    from .registry import BenchResult
     best = min((_time_env() for _ in range(3)), key=lambda r: r[0] / r[1])
     ratio = best[0] / best[1]
     out = [BenchResult("env_step", ratio, "<= 1.3x bare mj_step", ratio <= 1.3,
                        f"{ratio:.2f}x bare mj_step ({best[0] * 1e6:.0f} us vs {best[1] * 1e6:.0f} us per 64 ms step)",
                        {"env_step_us": best[0] * 1e6, "bare_us": best[1] * 1e6})]
-    with tempfile.TemporaryDirectory() as tmp:
-        tmp = Path(tmp)
-        rates = {}
-        for algo, n in (("ppo", 8192), ("sac", 2000), ("td3", 2000), ("ddpg", 2000)):
-            t0 = time.perf_counter()
-            rl_training.train(algo, 0, task_id=algo, data_dir=tmp / "d", models_dir=tmp / "m", scratch=tmp / "s",
-                              total_timesteps=n, checkpoint_every=10**9, tensorboard=False, resume=False)
-            rates[algo] = n / (time.perf_counter() - t0)
+    rates = {algo: _training_rate(algo, warm, n)
+             for algo, warm, n in (("ppo", 2048, 8192), ("sac", 1000, 2000), ("td3", 1000, 2000), ("ddpg", 1000, 2000))}
     ppo_min = 1e6 / rates["ppo"] / 60.0
     out.append(BenchResult("ppo_1e6_minutes", ppo_min, "<= 15 min for 1e6 PPO steps", ppo_min <= 15.0,
                            f"{ppo_min:.1f} min per 1e6 PPO steps ({rates['ppo']:.0f} steps/s)",
