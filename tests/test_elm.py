@@ -175,6 +175,15 @@ def test_failure_kinds_follow_the_stated_rules():
     assert evaluate(_synthetic_log(g.targets, const), 1.7)["kind"] == "no_return"
 
 
+def test_speed_counts_ground_distance_in_any_direction():
+    from locolab.quadruped import GAITS
+    g = GAITS["trot"]
+    log = _synthetic_log(g.targets, g.targets)          # trunk moves along +x at 0.3 m/s
+    assert abs(evaluate(log, 1.7)["run_speed_m_s"] - 0.3) < 1e-6
+    log["trunk_x_m"], log["trunk_y_m"] = 1.0, -0.2 * log["time_s"]           # turned right: along -y at 0.2 m/s
+    assert abs(evaluate(log, 1.7)["run_speed_m_s"] - 0.2) < 1e-6
+
+
 # ------------------------------------------------------------------------------- committed data
 def _need(path):
     if not path.exists():

@@ -13,6 +13,8 @@ A window "keeps the gait" when all of these hold (the rules, with their threshol
             same phase relation between joints and legs)
   upright : trunk up-axis z >= 0.5 and trunk height >= 0.10 m throughout the window, and over the whole
             run phase for the run window
+Speed (reported, not a rule): the trunk's straight-line ground distance over the window / its duration, in
+any direction (learned gaits often turn away from the teacher's +x heading).
 
 Classification (the paper's Sec. IV list):
   fixed_point : the run window is not alive (outputs die out, the robot freezes)
@@ -96,8 +98,10 @@ def window_metrics(win: pd.DataFrame, ref: pd.DataFrame, freq_hz: float, upright
     out["shape"] = bool(out["shape_corr"] >= SHAPE_MIN) if out["alive"] else False
     out["keeps_gait"] = out["alive"] and out["cycle"] and out["shape"] and up_ok
     t = win["time_s"].to_numpy()
-    x = win["trunk_x_m"].to_numpy()
-    out["speed_m_s"] = float((x[-1] - x[0]) / (t[-1] - t[0])) if len(t) > 1 else float("nan")
+    x, y = win["trunk_x_m"].to_numpy(), win["trunk_y_m"].to_numpy()
+    # ground speed in any direction (a learned gait may turn away from +x): straight-line distance
+    # between the window's first and last trunk positions over its duration
+    out["speed_m_s"] = float(np.hypot(x[-1] - x[0], y[-1] - y[0]) / (t[-1] - t[0])) if len(t) > 1 else float("nan")
     return out
 
 

@@ -165,11 +165,12 @@ render.show_clip(clip)
 #   several seeds (W_hidden, noise and jitter) and classify every run. At H = 50, B = 5, 8 of the 10
 #   seeds trot stably and come back after the cut; seeds 4 and 9 drift into a different, irregular cycle
 #   during the 30 s run (*erratic*). The target, every seed stable, is **not reached**. The walk
-#   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds by the joint-space rules, but in 3 of them the
-#   learned walk makes little or negative forward progress (the speeds in the table above) although its
-#   joint cycle matches the teacher's (shape correlation >= 0.97): small changes of the inter-leg timing
-#   change propulsion; our stability rules (`locolab.gait_eval`) judge the cycle, as the paper does, not
-#   the speed.
+#   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
+#   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
+#   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
+#   along +x alone would understate them (an earlier version of this notebook measured +x only and
+#   wrongly reported three walks as making little progress). Our stability rules
+#   (`locolab.gait_eval`) judge the joint cycle, as the paper does, not the speed or the heading.
 # * **Minimal values.** The descending search finds a minimum for every seed at H = 12 (B = 8.8 +- 3,
 #   below the paper's 16) and at B = 0 (H = 179 +- 38, above the paper's 128 +- 32); the minimal training
 #   time at H = 250, B = 0 is found for 3 of 5 seeds only and is longer than the paper's 1.18 s per stage
