@@ -16,10 +16,11 @@ def committed():
     return kl.load_summary()
 
 
-def test_regenerating_one_task_reproduces_the_committed_files(tmp_path, committed):
-    summaries = runner.regenerate("recording", only=[TASK], root=tmp_path)
+@pytest.mark.parametrize("task", [TASK, "ledge-pinch"])     # ledge-pinch: tuned by the stricter search
+def test_regenerating_one_task_reproduces_the_committed_files(tmp_path, committed, task):
+    summaries = runner.regenerate("recording", only=[task], root=tmp_path)
     assert len(summaries) == 1
-    o, a = TASK.split("-", 1)
+    o, a = task.split("-", 1)
     new = [kl.reference_path(o, a, tmp_path)] + [kl.trial_path(o, a, k, tmp_path) for k in range(1, 6)]
     old = [kl.reference_path(o, a)] + [kl.trial_path(o, a, k) for k in range(1, 6)]
     for n, c in zip(new, old):
@@ -60,3 +61,30 @@ def test_trial_summary_holds_the_variation(committed):
         assert col in committed.columns
     assert committed.seed.nunique() == 50
     assert (committed.friction_scale.between(0.85, 1.15)).all() and (committed.latency_s.between(0, 0.05)).all()
+
+
+def test_motion_check_reads_the_committed_logs(committed):
+    m = er.motion_frame()
+    assert len(m) == 10 and list(m.columns) == ["obstacle", "approach", "turns_about_axis_t1", "round_the_end"]
+    row = {(r.obstacle, r.approach): r for r in m.itertuples()}
+    # the progressions carry the body over with bending waves: it hardly turns about its own axis
+    for o in kl.OBSTACLES:
+        assert abs(row[(o, "head_to_tail")].turns_about_axis_t1) < 1.5
+    assert abs(row[("beam", "roll")].turns_about_axis_t1) >= 3.0      # roll rolls
+
+
+# known, found by this check: the committed beam roll and beam pinch go round the beam's end in all five
+# trials (beam roll's 2 and beam pinch's 5 successes are not climbs over it). Beam pinch is outside the
+# stricter search and must stay byte-identical for now; for beam roll the search found nothing better.
+# Fixing them (a longer beam, or a criterion that fails a trial that went round) changes the committed
+# beam recordings: strict xfail, so that this test says so when it is fixed.
+ROUND_KNOWN = {"roll", "pinch"}
+
+
+@pytest.mark.parametrize("approach", [pytest.param(a, marks=pytest.mark.xfail(strict=True, reason="goes round the beam's end"))
+                                      if a in ROUND_KNOWN else a for a in kl.APPROACHES])
+def test_beam_successes_went_over_the_beam_not_round_it(committed, approach):
+    m = er.motion_frame()
+    r = m[(m.obstacle == "beam") & (m.approach == approach)].iloc[0]
+    ok = committed[(committed.obstacle == "beam") & (committed.approach == approach)].success.sum()
+    assert ok == 0 or r.round_the_end == "0/5", (approach, ok, r.round_the_end)

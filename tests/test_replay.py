@@ -74,3 +74,21 @@ def _placed(obstacle, x, z):
 def test_success_is_judged_from_the_physics(obstacle, x, z, want):
     ok, info = _placed(obstacle, x, z)
     assert ok is want, info
+
+
+def test_axial_turns_counts_turns_of_gravity_in_the_cross_section():
+    import pandas as pd
+
+    from locolab import kinesthetic_log as kl
+    t = np.arange(0, 10, 0.05)
+    cols = {"time_s": t}
+    for k in range(16):
+        ang = 2 * np.pi * (2.0 if k < 8 else -0.5) * t / t[-1]      # front half 2 turns, rear half -0.5
+        cols[f"acc_{k:02d}_x"] = np.zeros_like(t)
+        cols[f"acc_{k:02d}_y"] = 9.81 * np.sin(ang)
+        cols[f"acc_{k:02d}_z"] = 9.81 * np.cos(ang)
+    turns = replay.axial_turns(pd.DataFrame(cols))
+    assert np.allclose(turns[:8], 2.0) and np.allclose(turns[8:], -0.5)
+    # a snake lying still does not turn
+    still = {c: (np.full_like(t, 9.81) if c.endswith("_z") else np.zeros_like(t)) for c in kl.ACC_COLS}
+    assert np.allclose(replay.axial_turns(pd.DataFrame(still)), 0.0)

@@ -109,6 +109,24 @@ registry.experiment(Experiment(
     notebook="01-recording"))
 
 
+def _score(t: dict | None, stage: str, n: int) -> str:
+    """A tuning score as 'successes/runs' ('-' where that stage was not reached or the pair not tuned)."""
+    if not t or t.get(f"score_{stage}", -1) < 0:
+        return "-"
+    return f"{t[f'score_{stage}']}/{t.get(f'score_{stage}_n', n)}"
+
+
+def _start(approach: str, p: dict) -> str:
+    """How the intent begins, in a few words."""
+    if p.get("onset_s"):
+        return f"middle first (+{p['onset_s']:g} s/pair), {p.get('profile', approach)} wave"
+    if approach == "flop":
+        return "front flopped"
+    if p.get("place"):
+        return f"{p.get('section', op.PLACE_SECTION.get(approach))} put up first"
+    return "wave"
+
+
 def tuning_frame() -> pd.DataFrame:
     """The operator numbers of every pair and their tuning scores (locolab.operator_tuned)."""
     rows = []
@@ -118,8 +136,33 @@ def tuning_frame() -> pd.DataFrame:
             p = op.approach_params(o, a)
             rows.append({"obstacle": o, "approach": a, "tuned": t is not None, "f_hz": p["f_hz"],
                          "amp_pitch": p["amp_pitch"], "amp_yaw": p["amp_yaw"], "k": p["k"],
-                         "phi": round(p["phi"], 3), "score_A_of_3": t.get("score_A") if t else None,
-                         "score_B_of_6": t.get("score_B") if t else None})
+                         "phi": round(p["phi"], 3), "start": _start(a, p),
+                         "score_A": _score(t, "A", 3), "score_B": _score(t, "B", 6)})
+    return pd.DataFrame(rows)
+
+
+def motion_frame(root=None) -> pd.DataFrame:
+    """What each approach's trials did, from the committed logs: the body's net turns about its own axis
+    in trial 1 (from the accelerometers, mean over the modules: a roll turns many times, a wave that
+    carries the body over hardly at all) and, on the beam, in how many trials some module passed the
+    beam's end on the way over (the beam is 3 m long: a snake that travels along it can go round; the
+    success criterion does not see this; checked on each trial's stored snapshots)."""
+    from . import operator_tuning as ot, snake_worlds as sw
+    model = sw.load_model("beam")
+    rows = []
+    for o in kl.OBSTACLES:
+        for a in kl.APPROACHES:
+            turns = float(np.mean(replay.axial_turns(kl.load_trial(o, a, 1, root))))
+            row = {"obstacle": o, "approach": a, "turns_about_axis_t1": round(turns, 1)}
+            if o == "beam":
+                n = 0
+                for k in range(1, N_TRIALS + 1):
+                    snaps = logs.read_metadata(kl.trial_path(o, a, k, root))["snapshots"]
+                    n += ot.went_round(o, [(s["t_s"], np.array(s["qpos"])) for s in snaps], model=model)
+                row["round_the_end"] = f"{n}/{N_TRIALS}"
+            else:
+                row["round_the_end"] = "-"
+            rows.append(row)
     return pd.DataFrame(rows)
 
 

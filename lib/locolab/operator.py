@@ -72,13 +72,24 @@ def is_over(obstacle: str, obs: "Obs") -> bool:
 # travels (the phase profile over the 8 pitch/yaw pairs, p = 0 at the head):
 #   head_to_tail: phase -k p (the kink starts at the head and travels to the tail)
 #   tail_to_head: phase +k p (starts at the tail, travels to the head)
-#   pinch:        phase -k |p - 3.5| (the middle lifts first, then the sides)
-#   roll:         phase +k p with small k (nearly every joint in step: the arched body mostly rolls about
-#                 its own axis; with k = 0 exactly, a pure roll, it jams against the obstacle's face)
+#   pinch:        phase -k |p - 3.5| (the middle lifts first, then the sides); or, with onset_s > 0,
+#                 the motion sets in at the middle and spreads to the ends, pair p joining
+#                 onset_s * |p - 3.5| s after the middle (the ends 6 s later with onset_s = 1.75): the
+#                 middle is lifted (onto the ledge) first, the sides after it. Once all of the body
+#                 moves, the wave is that of `profile` (pinch's own, or a head-to-tail or tail-to-head
+#                 one): the search chooses.
+#   roll:         phase +k p with small k (k <= 0.6, below the progressions' 0.8; nearly every joint in
+#                 step: the arched body mostly rolls about its own axis; with k = 0 exactly, a pure
+#                 roll, it jams against the obstacle's face). With place = 1 a section (`section`: the
+#                 front or the tail) is raised and put toward the obstacle first, then the roll.
 #   flop:         the front is raised high and swung toward the obstacle, flopped down onto or over
 #                 it, then a head-to-tail wave brings the rest.
 # With place = 1 (tried on the ledge) head-to-tail, tail-to-head and pinch also begin by raising the
 # section where they start (front, tail, middle) and putting it onto the obstacle, then their wave.
+# Tried and not kept (the stricter search for beam roll, ledge roll and ledge pinch,
+# locolab.operator_tuning.ROBUST_PAIRS): a tall arch of the middle (a 4-module trapezoid up to 19 cm)
+# topples sideways within seconds on its round 2-module feet, leaning it toward the face made it fall
+# flat; a pinch whose yaw lead changes sign at the middle (both halves sidewinding the same way) thrashed.
 # Numbers: f_hz, amp_pitch, amp_yaw (rad), k (rad per pair), phi (yaw lead, rad); tuned per obstacle by
 # locolab.operator_tuning (its results are pasted into TUNED below, with the tuning score).
 DEFAULT = {"f_hz": 0.15, "amp_pitch": 0.5, "amp_yaw": 1.0, "k": 0.9, "phi": 1.5708,
@@ -111,9 +122,15 @@ def phase_profile(approach: str, k: float) -> np.ndarray:
 
 
 def gait(tau: float, p: dict, approach: str) -> np.ndarray:
-    prof = phase_profile(approach, p["k"])
+    prof = phase_profile(p.get("profile", approach), p["k"])
     w = 2 * np.pi * p["f_hz"] * tau
     th = np.zeros(N)
+    if p.get("onset_s"):
+        # the motion sets in at the middle first and spreads to the ends, onset_s later per pitch/yaw pair
+        env = np.array([_ramp(tau - p["onset_s"] * abs(i - 3.5), p["ramp_s"]) for i in P_IDX])
+        th[0::2] = env * p["amp_pitch"] * np.sin(w + prof)
+        th[1::2] = env * p["amp_yaw"] * np.sin(w + prof + p["phi"])
+        return th
     th[0::2] = p["amp_pitch"] * np.sin(w + prof)
     th[1::2] = p["amp_yaw"] * np.sin(w + prof + p["phi"])
     return th * _ramp(tau, p["ramp_s"])
@@ -139,7 +156,7 @@ def flop_shape(p: dict, section: str = "front") -> tuple[np.ndarray, np.ndarray]
 
 
 # with place = 1 the person first puts the section where the approach starts onto the obstacle
-PLACE_SECTION = {"flop": "front", "head_to_tail": "front", "tail_to_head": "tail", "pinch": "middle"}
+PLACE_SECTION = {"flop": "front", "head_to_tail": "front", "tail_to_head": "tail", "pinch": "middle", "roll": "tail"}
 
 
 class Intent:
@@ -173,7 +190,7 @@ class Intent:
         p = self.p
         if self.approach != "flop" and not (p["place"] and self.approach in PLACE_SECTION):
             return gait(tau, p, self.approach)
-        up, down = flop_shape(p, PLACE_SECTION[self.approach])
+        up, down = flop_shape(p, p.get("section", PLACE_SECTION[self.approach]))
         # flop drops the raised front in flop_s; the other approaches put their section down slowly
         drop_s = p["flop_s"] if self.approach == "flop" else p["place_s"]
         t1, t2 = p["lift_s"], p["lift_s"] + drop_s

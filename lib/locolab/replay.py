@@ -197,3 +197,14 @@ def from_samples(t_s, theta_rad):
         i = int(np.searchsorted(t_s, t + 1e-9, side="right")) - 1
         return theta[min(max(i, 0), len(theta) - 1)]
     return fn
+
+
+def axial_turns(log: pd.DataFrame) -> np.ndarray:
+    """Net turns of each module about its own long axis over a logged trial, from its accelerometer:
+    the direction of gravity in the module's cross-section (atan2 of the IMU's y and z), unwrapped.
+    A rolling body turns many times; a body carried over by bending waves hardly turns."""
+    out = np.zeros(sr.N_MODULES)
+    for k in range(sr.N_MODULES):
+        ang = np.unwrap(np.arctan2(log[f"acc_{k:02d}_y"].to_numpy(), log[f"acc_{k:02d}_z"].to_numpy()))
+        out[k] = (ang[-1] - ang[0]) / (2 * math.pi)
+    return out

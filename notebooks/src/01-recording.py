@@ -101,20 +101,31 @@ if fig is not None:
 # 0.15 Hz — so the arched body mostly rolls about its own axis; a pure roll, all in step, jams against
 # the 9 cm face in our simulation), *flop* (the front is
 # raised high and swung toward the obstacle, flopped down onto it, then a wave brings the rest). On the
-# ledge, head-to-tail, tail-to-head and pinch also begin by raising the section where they start (front,
-# tail, middle) and putting it down on the ledge in 3 s (flop drops it in 0.8 s), then their wave. The
+# ledge, head-to-tail and tail-to-head also begin by raising the section where they start (front, tail)
+# and putting it down in 3 s (flop drops it in 0.8 s), then their wave. The ledge *pinch* sets in at the
+# middle: the middle pair starts to move, each further pair joins 1.75 s later (the ends 6 s after the
+# middle), and once the whole body moves it is a head-to-tail wave (column `start` below). The first
+# lift is the middle's (a few cm, 4–5 s into trial 1), but the first part *onto* the ledge is the front
+# (7 s), then the middle (9–10 s), the tail last (13 s): a middle-first start, not the paper's middle
+# put up first. No motion we tried put the middle onto the ledge first (see the end). The
 # numbers of each (tempo, amplitudes, phase lag) were found with `python -m locolab.operator_tuning`
 # against the success criterion, on seeds the trials never use; they are in `locolab/operator_tuned.py`.
 # On the beam the search kept its first, hand-found candidate for four approaches, so they share tempo
-# and amplitudes and differ in their phase profile (and flop's raise-and-drop).
+# and amplitudes and differ in their phase profile (and flop's raise-and-drop). Three pairs (beam roll,
+# ledge roll, ledge pinch) went through a second, stricter search, because a choice scored on 3 + 6 runs
+# did not hold on the trials (beam roll: 6/6 in tuning, 2/5 in the trials): a candidate must get over
+# in 7 of 8 seeded replays of its direct run (A) before it is recorded by 3 operator seeds, each live
+# run and 2 replays counting (B, of 9); a roll must also turn the body at least 3 times about its own
+# axis, and a beam run does not count if the snake went round the beam's end.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print(er.tuning_frame().to_string(index=False))
 
 # %% [markdown]
-# Above: the tuned numbers and their tuning scores — A: replays (of 3) of the intent played directly on
-# the slave; B: live runs plus replays (of 6) through the whole pipeline (two operator seeds). Below:
+# Above: the tuned numbers and their tuning scores — A: replays (of 3, or 8 in the stricter search) of
+# the intent played directly on the slave; B: live runs plus replays (of 6, or 9) through the whole
+# pipeline (two, or three, operator seeds); `-`: the stage was not reached. Below:
 # the committed reference recordings (the master's encoder streams) and whether the slave got over the
 # obstacle live, while the operator was recording. Like a person, the operator records again (up to 3
 # times, new operator seed) when the slave did not get over during the recording; the replay trials
@@ -169,6 +180,18 @@ print(f"total: ours {t1.successes.sum()}/{t1.trials.sum()}, paper {t1.paper_succ
 print("approaches with >= 4/5:", ", ".join(f"{r.obstacle}/{r.approach}" for r in t1.itertuples() if r.successes >= 4))
 
 # %% [markdown]
+# **Did each approach do what its name says, and did it go over?** From the committed logs: how often
+# the body turned about its own axis in trial 1 (the direction of gravity in each module's cross-section,
+# from its accelerometer, `replay.axial_turns`; mean over the modules), and on the beam in how many of
+# the five trials some module passed the beam's end on the way over (checked on the trial's stored
+# snapshots). The beam is 3 m long so that the snake cannot go round it — but a snake that travels along
+# it can, and the success criterion (every module beyond the far face) does not see the way it got there.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(er.motion_frame().to_string(index=False))
+
+# %% [markdown]
 # **Every approach at its final pose** (trial 1):
 
 # %%
@@ -197,20 +220,37 @@ print(f"data/recording: {size_mb:.0f} MB (budget 60 MB)")
 # %% [markdown]
 # ## What differs from the paper, and why
 #
-# - **Result.** 34 of 50 replays succeed (paper: 46 of 49). Seven of ten approaches reach at least
-#   4/5: beam flop, head-to-tail, tail-to-head, pinch; ledge flop, head-to-tail, tail-to-head. Not
-#   reached: beam roll (2/5), ledge roll and ledge pinch (0/5 each; none of their three recordings got
-#   the slave over live). *Beam roll*: the first search (0.2–0.3 Hz) got over with a perfect master but
-#   at most 2/6 through it; a second search with slower rolls and an operator who rolls on 16 s after
-#   seeing the slave over scored 6/6 through the whole pipeline on its tuning seeds (score B above),
-#   and its committed recording got the slave over live — yet it replays 2/5: recordings of this fragile motion differ, and the trials' choice
-#   never sees their outcome. A pure roll (every joint in step, pitch and yaw 90° apart) rolls the body
-#   sideways as it should but jams at a face 1.75 diameters high; lifting the body into an arch first
-#   or an elliptical arc did not get it over either (tried by hand, not kept). *Ledge pinch*: raising
-#   the middle as a tent against the face got its apex up to the ledge's edge, but it slid back off
-#   when the sides started to follow (tried by hand, not kept); we found no middle-first motion that
-#   stays up. The ledge
-#   climbs are dynamic (the body is flung up within a few seconds) and fragile: ledge flop's first
+# - **Result.** 39 of 50 replays succeed (paper: 46 of 49). Eight of ten approaches reach at least
+#   4/5: beam flop, head-to-tail, tail-to-head, pinch; ledge flop, head-to-tail, tail-to-head, pinch.
+#   Not reached: beam roll (2/5) and ledge roll (0/5). **But two beam rows are not what they seem**: the
+#   motion check above finds that every beam roll trial and every beam pinch trial passes the beam's
+#   end — their snakes travel along the 3 m beam and go round it, so beam roll's two successes and beam
+#   pinch's five are not climbs over the beam (the success criterion looks only at the end state). Over
+#   the beam, then: beam roll 0/5, beam pinch 0/5, and 32 of 50 overall. A longer beam, or a criterion
+#   that fails a trial that went round, would make the table say so; both change the committed beam
+#   recordings and are left to the next round.
+# - **Ledge pinch** (0/5 before) was found by the stricter search (8/8 direct replays, 9/9 through the
+#   whole pipeline on its tuning seeds; 5/5 in the trials): the motion sets in at the middle and spreads
+#   to the ends, then a head-to-tail wave. The first lift is the middle's, but the front is first onto
+#   the ledge, the middle next, the tail last — not the paper's "lift up the middle first then the
+#   sides" to the letter. A tall arch of the middle (a trapezoid of four-module arms, up to 19 cm) does
+#   not stand on its round two-module feet: it topples sideways within seconds, and leant toward the
+#   face it falls flat (tried by hand, not kept); raised as a tent against the face its apex reached the
+#   edge but slid back off when the sides followed (the first session, by hand).
+# - **Rolls.** Rolling does move our snake: the committed beam roll (a lag of 0.45 rad per pair)
+#   turns 17 times about its own axis in 141 s and rolls sideways — away from the beam and along it,
+#   round its end. Rolling *toward* an obstacle jams against its face: the 5 cm body rolls against a
+#   9 cm or 15 cm face without getting up it. The stricter search (`ROBUST_SPACE` in
+#   `locolab.operator_tuning`: lags 0.3–0.6, with and without a section put up first; 100–120 candidates
+#   per run) found on the beam only fast rolls toward it (0.3 Hz, lag 0.6) that writhe against the face
+#   until they pop over — at best 4 of 8 direct replays, short of the 7 needed to be recorded (one of
+#   them, recorded by hand through the master, wandered over the beam and back and round its end: not
+#   kept) — and on the ledge no roll that got up at all. Waves with a lag of 0.6 that did cross the beam
+#   hardly roll (under one turn), so the search does not count them as rolls. Both roll rows keep the
+#   first search's numbers. The paper's rolls were a person's; what they did at the face we cannot tell
+#   from the text.
+# - **Fragile climbs.** The
+#   ledge climbs are dynamic (the body is flung up within a few seconds) and fragile: ledge flop's first
 #   recording failed live, its second replays 5/5; two ledge approaches whose tuning scores were 0 gave
 #   recordings that replay 4/5. How well a recording replays depends on the recording as much as on
 #   the approach.
@@ -219,8 +259,9 @@ print(f"data/recording: {size_mb:.0f} MB (budget 60 MB)")
 #   the body upright while lifting the front: a pitch-only snake rolls onto its side within seconds.
 # - **Approaches are wave families.** Our operator's intents are travelling pitch/yaw waves whose phase
 #   profile encodes where the motion starts (head, tail, middle, everywhere at once) plus, for *flop*, a
-#   raise-and-drop of the front. A person's motions are surely less regular. *Roll* uses a small phase lag
-#   (not a pure roll): a pure roll cannot get a 5 cm body over a 9 cm face.
+#   raise-and-drop of the front, and for the ledge pinch a middle-first onset. A person's motions are
+#   surely less regular. *Roll* uses a small phase lag (not a pure roll): a pure roll cannot get a 5 cm
+#   body over a 9 cm face.
 # - **The operator is a model**: two hands with saturated torque pairs, tremor, misjudgement and tempo
 #   drift; the master is weightless (held). Its parameters are our choices, not measurements of a person.
 # - **Robot figures** partly recalled (mass, torque, speed; see above); the servo model is ours; contact
