@@ -29,7 +29,7 @@ reproduce: $(STAMP)
 	$(PY) -m locolab table --all --format markdown
 
 test: $(STAMP)
-	$(PY) -m pytest -q --durations=10 tests --nbval-lax --nbval-current-env $(NOTEBOOKS)
+	LOCOLAB_STATIC_WIDGETS=1 $(PY) -m pytest -q --durations=10 tests --nbval-lax --nbval-current-env $(NOTEBOOKS)
 
 # Rebuild every notebook from notebooks/src/ and execute it in place (for developers).
 notebooks: $(STAMP)

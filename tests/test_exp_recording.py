@@ -73,18 +73,10 @@ def test_motion_check_reads_the_committed_logs(committed):
     assert abs(row[("beam", "roll")].turns_about_axis_t1) >= 3.0      # roll rolls
 
 
-# known, found by this check: the committed beam roll and beam pinch go round the beam's end in all five
-# trials (beam roll's 2 and beam pinch's 5 successes are not climbs over it). Beam pinch is outside the
-# stricter search and must stay byte-identical for now; for beam roll the search found nothing better.
-# Fixing them (a longer beam, or a criterion that fails a trial that went round) changes the committed
-# beam recordings: strict xfail, so that this test says so when it is fixed.
-ROUND_KNOWN = {"roll", "pinch"}
-
-
-@pytest.mark.parametrize("approach", [pytest.param(a, marks=pytest.mark.xfail(strict=True, reason="goes round the beam's end"))
-                                      if a in ROUND_KNOWN else a for a in kl.APPROACHES])
-def test_beam_successes_went_over_the_beam_not_round_it(committed, approach):
+# This check found that on the first, 3 m beam the beam roll and beam pinch snakes went round its end in
+# all five trials; the beam is now 20 m long (snake_worlds.BEAM_LENGTH_M), and no trial may go round it.
+@pytest.mark.parametrize("approach", kl.APPROACHES)
+def test_no_beam_trial_goes_round_the_beam(approach):
     m = er.motion_frame()
     r = m[(m.obstacle == "beam") & (m.approach == approach)].iloc[0]
-    ok = committed[(committed.obstacle == "beam") & (committed.approach == approach)].success.sum()
-    assert ok == 0 or r.round_the_end == "0/5", (approach, ok, r.round_the_end)
+    assert r.round_the_end == "0/5", (approach, r.round_the_end)

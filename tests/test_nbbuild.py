@@ -37,3 +37,23 @@ def test_notebook_conventions(name):
     assert [c.source for c in nbbuild.parse(src.read_text()).cells] == [c.source for c in nb.cells], \
         f"{path} is out of date with {src}: run python -m locolab.nbbuild {src.relative_to(paths.REPO)}"
     assert all(c.get("execution_count") for c in code), f"{path}: committed without executing every cell"
+
+
+def test_a_timed_out_build_is_run_again_once(tmp_path, monkeypatch):
+    from nbclient.exceptions import CellTimeoutError
+    src = tmp_path / "99-x.py"
+    src.write_text('# %% tags=["parameters"]\nREGENERATE = False\n')
+    calls = []
+
+    def flaky(nb, cwd):
+        calls.append(1)
+        if len(calls) == 1:
+            raise CellTimeoutError("hung")
+        return nb
+    monkeypatch.setattr(nbbuild, "execute", flaky)
+    monkeypatch.setattr(nbbuild.paths, "NOTEBOOKS", tmp_path)
+    assert nbbuild.build(src).exists() and len(calls) == 2
+    calls.clear()
+    monkeypatch.setattr(nbbuild, "execute", lambda nb, cwd: (_ for _ in ()).throw(CellTimeoutError("hung")))
+    with pytest.raises(CellTimeoutError):
+        nbbuild.build(src)

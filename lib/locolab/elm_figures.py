@@ -130,27 +130,35 @@ def map_cell(H: int, B: int, summary: pd.DataFrame | None = None) -> pd.DataFram
 
 
 def map_widget(summary: pd.DataFrame | None = None):
-    """An ipywidgets control over H and B showing the logged runs of that cell."""
-    import ipywidgets as w
+    """An ipywidgets control over H and B showing the logged runs of that cell (H = 50, B = 5 first)."""
     from IPython.display import display
+    from . import figures
     s = load_summary() if summary is None else summary
     g = map_frame(s)
     Hs = sorted(g["H"].unique().tolist())
     Bs = sorted(g["B"].unique().tolist())
+    H0, B0 = (50 if 50 in Hs else Hs[0]), (5 if 5 in Bs else Bs[0])
+
+    def show_cell(H, B):
+        cell = map_cell(H, B, s)
+        if cell.empty:
+            print(f"H={H}, B={B}: not run")
+        else:
+            print(f"H={H}, B={B}, N={int(cell['N'].iloc[0])}: "
+                  f"{int((cell['kind'] == 'stable').sum())}/{len(cell)} seeds stable")
+            display(cell)
+    if figures.static_widgets():      # unattended run: the default cell, no live control
+        show_cell(H0, B0)
+        return None
+    import ipywidgets as w
     out = w.Output()
-    hs = w.SelectionSlider(options=Hs, value=50 if 50 in Hs else Hs[0], description="H")
-    bs = w.SelectionSlider(options=Bs, value=5 if 5 in Bs else Bs[0], description="B")
+    hs = w.SelectionSlider(options=Hs, value=H0, description="H")
+    bs = w.SelectionSlider(options=Bs, value=B0, description="B")
 
     def show(*_):
         out.clear_output()
         with out:
-            cell = map_cell(hs.value, bs.value, s)
-            if cell.empty:
-                print(f"H={hs.value}, B={bs.value}: not run")
-            else:
-                print(f"H={hs.value}, B={bs.value}, N={int(cell['N'].iloc[0])}: "
-                      f"{int((cell['kind'] == 'stable').sum())}/{len(cell)} seeds stable")
-                display(cell)
+            show_cell(hs.value, bs.value)
     hs.observe(show, "value")
     bs.observe(show, "value")
     show()

@@ -468,4 +468,5 @@ def threshold_explorer():
         plt.close(fig)
     slider = widgets.FloatLogSlider(value=THRESHOLD_RAD2, base=10, min=-4, max=-1, step=0.1,
                                     description="MSE rad^2", readout_format=".4f", continuous_update=False)
-    return widgets.interactive(show, threshold_rad2=slider)
+    from . import figures
+    return figures.interactive(show, threshold_rad2=slider)

@@ -262,4 +262,5 @@ def threshold_explorer(pair, errors: dict, threshold: float):
         plt.close(fig)
     slider = widgets.FloatSlider(value=threshold, min=0.5, max=30.0, step=0.5, description="m/s²",
                                  continuous_update=False)
-    return widgets.interactive(show, threshold_m_s2=slider)
+    from . import figures
+    return figures.interactive(show, threshold_m_s2=slider)

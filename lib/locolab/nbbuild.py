@@ -20,7 +20,7 @@ import nbformat
 from . import paths
 
 _HEADER = re.compile(r"^# %%(?P<md> \[markdown\])?(?:\s+tags=(?P<tags>\[.*\]))?\s*$")
-TIMEOUT_S = 900
+TIMEOUT_S = 600      # s per cell; a cell still running then is taken for a hung kernel connection
 
 
 def parse(source: str) -> nbformat.NotebookNode:
@@ -67,6 +67,7 @@ def execute(nb: nbformat.NotebookNode, cwd: Path) -> nbformat.NotebookNode:
     from nbclient import NotebookClient
     env_backup = dict(os.environ)
     os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+    os.environ["LOCOLAB_STATIC_WIDGETS"] = "1"      # locolab.figures.static_widgets: no live controls
     try:
         NotebookClient(nb, timeout=TIMEOUT_S, kernel_name="python3",
                        resources={"metadata": {"path": str(cwd)}}).execute()
@@ -78,12 +79,24 @@ def execute(nb: nbformat.NotebookNode, cwd: Path) -> nbformat.NotebookNode:
     return nb
 
 
-def build(src: Path, execute_it: bool = True) -> Path:
+def build(src: Path, execute_it: bool = True, attempts: int = 2) -> Path:
+    """Parse and (by default) execute one source. A cell that times out (TIMEOUT_S) is taken for a hung
+    kernel connection - seen now and then with an idle kernel - and the notebook is run again from the
+    start in a new kernel, up to `attempts` times in all."""
+    from nbclient.exceptions import CellTimeoutError
     src = Path(src)
-    nb = parse(src.read_text())
     out = paths.NOTEBOOKS / (src.stem + ".ipynb")
-    if execute_it:
-        execute(nb, paths.NOTEBOOKS)
+    for attempt in range(1, attempts + 1):
+        nb = parse(src.read_text())
+        if not execute_it:
+            break
+        try:
+            execute(nb, paths.NOTEBOOKS)
+            break
+        except CellTimeoutError:
+            if attempt == attempts:
+                raise
+            print(f"  {src.name}: a cell timed out after {TIMEOUT_S} s; running the notebook again", flush=True)
     nbformat.write(nb, out)
     return out
 

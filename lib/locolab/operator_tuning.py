@@ -10,7 +10,7 @@ stages, on tuning seeds that the committed trials never use (TUNE_SEEDS):
 The first candidate with B >= 5/6 wins; otherwise the best seen. Results go to
 lib/locolab/operator_tuned.py (TUNED, read by locolab.operator) and .scratch/operator_tuning/log.jsonl.
 
-Three pairs (ROBUST_PAIRS: beam roll, ledge roll, ledge pinch) are tuned by a second, stricter search
+Four pairs (ROBUST_PAIRS: beam roll, ledge roll, ledge pinch, beam pinch) are tuned by a second, stricter search
 (`tune_pair_robust`), because a choice scored on 3 + 6 runs did not hold on the committed trials (beam
 roll: 6/6 in tuning, 2/5 in the trials). Candidates are drawn in a seeded order from ROBUST_SPACE and go
 through three stages, all on seeds disjoint from the committed ones (exp_recording: 3000..3199):
@@ -69,7 +69,7 @@ FIRST_ROLL = {"f_hz": 0.15, "amp_pitch": 0.5, "amp_yaw": 0.8, "k": 0.45, "phi": 
 OUT = paths.REPO / "lib" / "locolab" / "operator_tuned.py"
 
 # --- the stricter search for three pairs (see the module docstring) ---
-ROBUST_PAIRS = (("beam", "roll"), ("ledge", "roll"), ("ledge", "pinch"))
+ROBUST_PAIRS = (("beam", "roll"), ("ledge", "roll"), ("ledge", "pinch"), ("beam", "pinch"))
 ROBUST_SEEDS_A = tuple(range(921, 929))
 ROBUST_SEEDS_B = ((981, (931, 932)), (982, (933, 934)), (983, (935, 936)))
 ROBUST_A_MIN = len(ROBUST_SEEDS_A) - 1
@@ -99,6 +99,12 @@ ROBUST_SPACE = {
                          "place": (0, 1), "lift": (0.8,), "swing": (0.6,), "k": (0.6, 0.8, 1.0),
                          "phi": (math.pi / 2, -math.pi / 2), "f_hz": (0.2, 0.3), "amp_pitch": (0.5, 0.7),
                          "amp_yaw": (0.8, 1.0, 1.2)},
+    # beam pinch, searched again on the 20 m beam (its first choice only "climbed" the 3 m beam by going
+    # round its end): the same middle-first space as the ledge's
+    ("beam", "pinch"): {"onset_s": (1.0, 1.75, 2.5), "profile": ("pinch", "head_to_tail", "tail_to_head"),
+                        "place": (0, 1), "lift": (0.8,), "swing": (0.6,), "k": (0.6, 0.8, 1.0),
+                        "phi": (math.pi / 2, -math.pi / 2), "f_hz": (0.2, 0.3), "amp_pitch": (0.5, 0.7),
+                        "amp_yaw": (0.7, 0.85, 1.0)},
 }
 # keys that only matter with place (section, lift, swing): dropped otherwise,
 # so that equivalent candidates are not scored twice

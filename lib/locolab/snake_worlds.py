@@ -18,7 +18,8 @@ from .snake_robot import N_MODULES, RADIUS_M, actuators_sensors, header, snake_b
 OBSTACLES = ("beam", "ledge")
 INCH_M = 0.0254
 BEAM_SIDE_M = 3.5 * INCH_M          # a US 4x4 is 3.5 x 3.5 in (paper footnote 1)
-BEAM_LENGTH_M = 3.0                  # long enough that the snake cannot go round it
+BEAM_LENGTH_M = 20.0                 # the snake cannot go round it: a roll covers at most ~3.5 m in 180 s
+# (a first 3 m beam let the rolling and pinching snakes travel along it and go round its end)
 LEDGE_HEIGHT_M = 6.0 * INCH_M        # 15.24 cm (paper Sec. II)
 LEDGE_DEPTH_M = 1.6                  # the whole 1.07 m snake fits on it
 LEDGE_WIDTH_M = 2.0

@@ -33,7 +33,7 @@
 <worldbody>
 <light pos="0 -1 3" dir="0 0.3 -1" directional="true"/>
 <geom name="floor" type="plane" size="4 4 0.1" material="grid" friction="0.6 0.005 0.0001"/>
-<geom name="obstacle" type="box" material="wood" pos="0.04445 0 0.04445" size="0.04445 1.5 0.04445" friction="0.6 0.005 0.0001"/>
+<geom name="obstacle" type="box" material="wood" pos="0.04445 0 0.04445" size="0.04445 10.0 0.04445" friction="0.6 0.005 0.0001"/>
 <camera name="side" pos="-0.35 -1.9 0.55" xyaxes="1 0 0 0 0.26 0.97"/>
 <camera name="oblique" pos="-1.5 -1.4 1.1" xyaxes="0.7 -0.71 0 0.35 0.35 0.87"/>
 <camera name="top" pos="-0.3 0 2.4" xyaxes="1 0 0 0 1 0"/>

@@ -184,8 +184,10 @@ print("approaches with >= 4/5:", ", ".join(f"{r.obstacle}/{r.approach}" for r in
 # the body turned about its own axis in trial 1 (the direction of gravity in each module's cross-section,
 # from its accelerometer, `replay.axial_turns`; mean over the modules), and on the beam in how many of
 # the five trials some module passed the beam's end on the way over (checked on the trial's stored
-# snapshots). The beam is 3 m long so that the snake cannot go round it — but a snake that travels along
-# it can, and the success criterion (every module beyond the far face) does not see the way it got there.
+# snapshots). The success criterion (every module beyond the far face) does not see the way the snake got
+# there: on a first, 3 m beam this check found the beam roll and beam pinch snakes travelling along the
+# beam and round its end in every trial. The beam is now 20 m long (a roll covers at most ~3.5 m in
+# 180 s), so `round the end` must read 0/5 (a test checks it).
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -220,34 +222,32 @@ print(f"data/recording: {size_mb:.0f} MB (budget 60 MB)")
 # %% [markdown]
 # ## What differs from the paper, and why
 #
-# - **Result.** 39 of 50 replays succeed (paper: 46 of 49). Eight of ten approaches reach at least
+# - **Result.** 37 of 50 replays succeed (paper: 46 of 49). Eight of ten approaches reach at least
 #   4/5: beam flop, head-to-tail, tail-to-head, pinch; ledge flop, head-to-tail, tail-to-head, pinch.
-#   Not reached: beam roll (2/5) and ledge roll (0/5). **But two beam rows are not what they seem**: the
-#   motion check above finds that every beam roll trial and every beam pinch trial passes the beam's
-#   end — their snakes travel along the 3 m beam and go round it, so beam roll's two successes and beam
-#   pinch's five are not climbs over the beam (the success criterion looks only at the end state). Over
-#   the beam, then: beam roll 0/5, beam pinch 0/5, and 32 of 50 overall. A longer beam, or a criterion
-#   that fails a trial that went round, would make the table say so; both change the committed beam
-#   recordings and are left to the next round.
+#   Not reached: beam roll (0/5) and ledge roll (0/5). On the first, 3 m beam, beam roll scored 2/5 and
+#   beam pinch 5/5 by going round the beam's end (found by the motion check above); on the 20 m beam
+#   the old beam roll never gets over, and beam pinch was searched again (below) and climbs over it 5/5.
 # - **Ledge pinch** (0/5 before) was found by the stricter search (8/8 direct replays, 9/9 through the
 #   whole pipeline on its tuning seeds; 5/5 in the trials): the motion sets in at the middle and spreads
-#   to the ends, then a head-to-tail wave. The first lift is the middle's, but the front is first onto
+#   to the ends, then a head-to-tail wave. **Beam pinch** was searched again in the same space on the
+#   20 m beam: its second candidate scored 8/8 and 9/9 and climbs 5/5 in the trials. The first lift is the middle's, but the front is first onto
 #   the ledge, the middle next, the tail last — not the paper's "lift up the middle first then the
 #   sides" to the letter. A tall arch of the middle (a trapezoid of four-module arms, up to 19 cm) does
 #   not stand on its round two-module feet: it topples sideways within seconds, and leant toward the
 #   face it falls flat (tried by hand, not kept); raised as a tent against the face its apex reached the
 #   edge but slid back off when the sides followed (the first session, by hand).
 # - **Rolls.** Rolling does move our snake: the committed beam roll (a lag of 0.45 rad per pair)
-#   turns 17 times about its own axis in 141 s and rolls sideways — away from the beam and along it,
-#   round its end. Rolling *toward* an obstacle jams against its face: the 5 cm body rolls against a
+#   turns many times about its own axis and rolls sideways — away from the beam and along it (round the
+#   end of the first, 3 m beam). Rolling *toward* an obstacle jams against its face: the 5 cm body rolls against a
 #   9 cm or 15 cm face without getting up it. The stricter search (`ROBUST_SPACE` in
 #   `locolab.operator_tuning`: lags 0.3–0.6, with and without a section put up first; 100–120 candidates
 #   per run) found on the beam only fast rolls toward it (0.3 Hz, lag 0.6) that writhe against the face
 #   until they pop over — at best 4 of 8 direct replays, short of the 7 needed to be recorded (one of
 #   them, recorded by hand through the master, wandered over the beam and back and round its end: not
 #   kept) — and on the ledge no roll that got up at all. Waves with a lag of 0.6 that did cross the beam
-#   hardly roll (under one turn), so the search does not count them as rolls. Both roll rows keep the
-#   first search's numbers. The paper's rolls were a person's; what they did at the face we cannot tell
+#   hardly roll (under one turn), so the search does not count them as rolls. Run again on the 20 m
+#   beam (40 candidates), it found the same: at best 4 of 8. Both roll rows keep the first search's
+#   numbers (their tuning scores in the table above were earned on the 3 m beam, by going round it). The paper's rolls were a person's; what they did at the face we cannot tell
 #   from the text.
 # - **Fragile climbs.** The
 #   ledge climbs are dynamic (the body is flung up within a few seconds) and fragile: ledge flop's first

@@ -65,9 +65,7 @@ print(over.round(1).to_string())
 # and a refined reduction, though closer in the mean-squared sense (notebook 02), is not always the one
 # whose end pose is closer (Fig 5 above). Ledge pinch, which climbs since the stricter operator search
 # of notebook 01 (5/5), is the exception on the ledge: its reductions climb 5/5 and 5/5 as well. The
-# approaches that never got over their obstacle in notebook 01 (ledge roll; beam roll, whose two
-# successes went round the beam's end) do not climb reduced either. (Beam pinch's 5/5 in every column
-# are climbs round the beam's end, not over it: notebook 01's motion check.)
+# rolls, which never get over their obstacle in notebook 01, do not climb reduced either.
 #
 # ## What differs from the paper, and why
 # - Our recordings come from a simulated operator on a simulated master (notebook 01), so their "noise" is
