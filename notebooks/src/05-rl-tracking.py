@@ -72,8 +72,9 @@ figures.save(fig, "rl-fig3-training-curves");
 
 # %% [markdown]
 # ## Training: steps reached and wall time
-# Every run is meant to reach 10⁶ steps. The off-policy runs are far slower on this 2-core machine
-# shared with three other jobs; they stop at a 50k-step checkpoint and resume in a later session
+# Every run is meant to reach 10⁶ steps. The off-policy runs make one gradient step per environment step
+# and are several times slower than PPO on this 2-core machine (shared with other jobs while they ran); a
+# run that is not `complete` below stopped at a 50k-step checkpoint and resumes from it in a later session
 # (`python -m locolab regenerate rl --only sac-s0`). Wall time is the one non-reproducible value.
 
 # %%
@@ -96,6 +97,10 @@ tables.save(t2, "rl-rewards")
 print(t2.round(3).to_string(index=False))
 
 # %% [markdown]
+# As in the paper, PPO has the highest mean reward of the four. Of the off-policy runs that reached 10⁶
+# steps, DDPG's statistics come close to the paper's, while TD3's mean stays below the paper's; SAC is
+# unfinished (see the table of steps), so its row is not yet comparable.
+#
 # The same statistics over the steps every run has reached (a like-for-like comparison while the
 # off-policy runs are unfinished):
 
@@ -195,6 +200,6 @@ print(ra.seed_spread().round(3).to_string(index=False))
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts) to use two
 #   cores' worth of simulation per policy evaluation; the update (minibatches of 64, 10 epochs) is unchanged.
 # - **Off-policy runs** (SAC, TD3, DDPG) are much slower per step (one gradient step per environment
-#   step) and did not reach 10⁶ steps in this session: their Table 2 rows cover only the steps reached
-#   (n above), so they are not comparable with the paper's 10⁶-step statistics yet.
+#   step); a run not yet `complete` in the table of steps above has Table 2 statistics over the steps it
+#   reached only (n), which are not comparable with the paper's 10⁶-step statistics yet.
 # - **Wall time**: the paper's hours are for Webots on its hardware; ours for 2 shared CPU cores.
