@@ -145,8 +145,8 @@ def motion_frame(root=None) -> pd.DataFrame:
     """What each approach's trials did, from the committed logs: the body's net turns about its own axis
     in trial 1 (from the accelerometers, mean over the modules: a roll turns many times, a wave that
     carries the body over hardly at all) and, on the beam, in how many trials some module passed the
-    beam's end on the way over (the beam is 3 m long: a snake that travels along it can go round; the
-    success criterion does not see this; checked on each trial's stored snapshots)."""
+    beam's end on the way over (the success criterion does not see the way over; on the first, 3 m beam
+    the rolling and pinching snakes went round it; checked on each trial's stored snapshots)."""
     from . import operator_tuning as ot, snake_worlds as sw
     model = sw.load_model("beam")
     rows = []

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from . import keyframes as kfm
-from . import paper, paths, registry
+from . import figures, paper, paths, registry
 from . import reduction as red
 from . import wavelet_reduction as wav
 from .errors import DataMissing, LogError
@@ -468,5 +468,4 @@ def threshold_explorer():
         plt.close(fig)
     slider = widgets.FloatLogSlider(value=THRESHOLD_RAD2, base=10, min=-4, max=-1, step=0.1,
                                     description="MSE rad^2", readout_format=".4f", continuous_update=False)
-    from . import figures
     return figures.interactive(show, threshold_rad2=slider)

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
+from . import figures
+
 WINDOW_SAMPLES = 5       # paper: "a simple 5 timestep averaging window"
 SAMPLE_HZ = 20.0         # paper: logs at about 20 Hz
 BASELINE_CUTOFF_HZ = 1.0  # our choice; the paper does not state its low-pass filter
@@ -262,5 +264,4 @@ def threshold_explorer(pair, errors: dict, threshold: float):
         plt.close(fig)
     slider = widgets.FloatSlider(value=threshold, min=0.5, max=30.0, step=0.5, description="m/s²",
                                  continuous_update=False)
-    from . import figures
     return figures.interactive(show, threshold_m_s2=slider)

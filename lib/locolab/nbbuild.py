@@ -17,7 +17,7 @@ from pathlib import Path
 
 import nbformat
 
-from . import paths
+from . import figures, paths
 
 _HEADER = re.compile(r"^# %%(?P<md> \[markdown\])?(?:\s+tags=(?P<tags>\[.*\]))?\s*$")
 TIMEOUT_S = 600      # s per cell; a cell still running then is taken for a hung kernel connection
@@ -67,7 +67,7 @@ def execute(nb: nbformat.NotebookNode, cwd: Path) -> nbformat.NotebookNode:
     from nbclient import NotebookClient
     env_backup = dict(os.environ)
     os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
-    os.environ["LOCOLAB_STATIC_WIDGETS"] = "1"      # locolab.figures.static_widgets: no live controls
+    os.environ[figures.STATIC_ENV] = "1"      # the kernel inherits it: widgets draw their default view
     try:
         NotebookClient(nb, timeout=TIMEOUT_S, kernel_name="python3",
                        resources={"metadata": {"path": str(cwd)}}).execute()

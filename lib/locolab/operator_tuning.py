@@ -80,6 +80,10 @@ ROLL_MIN_TURNS = 3.0
 _ROLL_SPACE = {"place": (0, 1), "section": ("tail", "front"), "swing": (0.6, -0.6), "lift": (0.8, 1.1),
                "k": (0.3, 0.4, 0.5), "phi": (math.pi / 2, -math.pi / 2), "f_hz": (0.15, 0.2, 0.3),
                "amp_pitch": (0.5, 0.6, 0.7), "amp_yaw": (0.8, 0.9, 1.0)}
+_PINCH_SPACE = {"onset_s": (1.0, 1.75, 2.5), "profile": ("pinch", "head_to_tail", "tail_to_head"),
+                "place": (0, 1), "lift": (0.8,), "swing": (0.6,), "k": (0.6, 0.8, 1.0),
+                "phi": (math.pi / 2, -math.pi / 2), "f_hz": (0.2, 0.3), "amp_pitch": (0.5, 0.7),
+                "amp_yaw": (0.8, 1.0, 1.2)}
 ROBUST_SPACE = {
     # beam: earlier runs of this search passed no screen with lags 0.3-0.5 (rolling toward the beam jams
     # at its face, rolling away goes round its end) and only non-rolling waves with 0.6, except one fast
@@ -95,16 +99,10 @@ ROBUST_SPACE = {
                             amp_yaw=(0.8, 1.0, 1.2)),
     # pinch: the motion sets in at the middle and spreads to the ends (onset_s per pair); the wave that
     # then carries the body over travels out from the middle (pinch) or along the body
-    ("ledge", "pinch"): {"onset_s": (1.0, 1.75, 2.5), "profile": ("pinch", "head_to_tail", "tail_to_head"),
-                         "place": (0, 1), "lift": (0.8,), "swing": (0.6,), "k": (0.6, 0.8, 1.0),
-                         "phi": (math.pi / 2, -math.pi / 2), "f_hz": (0.2, 0.3), "amp_pitch": (0.5, 0.7),
-                         "amp_yaw": (0.8, 1.0, 1.2)},
+    ("ledge", "pinch"): _PINCH_SPACE,
     # beam pinch, searched again on the 20 m beam (its first choice only "climbed" the 3 m beam by going
-    # round its end): the same middle-first space as the ledge's
-    ("beam", "pinch"): {"onset_s": (1.0, 1.75, 2.5), "profile": ("pinch", "head_to_tail", "tail_to_head"),
-                        "place": (0, 1), "lift": (0.8,), "swing": (0.6,), "k": (0.6, 0.8, 1.0),
-                        "phi": (math.pi / 2, -math.pi / 2), "f_hz": (0.2, 0.3), "amp_pitch": (0.5, 0.7),
-                        "amp_yaw": (0.7, 0.85, 1.0)},
+    # round its end): the same middle-first space, with the beam's yaw amplitudes
+    ("beam", "pinch"): dict(_PINCH_SPACE, amp_yaw=(0.7, 0.85, 1.0)),
 }
 # keys that only matter with place (section, lift, swing): dropped otherwise,
 # so that equivalent candidates are not scored twice
@@ -155,16 +153,6 @@ def went_round(obstacle: str, states, model=None) -> bool:
     return False
 
 
-def _replays_ok(obstacle, t_s, theta, seeds) -> int:
-    fn = replay.from_samples(t_s, theta)
-    dur = float(t_s[-1]) + 1.0 / replay.RATE_HZ
-    n = 0
-    for s in seeds:
-        _, ok, info = replay.replay_trial(obstacle, fn, dur, s, log=False, keep_states=int(dur) if obstacle == "beam" else 0)
-        n += bool(ok) and not went_round(obstacle, info["states"])
-    return n
-
-
 def _screen(obstacle: str, approach: str, t_s, theta) -> tuple[int, float]:
     """The nominal replay of the direct run: (success, the body's net turns about its own axis)."""
     fn = replay.from_samples(t_s, theta)
@@ -186,12 +174,13 @@ def tune_pair_robust(obstacle: str, approach: str, budget: int, log) -> dict:
         screen, turns = _screen(obstacle, approach, t_s, theta)
         a = b = -1
         if screen:
-            a = _replays_ok(obstacle, t_s, theta, ROBUST_SEEDS_A)
+            a = score_replays(obstacle, t_s, theta, ROBUST_SEEDS_A, over_only=True)
             if a >= ROBUST_A_MIN:
                 b = 0
                 for rec_seed, seeds in ROBUST_SEEDS_B:
                     ref, info = kinesthetic.record(obstacle, approach, rec_seed, params=c, keep_states=180)
-                    b += _replays_ok(obstacle, ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy(), seeds)
+                    b += score_replays(obstacle, ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy(), seeds,
+                                       over_only=True)
                     live = [(t, q) for t, _, q in info["states"]]
                     b += int(info["live_success"]) and not went_round(obstacle, live)
         score = max(a, 0) + max(b, 0)
@@ -240,10 +229,17 @@ def direct_commands(obstacle: str, approach: str, params: dict, max_s: float = k
     return np.array(ts), np.array(rows)
 
 
-def score_replays(obstacle, t_s, theta, seeds) -> int:
+def score_replays(obstacle, t_s, theta, seeds, over_only: bool = False) -> int:
+    """Successful replays of a command stream under the seeded variations; over_only (the stricter
+    search): on the beam a success only counts if no module went round the beam's end."""
     fn = replay.from_samples(t_s, theta)
     dur = float(t_s[-1]) + 1.0 / replay.RATE_HZ
-    return sum(bool(replay.replay_trial(obstacle, fn, dur, s, log=False)[1]) for s in seeds)
+    check = over_only and obstacle == "beam"
+    n = 0
+    for s in seeds:
+        _, ok, info = replay.replay_trial(obstacle, fn, dur, s, log=False, keep_states=int(dur) if check else 0)
+        n += bool(ok) and not (check and went_round(obstacle, info["states"]))
+    return n
 
 
 def tune_pair(obstacle: str, approach: str, budget: int, log) -> dict:
