@@ -154,3 +154,41 @@ def test_committed_models_load_without_warning():
             obs = np.zeros(23, dtype=np.float32)
             a, _ = m.predict(obs, deterministic=True)
             assert a.shape == (17,)
+
+
+def test_threaded_vec_env_steps_exactly_like_dummy_vec_env(tmp_path):
+    """Two environments stepped in two threads give DummyVecEnv's observations, rewards, dones and infos,
+    resets included (large random actions end episodes early)."""
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv
+    threaded = rt.make_vec_env(2, tmp_path / "t")
+    assert type(threaded) is not DummyVecEnv and isinstance(threaded, DummyVecEnv)
+    plain = DummyVecEnv([lambda: Monitor(rt.SnakeTrackingEnv())] * 2)
+    for v in (threaded, plain):
+        v.seed(3)
+    assert np.array_equal(threaded.reset(), plain.reset())
+    acts = np.random.default_rng(0).uniform(-1, 1, (300, 2, 17)).astype(np.float32)
+    dones = 0
+    for a in acts:
+        ot, rt_, dt, it = threaded.step(a)
+        op, rp, dp, ip = plain.step(a)
+        assert np.array_equal(ot, op) and np.array_equal(rt_, rp) and np.array_equal(dt, dp)
+        for x, y in zip(it, ip):
+            assert sorted(x) == sorted(y)
+            assert all(np.array_equal(x[k], y[k]) for k in x if k != "episode")
+            assert ("episode" in x) == ("episode" in y) and x.get("episode", {}).get("r") == y.get("episode", {}).get("r")
+        dones += int(dp.sum())
+    assert dones >= 2
+    threaded.close()
+
+
+def test_threaded_vec_env_raises_a_worker_error(tmp_path):
+    venv = rt.make_vec_env(2, tmp_path / "t")
+    venv.reset()
+
+    def broken(action):
+        raise RuntimeError("env 1 broke")
+    venv.envs[1].step = broken
+    with pytest.raises(RuntimeError, match="env 1 broke"):
+        venv.step(np.zeros((2, 17), np.float32))
+    venv.close()

@@ -302,7 +302,7 @@ def bench() -> list:
                        f"{ratio:.2f}x bare mj_step ({best[0] * 1e6:.0f} us vs {best[1] * 1e6:.0f} us per 64 ms step)",
                        {"env_step_us": best[0] * 1e6, "bare_us": best[1] * 1e6})]
     rates = {algo: _training_rate(algo, warm, n)
-             for algo, warm, n in (("ppo", 2048, 8192), ("sac", 1000, 2000), ("td3", 1000, 2000), ("ddpg", 1000, 2000))}
+             for algo, warm, n in (("ppo", 2048, 16384), ("sac", 1000, 2000), ("td3", 1000, 2000), ("ddpg", 1000, 2000))}
     ppo_min = 1e6 / rates["ppo"] / 60.0
     out.append(BenchResult("ppo_1e6_minutes", ppo_min, "<= 15 min for 1e6 PPO steps", ppo_min <= 15.0,
                            f"{ppo_min:.1f} min per 1e6 PPO steps ({rates['ppo']:.0f} steps/s)",

@@ -21,6 +21,7 @@ import os
 import pickle
 import random
 import shutil
+import threading
 import time
 import warnings
 import zipfile
@@ -83,14 +84,94 @@ def _algo_class(name: str):
     return {"PPO": sb3.PPO, "SAC": sb3.SAC, "TD3": sb3.TD3, "DDPG": sb3.DDPG}[name]
 
 
+class _EnvThread(threading.Thread):
+    """A daemon thread that runs `fn` once each time `go` is released, then releases `done`."""
+
+    def __init__(self, fn):
+        super().__init__(daemon=True)
+        self.fn, self.error, self.stop = fn, None, False
+        self.go, self.done = threading.Lock(), threading.Lock()
+        self.go.acquire()
+        self.done.acquire()
+        self.start()
+
+    def run(self) -> None:
+        while True:
+            self.go.acquire()
+            if self.stop:
+                return
+            try:
+                self.fn()
+            except BaseException as e:   # handed to the main thread, re-raised there
+                self.error = e
+            self.done.release()
+
+
+def _threaded_dummy_vec_env():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    class ThreadedDummyVecEnv(DummyVecEnv):
+        """DummyVecEnv whose environments step at the same time, env 0 in the calling thread and each other
+        env in a thread of its own. mj_step releases the GIL, so the physics of two environments runs on two
+        cores. Results are identical to DummyVecEnv's (each environment is stepped exactly as there; the
+        infos are copied per dict instead of deep-copied: every value is a fresh object each step)."""
+
+        def __init__(self, env_fns):
+            super().__init__(env_fns)
+            self._threads = [_EnvThread(lambda i=i: self._step_one(i)) for i in range(1, self.num_envs)]
+
+        def _step_one(self, i: int) -> None:
+            obs, self.buf_rews[i], terminated, truncated, self.buf_infos[i] = self.envs[i].step(self.actions[i])
+            self.buf_dones[i] = terminated or truncated
+            self.buf_infos[i]["TimeLimit.truncated"] = truncated and not terminated
+            if self.buf_dones[i]:
+                self.buf_infos[i]["terminal_observation"] = obs
+                obs, self.reset_infos[i] = self.envs[i].reset()
+            self._save_obs(i, obs)
+
+        def step_wait(self):
+            for t in self._threads:
+                t.go.release()
+            self._step_one(0)
+            for t in self._threads:
+                t.done.acquire()
+                if t.error is not None:
+                    raise t.error
+            return (self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones),
+                    [dict(d) for d in self.buf_infos])
+
+        def close(self) -> None:
+            for t in self._threads:
+                t.stop = True
+                t.go.release()
+            super().close()
+
+    return ThreadedDummyVecEnv
+
+
 def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False):
+    """`n_envs` Monitor-wrapped environments; more than one step in parallel threads (same results)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv
     monitor_dir.mkdir(parents=True, exist_ok=True)
 
     def factory(i):
         return lambda: Monitor(SnakeTrackingEnv(), str(monitor_dir / f"env{i}"), override_existing=not append)
-    return DummyVecEnv([factory(i) for i in range(n_envs)])
+    cls = _threaded_dummy_vec_env() if n_envs > 1 else DummyVecEnv
+    return cls([factory(i) for i in range(n_envs)])
+
+
+def _speed_settings(model) -> None:
+    """CPU speed settings that leave every number unchanged (checked: same weights after 16k PPO steps):
+    no argument validation in torch.distributions (it re-checks loc/scale on every policy call) and
+    Adam's multi-tensor (foreach) update. Set after building and after loading (a loaded optimiser state
+    brings its own param_groups)."""
+    import torch
+    torch.distributions.Distribution.set_default_validate_args(False)
+    for opt in (getattr(model.policy, "optimizer", None),):
+        if opt is not None and isinstance(opt, torch.optim.Adam):
+            for g in opt.param_groups:
+                g["foreach"] = True
 
 
 def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
@@ -105,8 +186,10 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     if "action_noise_sigma" in hp:
         n = venv.action_space.shape[0]
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n), hp["action_noise_sigma"] * np.ones(n))
-    return _algo_class(hp["algo"])("MlpPolicy", venv, seed=seed, device="cpu", verbose=0,
+    model = _algo_class(hp["algo"])("MlpPolicy", venv, seed=seed, device="cpu", verbose=0,
                                    tensorboard_log=str(tb_dir) if tb_dir else None, **kwargs)
+    _speed_settings(model)
+    return model
 
 
 def _rng_state(model) -> dict:
@@ -161,6 +244,7 @@ def load_checkpoint(hp: dict, ckpt: Path, monitor_dir: Path, tb_dir: Path | None
     venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, append=True)
     model = _algo_class(hp["algo"]).load(ckpt / "model.zip", env=venv, device="cpu", force_reset=False,
                                           tensorboard_log=str(tb_dir) if tb_dir else None)
+    _speed_settings(model)
     if (ckpt / "replay_buffer.pkl").exists():
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
     for mon, e in zip(venv.envs, state["envs"]):
