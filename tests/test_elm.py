@@ -248,3 +248,52 @@ def test_task_list_and_bench_helpers():
     assert all(t["run_s"] < 30 for t in tasks(True))
     t, N, med = controller_step_time(101, n_steps=5, B=4)
     assert N == (4 + 1) * 20 + 1 == 101 and 0 < t <= med
+
+
+def _summary_rows(rows):
+    from locolab.exp_elm import SUMMARY_COLS
+    base = {c: np.nan for c in SUMMARY_COLS}
+    return pd.DataFrame([{**base, **r} for r in rows], columns=SUMMARY_COLS)
+
+
+def test_map_counts_a_run_shared_by_two_experiments_once():
+    from locolab.elm_figures import map_frame, mse_by_kind
+    rows = [dict(id=f"{e}-H50-B5-T10-s{k}", experiment=e, gait="trot", H=50, B=5, N=301, train_s=10.0, seed=k,
+                 kind="stable" if k else "erratic", stable=bool(k), train_mse_last_period=1e-4)
+            for e in ("map", "trot") for k in range(3)]
+    rows += [dict(id="trot-H50-B5-T10-s7", experiment="trot", gait="trot", H=50, B=5, N=301, train_s=10.0, seed=7,
+                  kind="stable", stable=True, train_mse_last_period=1e-4)]
+    m = map_frame(_summary_rows(rows))
+    assert m[["seeds", "stable"]].values.tolist() == [[4, 3]]
+    assert mse_by_kind(_summary_rows(rows))["count"].to_dict() == {"erratic": 1, "stable": 3}
+
+
+def test_heldout_seeds_were_never_used_for_tuning():
+    from locolab.exp_elm import SWEEPS
+    held = set(SWEEPS["heldout"]["seeds"])
+    assert len(held) >= 30
+    tuning = set(range(100, 120))        # the robot's gains were chosen on these (models/mjcf/oncilla.xml)
+    assert "100-119" in (paths.MJCF / "oncilla.xml").read_text()
+    others = set().union(*(set(v["seeds"]) for k, v in SWEEPS.items() if k != "heldout"))
+    assert not held & (tuning | others)
+
+
+def test_wilson_interval():
+    from locolab.elm_figures import wilson_interval
+    lo, hi = wilson_interval(25, 30)
+    assert abs(lo - 0.6644) < 1e-3 and abs(hi - 0.9266) < 1e-3
+    lo, hi = wilson_interval(10, 10)
+    assert hi == pytest.approx(1.0) and 0.7 < lo < 0.73
+
+
+def test_heldout_rates_are_the_summary_counts():
+    _need(DATA / "summary.parquet")
+    from locolab.elm_figures import heldout_rates
+    from locolab.exp_elm import load_summary
+    s = load_summary()
+    h = heldout_rates(s)
+    assert h["train_s_per_stage"].tolist() == [10.0, 20.0]
+    for r in h.itertuples():
+        sel = s[(s["experiment"] == "heldout") & (s["train_s"] == r.train_s_per_stage)]
+        assert r.seeds == len(sel) == 30 and r.stable == int(sel["stable"].sum())
+        assert r.failed.count(",") + 1 == r.seeds - r.stable or (r.failed == "-" and r.seeds == r.stable)

@@ -81,10 +81,17 @@ def fig5(runs=FIG5_RUNS):
     return fig
 
 
+def unique_runs(s: pd.DataFrame) -> pd.DataFrame:
+    """One row per distinct configuration (gait, H, B, training time, seed): the first experiment's."""
+    return s.sort_values("id").drop_duplicates(["gait", "H", "B", "train_s", "seed"], keep="first")
+
+
 def map_frame(summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Every (H, B) configuration run with the trot teacher at 10 s stages: seeds, stable seeds, N."""
+    """Every (H, B) configuration run with the trot teacher at 10 s stages: seeds, stable seeds, N.
+    Experiments share cells (the trot experiment is the map's H = 50, B = 5 cell; minB and minH share
+    H = 12, B = 0): a (H, B, seed) run by two experiments is the same deterministic run, counted once."""
     s = load_summary() if summary is None else summary
-    s = s[(s["gait"] == "trot") & (s["train_s"] == 10.0)]
+    s = unique_runs(s[(s["gait"] == "trot") & (s["train_s"] == 10.0)])
     g = s.groupby(["H", "B"]).agg(N=("N", "first"), seeds=("stable", "size"), stable=("stable", "sum")).reset_index()
     g["fraction"] = g["stable"] / g["seeds"]
     return g
@@ -125,7 +132,7 @@ def fig_map(summary: pd.DataFrame | None = None):
 def map_cell(H: int, B: int, summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The logged runs of one (H, B) cell (trot, 10 s stages): seed, kind, speeds."""
     s = load_summary() if summary is None else summary
-    s = s[(s["H"] == H) & (s["B"] == B) & (s["gait"] == "trot") & (s["train_s"] == 10.0)]
+    s = unique_runs(s[(s["H"] == H) & (s["B"] == B) & (s["gait"] == "trot") & (s["train_s"] == 10.0)])
     return s[["id", "N", "seed", "kind", "run_speed_m_s", "train_mse_last_period"]].round(4).reset_index(drop=True)
 
 
@@ -204,10 +211,37 @@ def n_bins_table(summary: pd.DataFrame | None = None, bins=(0, 60, 120, 250, 200
     return out.reindex([o for o in order if o in out.index])
 
 
+def heldout_rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The held-out trot runs (H = 50, B = 5, seeds never used in tuning) per stage length: stable / seeds,
+    a 95 % Wilson interval on the stable fraction, and the failed seeds with their kind."""
+    s = load_summary() if summary is None else summary
+    s = s[s["experiment"] == "heldout"]
+    rows = []
+    for T, g in s.groupby("train_s"):
+        n, k = len(g), int(g["stable"].sum())
+        lo, hi = wilson_interval(k, n)
+        bad = g[~g["stable"]].sort_values("seed")
+        rows.append({"train_s_per_stage": float(T), "seeds": n, "stable": k, "fraction": round(k / n, 3),
+                     "ci95": f"{lo:.2f}-{hi:.2f}",
+                     "failed": ", ".join(f"{int(r.seed)} {r.kind}" for r in bad.itertuples()) or "-"})
+    return pd.DataFrame(rows)
+
+
+def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """Wilson score interval for k successes of n."""
+    if n == 0:
+        return float("nan"), float("nan")
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return float(c - h), float(c + h)
+
+
 def mse_by_kind(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Training MSE over the last gait period of training, per outcome (all trot runs): the paper's
     Sec. VI suggests a high training MSE predicts failure, so the MSE could serve as a stopping rule."""
     s = load_summary() if summary is None else summary
-    s = s[s["gait"] == "trot"]
+    s = unique_runs(s[s["gait"] == "trot"])
     g = s.groupby("kind")["train_mse_last_period"].agg(["count", "median", "min", "max"])
     return g.map(lambda v: f"{v:.2g}" if isinstance(v, float) else v)

@@ -33,6 +33,9 @@ SWEEPS = {
     "minH": dict(gait="trot", grid=[(h, 0, 10.0) for h in (16, 32, 64, 96, 128, 160, 192, 256)], seeds=range(5)),
     "minT": dict(gait="trot", grid=[(250, 0, t) for t in (0.59, 1.18, 2.36, 4.72, 10.0)], seeds=range(5)),
     "map": dict(gait="trot", grid=[(h, b, 10.0) for h in (12, 25, 50, 100) for b in (0, 2, 5, 10)], seeds=range(3)),
+    # beyond the paper: how often the trot controller works, on 30 seeds never used in any tuning (the robot's
+    # gains were chosen on seeds 100-119), with the paper's 10 s stages and with 20 s stages
+    "heldout": dict(gait="trot", grid=[(50, 5, 10.0), (50, 5, 20.0)], seeds=range(300, 330)),
 }
 
 
@@ -202,7 +205,8 @@ def minimal_per_seed(df: pd.DataFrame, param: str) -> pd.Series:
 
 
 def elm_table_frame(summary: pd.DataFrame) -> pd.DataFrame:
-    """One row per experiment. trot, walk, map: `stable_seeds` of `seeds` runs are stable. minB, minH,
+    """One row per experiment (heldout: one per stage length). trot, walk, heldout, map: `stable_seeds` of
+    `seeds` runs are stable. minB, minH,
     minT: the minimal value, mean +- SD over the seeds for which the descending search (see
     `minimal_per_seed`) found one; `stable_seeds` counts those seeds."""
     P = paper.ELM
@@ -232,6 +236,11 @@ def elm_table_frame(summary: pd.DataFrame) -> pd.DataFrame:
         row = dict(experiment=exp, gait="trot", H=H or val, B=B or val, train_s_per_stage=T or val,
                    seeds=int(len(per)), stable_seeds=int(len(ok)), paper_value=pv)
         rows.append(row)
+    for T in (10.0, 20.0):
+        s = summary[(summary["experiment"] == "heldout") & (summary["train_s"] == T)]
+        n, k = count(s)
+        rows.append(dict(experiment="heldout", gait="trot", H=str(P["trot_H"]), B=str(P["trot_B"]),
+                         train_s_per_stage=f"{T:g}", seeds=n, stable_seeds=k, paper_value=P["trot_result"]))
     s = summary[summary["experiment"] == "map"]
     n, k = count(s)
     rows.append(dict(experiment="map", gait="trot", H="12-100", B="0-10", train_s_per_stage="10", seeds=n,

@@ -60,6 +60,17 @@ cols = ["id", "N", "kind", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
 print(summary[summary["experiment"].isin(["trot", "walk"])][cols].round(2).to_string(index=False))
 
 # %% [markdown]
+# ## Beyond the paper: how often does the trot controller work?
+# The paper shows one working controller. A random hidden layer (W_hidden, w_bias), input noise and
+# period jitter is drawn per seed, so the honest figure is a rate. Seeds 300-329 were never used to tune
+# anything (the robot's gains were chosen on seeds 100-119); the same H = 50, B = 5 controller with the
+# paper's 10 s stages and with 20 s stages:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(elm_figures.heldout_rates(summary).to_string(index=False))
+
+# %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
 
 # %%
@@ -164,7 +175,11 @@ render.show_clip(clip)
 # * **Not every seed works.** The paper reports one working controller per configuration; we run
 #   several seeds (W_hidden, noise and jitter) and classify every run. At H = 50, B = 5, 8 of the 10
 #   seeds trot stably and come back after the cut; seeds 4 and 9 drift into a different, irregular cycle
-#   during the 30 s run (*erratic*). The target, every seed stable, is **not reached**. The walk
+#   during the 30 s run (*erratic*). On 30 held-out seeds (table above) about five in six work with 10 s
+#   stages; 20 s stages help a little, and the failures are mostly *no return* after the cut, different
+#   seeds each time. The target, every seed stable, is **not reached**: on this body about one
+#   controller in six fails with the paper's schedule, and the 10 reported seeds show that rate, not a bad
+#   draw. The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
@@ -177,12 +192,14 @@ render.show_clip(clip)
 #   (2 of 5 seeds are stable at 1.18 s, and two seeds fail even at 10 s). The looser "first stable value"
 #   reading gives smaller values.
 # * **MSE as a stopping rule.** As the paper argues, runs that end training with a higher MSE fail more
-#   often (median over the last training period about 9x higher for erratic and 30x for fixed-point runs
-#   than for stable ones),
-#   but the ranges overlap, so the MSE alone does not predict a single run.
+#   often (erratic and fixed-point runs: a median MSE over the last training period several times that of
+#   stable ones, table above), but the ranges overlap, and *no return* runs end training with the MSE of
+#   stable ones, so the MSE alone does not predict a single run.
 # * **Does N alone decide?** Stability rises with N, as the paper says, but not with N alone: at equal N,
-#   controllers with a buffer do better than memoryless ones (N from 120 to 250: 18 of 19 buffered runs
-#   stable against 9 of 15 memoryless ones), so the buffer's memory is worth more than its share of N.
+#   controllers with a buffer do better than memoryless ones (the band table above: from N = 120 up,
+#   buffered runs are stable more often than memoryless ones of the same N), so the buffer's memory is
+#   worth more than its share of N. A run shared by two experiments (the trot seeds are the map's
+#   H = 50, B = 5 cell) is counted once.
 # * **Real time.** Our RLS step (packed symmetric P, BLAS dspmv + dspr) takes about 1.4 ms at N = 2001 on
 #   one core of this shared machine; `python -m locolab bench elm` reports the largest N inside the
 #   8.2 ms period (the paper's ceiling was N = 651).
