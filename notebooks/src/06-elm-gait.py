@@ -168,6 +168,8 @@ render.show_clip(clip)
 #   the held-out seeds 100-119 (19/20 stable there), never on the reported seeds, and the whole of
 #   `data/elm` was regenerated with them. As the paper argues, the body decides how robust the learned
 #   attractor is: the same controller, on the same schedule, goes from half to most seeds with the body.
+#   The 19/20 was the best of the bodies tried on those seeds, so it overstates the rate; on seeds never
+#   used for any choice (300-329, below) it is 25/30.
 # * **Power cut.** 1 s of limp servos. Without resistance to back-driving our robot collapsed on its belly
 #   and flipped when the power came back; we model the non-back-drivable servo gearboxes as a 1.5 N m
 #   friction on the hip and abduction joints while unpowered (our choice). The robot then stands, stops
