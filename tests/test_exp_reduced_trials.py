@@ -30,3 +30,31 @@ def test_quick_tasks_are_a_subset():
     quick = rt.tasks(True)
     assert {t["id"] for t in quick} <= {t["id"] for t in rt.tasks(False)}
     assert all(t["trials"] == 1 for t in quick)
+
+
+def test_speedup_replays_regenerate_and_are_counted(tmp_path):
+    assert rt.FAST == {"original-2x": 2.0, "original-5x": 5.0, "original-10x": 10.0}
+    out = outputs_for(rt.NAME, False, tmp_path)
+    out.data.mkdir(parents=True)
+    task = {**next(t for t in rt.tasks(False) if t["id"] == "beam-flop-original-5x"), "trials": 1}
+    rt.run(task, out)
+    fresh = logs.read_table(out.data / "beam-flop-original-5x.parquet")
+    committed = logs.read_table(paths.DATA / rt.NAME / "beam-flop-original-5x.parquet")
+    pd.testing.assert_frame_equal(fresh, committed.iloc[:1].reset_index(drop=True))
+    assert logs.read_metadata(out.data / "beam-flop-original-5x.parquet")["speedup"] == 5.0
+    t = rt.speedup_table()
+    df = rt.load()
+    assert len(t) == 10
+    for x, v in [(1, "original"), (2, "original-2x"), (5, "original-5x"), (10, "original-10x")]:
+        assert t[f"trials_{x}x"].sum() == (df.variant == v).sum() == 50
+        assert t[f"successes_{x}x"].sum() == df[df.variant == v].success.sum()
+
+
+def test_reference_speeds_are_the_recordings_sample_to_sample_speeds():
+    import numpy as np
+    from locolab import kinesthetic_log as kl
+    f = rt.reference_speed_frame().set_index(["obstacle", "approach"])
+    t, th = kl.load_reference("beam", "flop")
+    v = (np.abs(np.diff(th, axis=0)) / np.diff(t)[:, None]).max(axis=1)
+    assert f.loc[("beam", "flop"), "p99_joint_speed_rad_s"] == np.percentile(v, 99)
+    assert (f["speedup_at_limit"] * f["p99_joint_speed_rad_s"]).round(9).eq(3.0).all()

@@ -17,6 +17,10 @@ from .registry import Experiment
 
 NAME = "reduced-trials"
 VARIANTS = ("reduced", "refined")
+# the paper's remark (Sec. III): replays "a speedup factor of 10x was attempted a number of times and
+# presented no issues"; here the original references replayed 2, 5 and 10 times faster, same trial seeds
+SPEEDUPS = (2.0, 5.0, float(paper.KINESTHETIC["replay_speedup_tried"]))
+FAST = {f"original-{x:g}x": x for x in SPEEDUPS}
 TRIALS = 5
 PAPER_PAIRS = tuple(paper.KINESTHETIC["table2"])   # (beam, flop), (ledge, roll), (ledge, head_to_tail)
 
@@ -24,7 +28,7 @@ PAPER_PAIRS = tuple(paper.KINESTHETIC["table2"])   # (beam, flop), (ledge, roll)
 def tasks(quick: bool) -> list[dict]:
     pairs = PAPER_PAIRS[:1] if quick else [(o, a) for o in kl.OBSTACLES for a in kl.APPROACHES]
     return [{"id": f"{o}-{a}-{v}", "seed": exp_recording.trial_seed(o, a, 1), "obstacle": o, "approach": a,
-             "variant": v, "trials": 1 if quick else TRIALS} for o, a in pairs for v in VARIANTS]
+             "variant": v, "trials": 1 if quick else TRIALS} for o, a in pairs for v in VARIANTS + tuple(FAST)]
 
 
 def _overhang(obstacle: str, qpos) -> int:
@@ -40,13 +44,16 @@ def _overhang(obstacle: str, qpos) -> int:
 
 def run(task: dict, out) -> dict:
     o, a, v = task["obstacle"], task["approach"], task["variant"]
-    kf = exp_reduction.load_keyframes(o, a, v)
-    t_ref, _ = kl.load_reference(o, a)
+    t_ref, th_ref = kl.load_reference(o, a)
     duration = float(t_ref[-1]) + 1.0 / replay.RATE_HZ   # as the recording experiment replays the original
+    if v in FAST:
+        command, speedup = replay.from_samples(t_ref, th_ref), FAST[v]
+    else:
+        command, speedup = exp_reduction.load_keyframes(o, a, v), 1.0
     rows = []
     for k in range(1, task["trials"] + 1):
         seed = exp_recording.trial_seed(o, a, k)
-        _, ok, info = replay.replay_trial(o, kf, duration, seed, log=False, keep_states=1)
+        _, ok, info = replay.replay_trial(o, command, duration, seed, speedup=speedup, log=False, keep_states=1)
         q = info["states"][-1][1]
         row = {"obstacle": o, "approach": a, "variant": v, "trial": k, "seed": seed, "success": bool(ok),
                "min_x_m": info["min_x_m"], "max_x_m": info["max_x_m"], "touch_floor": bool(info["touch_floor"]),
@@ -54,13 +61,14 @@ def run(task: dict, out) -> dict:
         row.update({f"qpos_{i:02d}": float(x) for i, x in enumerate(q)})
         rows.append(row)
     path = out.data / f"{o}-{a}-{v}.parquet"
-    logs.write_table(pd.DataFrame(rows), path, metadata={"keyframes": v, "duration_s": duration})
+    logs.write_table(pd.DataFrame(rows), path, metadata={"keyframes": v, "duration_s": duration, "speedup": speedup})
     return {"files": [path], "successes": sum(r["success"] for r in rows)}
 
 
 registry.experiment(Experiment(
     NAME, "kinesthetic Sec. IV: reduced and refined keyframe trajectories replayed (Table II, Fig 5)",
-    tasks, run, config={"variants": list(VARIANTS), "trials": TRIALS}, notebook="03-reduced-trials"))
+    tasks, run, config={"variants": list(VARIANTS) + list(FAST), "speedups": list(SPEEDUPS), "trials": TRIALS},
+    notebook="03-reduced-trials"))
 
 
 def load(root=None) -> pd.DataFrame:
@@ -98,6 +106,37 @@ def table2(root=None) -> pd.DataFrame:
         for v, pv in (("original", "original"), ("reduced", "reduced"), ("refined", "optimized")):
             row[f"paper_{v}"] = f"{p[pv][0]}/{p[pv][1]}" if p else ""
         rows.append(row)
+    return pd.DataFrame(rows)
+
+
+@registry.table("replay-speedup", "kinesthetic Sec. III: the original references replayed 1, 2, 5 and 10x faster",
+                experiment=NAME)
+def speedup_table(root=None) -> pd.DataFrame:
+    """Per obstacle and approach: successes/trials of the original reference replayed in real time (the
+    recording experiment's trials) and 2, 5, 10 times faster (same seeds)."""
+    df = load(root)
+    rows = []
+    for (o, a), g in df.groupby(["obstacle", "approach"], sort=False):
+        row = {"obstacle": o, "approach": a}
+        for x, v in [(1.0, "original")] + [(x, v) for v, x in FAST.items()]:
+            sel = g[g.variant == v]
+            row[f"successes_{x:g}x"], row[f"trials_{x:g}x"] = int(sel.success.sum()), int(len(sel))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def reference_speed_frame(root=None) -> pd.DataFrame:
+    """Per reference recording: the joint speed (rad/s, from consecutive 20 Hz samples) that the fastest
+    joint exceeds in 1 % of the samples, and the speed-up at which that reaches the servo speed limit."""
+    from .snake_robot import SPEED_LIMIT_RAD_S
+    rows = []
+    for o in kl.OBSTACLES:
+        for a in kl.APPROACHES:
+            t, th = kl.load_reference(o, a, root)
+            v = (np.abs(np.diff(th, axis=0)) / np.diff(t)[:, None]).max(axis=1)
+            p99 = float(np.percentile(v, 99))
+            rows.append({"obstacle": o, "approach": a, "p99_joint_speed_rad_s": p99,
+                         "speedup_at_limit": SPEED_LIMIT_RAD_S / p99})
     return pd.DataFrame(rows)
 
 

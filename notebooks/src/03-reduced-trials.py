@@ -49,11 +49,42 @@ if fig is not None:
 # %%
 # NBVAL_CHECK_OUTPUT
 df = rt.load()
-over = df[df.variant != "original"].groupby(["obstacle", "approach", "variant"]).overhang_modules.mean().unstack()
+over = df[df.variant.isin(rt.VARIANTS)].groupby(["obstacle", "approach", "variant"]).overhang_modules.mean().unstack()
 orig = {(o, a): rt.original_overhang(o, a)[0] for o, a in over.index}
 over.insert(0, "original (trial 1)", [orig[i] for i in over.index])
 print("modules off the obstacle's top at the end (reduced/refined: mean over 5 trials)")
 print(over.round(1).to_string())
+
+# %% [markdown]
+# ## The paper's 10× replay remark
+# The paper (Sec. III): the replays ran in real time, but "a speedup factor of 10x was attempted a number
+# of times and presented no issues". We replay every original reference 2, 5 and 10 times faster, with the
+# same five trial seeds as the real-time replays, and judge the end state as always
+# (`python -m locolab table replay-speedup`):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+sp = tables.build("replay-speedup")
+tables.save(sp, "replay-speedup")
+print(sp.to_string(index=False))
+print("\ntotal: " + ", ".join(f"{x}x {sp[f'successes_{x}x'].sum()}/{sp[f'trials_{x}x'].sum()}" for x in (1, 2, 5, 10)))
+
+# %% [markdown]
+# Why: every joint servo is limited to 3 rad/s (notebook 01's robot; a figure we recalled, not verified).
+# The recordings already reach that in their fastest moments at 1×; the table gives, per recording, the
+# joint speed the fastest joint exceeds in 1 % of the samples and the speed-up at which that hits the limit:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rt.reference_speed_frame().round(2).to_string(index=False))
+
+# %% [markdown]
+# So in our simulation a 10× replay is not "no issue": at 5× and 10× the commanded joint speeds are several
+# times what the servos can follow, and no climb gets over except one of the five 10× beam rolls. At 2× the
+# quasi-static beam climbs still work while the dynamic ledge climbs, whose timing matters, fail — except
+# ledge pinch, the one recording whose motion stays under the limit at 2× (speed-up at the limit 2.2). The
+# paper's remark may mean that its software pipeline handled 10×, or its servos may be faster than the
+# 3 rad/s we use; it gives no success counts for fast replays.
 
 # %% [markdown]
 # ## What we find
