@@ -288,7 +288,7 @@ def test_wilson_interval():
 
 def test_heldout_rates_are_the_summary_counts():
     _need(DATA / "summary.parquet")
-    from locolab.elm_figures import heldout_rates
+    from locolab.elm_figures import heldout_rates, wilson_interval
     from locolab.exp_elm import load_summary
     s = load_summary()
     h = heldout_rates(s)
@@ -297,3 +297,21 @@ def test_heldout_rates_are_the_summary_counts():
         sel = s[(s["experiment"] == "heldout") & (s["train_s"] == r.train_s_per_stage)]
         assert r.seeds == len(sel) == 30 and r.stable == int(sel["stable"].sum())
         assert r.failed.count(",") + 1 == r.seeds - r.stable or (r.failed == "-" and r.seeds == r.stable)
+        lo, hi = wilson_interval(r.stable, r.seeds)
+        assert r.ci95 == f"{lo:.2f}-{hi:.2f}"
+
+
+def test_runs_shared_by_two_experiments_are_the_same_run():
+    """The map counts a (gait, H, B, stage, seed) run by two experiments once: they must agree."""
+    _need(DATA / "summary.parquet")
+    from locolab.elm_figures import map_frame
+    from locolab.exp_elm import load_summary
+    s = load_summary()
+    key = ["gait", "H", "B", "train_s", "seed"]
+    dup = s[s.duplicated(key, keep=False)]
+    assert len(dup) >= 6
+    cols = ["kind", "stable", "N", "run_shape_corr", "rec_shape_corr", "run_speed_m_s", "train_mse_last_period"]
+    for _, g in dup.groupby(key):
+        assert g[cols].nunique(dropna=False).max() == 1, g["id"].tolist()
+    cell = map_frame(s).set_index(["H", "B"]).loc[(50, 5)]
+    assert cell["seeds"] == len(set(s[(s.experiment.isin(["trot", "map"])) & (s.H == 50) & (s.B == 5)].seed))

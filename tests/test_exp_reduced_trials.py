@@ -50,11 +50,18 @@ def test_speedup_replays_regenerate_and_are_counted(tmp_path):
         assert t[f"successes_{x}x"].sum() == df[df.variant == v].success.sum()
 
 
-def test_reference_speeds_are_the_recordings_sample_to_sample_speeds():
+def test_reference_speeds_on_a_ramp_of_known_speed(monkeypatch):
+    """Joint 5 ramps at 1 rad/s (20 Hz samples), the others stand still: the 99th-percentile speed is
+    1 rad/s and the speed-up at the servo limit is the limit itself."""
     import numpy as np
     from locolab import kinesthetic_log as kl
-    f = rt.reference_speed_frame().set_index(["obstacle", "approach"])
-    t, th = kl.load_reference("beam", "flop")
-    v = (np.abs(np.diff(th, axis=0)) / np.diff(t)[:, None]).max(axis=1)
-    assert f.loc[("beam", "flop"), "p99_joint_speed_rad_s"] == np.percentile(v, 99)
-    assert (f["speedup_at_limit"] * f["p99_joint_speed_rad_s"]).round(9).eq(3.0).all()
+    from locolab.snake_robot import SPEED_LIMIT_RAD_S
+    t = np.arange(200) / 20.0
+    th = np.zeros((200, 16))
+    th[:, 5] = t * 1.0
+    th[100:, 7] = 0.5 * (t[100:] - t[100])       # slower: never the fastest joint
+    monkeypatch.setattr(kl, "load_reference", lambda o, a, root=None: (t, th))
+    f = rt.reference_speed_frame()
+    assert len(f) == 10
+    assert np.allclose(f["p99_joint_speed_rad_s"], 1.0)
+    assert np.allclose(f["speedup_at_limit"], SPEED_LIMIT_RAD_S)

@@ -182,13 +182,23 @@ def test_threaded_vec_env_steps_exactly_like_dummy_vec_env(tmp_path):
     threaded.close()
 
 
-def test_threaded_vec_env_raises_a_worker_error(tmp_path):
+@pytest.mark.parametrize("broken_env", [0, 1])
+def test_threaded_vec_env_raises_an_env_error_once_and_steps_on(tmp_path, broken_env):
+    """An error in either environment reaches the caller; every thread is waited for, so the next step
+    works (and does not re-raise the old error), and closing twice is harmless."""
     venv = rt.make_vec_env(2, tmp_path / "t")
     venv.reset()
+    env = venv.envs[broken_env]
+    real_step = env.step
 
     def broken(action):
-        raise RuntimeError("env 1 broke")
-    venv.envs[1].step = broken
-    with pytest.raises(RuntimeError, match="env 1 broke"):
+        raise RuntimeError(f"env {broken_env} broke")
+    env.step = broken
+    with pytest.raises(RuntimeError, match=f"env {broken_env} broke"):
         venv.step(np.zeros((2, 17), np.float32))
+    env.step = real_step
+    obs, rew, done, info = venv.step(np.zeros((2, 17), np.float32))
+    assert obs.shape == (2, rt.OBS_DIM) and np.isfinite(rew).all()
     venv.close()
+    venv.close()
+    assert not any(t.is_alive() for t in venv._threads)

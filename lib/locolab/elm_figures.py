@@ -81,17 +81,21 @@ def fig5(runs=FIG5_RUNS):
     return fig
 
 
+MAP_EXPERIMENTS = ("map", "minB", "minH", "minT", "trot")
+
+
 def unique_runs(s: pd.DataFrame) -> pd.DataFrame:
     """One row per distinct configuration (gait, H, B, training time, seed): the first experiment's."""
     return s.sort_values("id").drop_duplicates(["gait", "H", "B", "train_s", "seed"], keep="first")
 
 
 def map_frame(summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Every (H, B) configuration run with the trot teacher at 10 s stages: seeds, stable seeds, N.
-    Experiments share cells (the trot experiment is the map's H = 50, B = 5 cell; minB and minH share
-    H = 12, B = 0): a (H, B, seed) run by two experiments is the same deterministic run, counted once."""
+    """Every (H, B) configuration of the map, minB, minH, minT and trot experiments (trot teacher, 10 s
+    stages): seeds, stable seeds, N. The held-out seeds stay out (they would make one cell 40 seeds deep).
+    Experiments share cells (map and trot at H = 50, B = 5; map and minB at H = 12, B = 0): a (H, B, seed)
+    run by two experiments is the same deterministic run, counted once."""
     s = load_summary() if summary is None else summary
-    s = unique_runs(s[(s["gait"] == "trot") & (s["train_s"] == 10.0)])
+    s = unique_runs(s[(s["gait"] == "trot") & (s["train_s"] == 10.0) & s["experiment"].isin(MAP_EXPERIMENTS)])
     g = s.groupby(["H", "B"]).agg(N=("N", "first"), seeds=("stable", "size"), stable=("stable", "sum")).reset_index()
     g["fraction"] = g["stable"] / g["seeds"]
     return g
@@ -132,7 +136,8 @@ def fig_map(summary: pd.DataFrame | None = None):
 def map_cell(H: int, B: int, summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The logged runs of one (H, B) cell (trot, 10 s stages): seed, kind, speeds."""
     s = load_summary() if summary is None else summary
-    s = unique_runs(s[(s["H"] == H) & (s["B"] == B) & (s["gait"] == "trot") & (s["train_s"] == 10.0)])
+    s = unique_runs(s[(s["H"] == H) & (s["B"] == B) & (s["gait"] == "trot") & (s["train_s"] == 10.0)
+                      & s["experiment"].isin(MAP_EXPERIMENTS)])
     return s[["id", "N", "seed", "kind", "run_speed_m_s", "train_mse_last_period"]].round(4).reset_index(drop=True)
 
 

@@ -236,11 +236,12 @@ def elm_table_frame(summary: pd.DataFrame) -> pd.DataFrame:
         row = dict(experiment=exp, gait="trot", H=H or val, B=B or val, train_s_per_stage=T or val,
                    seeds=int(len(per)), stable_seeds=int(len(ok)), paper_value=pv)
         rows.append(row)
-    for T in (10.0, 20.0):
-        s = summary[(summary["experiment"] == "heldout") & (summary["train_s"] == T)]
+    for H, B, T in SWEEPS["heldout"]["grid"]:
+        s = summary[(summary["experiment"] == "heldout") & (summary["H"] == H) & (summary["B"] == B)
+                    & (summary["train_s"] == T)]
         n, k = count(s)
-        rows.append(dict(experiment="heldout", gait="trot", H=str(P["trot_H"]), B=str(P["trot_B"]),
-                         train_s_per_stage=f"{T:g}", seeds=n, stable_seeds=k, paper_value=P["trot_result"]))
+        rows.append(dict(experiment="heldout", gait="trot", H=str(H), B=str(B), train_s_per_stage=f"{T:g}",
+                         seeds=n, stable_seeds=k, paper_value=P["trot_result"]))
     s = summary[summary["experiment"] == "map"]
     n, k = count(s)
     rows.append(dict(experiment="map", gait="trot", H="12-100", B="0-10", train_s_per_stage="10", seeds=n,

@@ -61,7 +61,8 @@ def run(task: dict, out) -> dict:
         row.update({f"qpos_{i:02d}": float(x) for i, x in enumerate(q)})
         rows.append(row)
     path = out.data / f"{o}-{a}-{v}.parquet"
-    logs.write_table(pd.DataFrame(rows), path, metadata={"keyframes": v, "duration_s": duration, "speedup": speedup})
+    meta = ({"reference": "original", "speedup": speedup} if v in FAST else {"keyframes": v}) | {"duration_s": duration}
+    logs.write_table(pd.DataFrame(rows), path, metadata=meta)
     return {"files": [path], "successes": sum(r["success"] for r in rows)}
 
 
@@ -92,6 +93,12 @@ def original_overhang(obstacle: str, approach: str, trial: int = 1, root=None) -
     return _overhang(obstacle, q), q
 
 
+def _counts(g: pd.DataFrame, variant: str) -> tuple[int, int]:
+    """(successes, trials) of one variant in one obstacle/approach group of `load()`."""
+    sel = g[g.variant == variant]
+    return int(sel.success.sum()), int(len(sel))
+
+
 @registry.table("table2", "kinesthetic Table II: successes/trials of original, reduced and refined replays",
                 experiment=NAME)
 def table2(root=None) -> pd.DataFrame:
@@ -99,9 +106,8 @@ def table2(root=None) -> pd.DataFrame:
     rows = []
     for (o, a), g in df.groupby(["obstacle", "approach"], sort=False):
         row = {"obstacle": o, "approach": a}
-        for v, pv in (("original", "original"), ("reduced", "reduced"), ("refined", "optimized")):
-            s = g[g.variant == v]
-            row[f"{v}_successes"], row[f"{v}_trials"] = int(s.success.sum()), int(len(s))
+        for v in ("original", "reduced", "refined"):
+            row[f"{v}_successes"], row[f"{v}_trials"] = _counts(g, v)
         p = paper.KINESTHETIC["table2"].get((o, a))
         for v, pv in (("original", "original"), ("reduced", "reduced"), ("refined", "optimized")):
             row[f"paper_{v}"] = f"{p[pv][0]}/{p[pv][1]}" if p else ""
@@ -119,8 +125,7 @@ def speedup_table(root=None) -> pd.DataFrame:
     for (o, a), g in df.groupby(["obstacle", "approach"], sort=False):
         row = {"obstacle": o, "approach": a}
         for x, v in [(1.0, "original")] + [(x, v) for v, x in FAST.items()]:
-            sel = g[g.variant == v]
-            row[f"successes_{x:g}x"], row[f"trials_{x:g}x"] = int(sel.success.sum()), int(len(sel))
+            row[f"successes_{x:g}x"], row[f"trials_{x:g}x"] = _counts(g, v)
         rows.append(row)
     return pd.DataFrame(rows)
 

@@ -285,12 +285,14 @@ def _training_rate(algo: str, warm: int, n: int) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         set_random_seed(0)
         venv = rl_training.make_vec_env(hp.get("n_envs", 1), Path(tmp) / "monitor")
-        model = rl_training.build_model(hp, venv, 0, None)
-        model.learn(warm)
-        t0 = time.perf_counter()
-        model.learn(n, reset_num_timesteps=False)
-        dt = time.perf_counter() - t0
-        venv.close()
+        try:
+            model = rl_training.build_model(hp, venv, 0, None)
+            model.learn(warm)
+            t0 = time.perf_counter()
+            model.learn(n, reset_num_timesteps=False)
+            dt = time.perf_counter() - t0
+        finally:
+            venv.close()
     return n / dt
 
 

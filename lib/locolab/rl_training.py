@@ -26,6 +26,7 @@ import time
 import warnings
 import zipfile
 import zlib
+from copy import deepcopy
 from pathlib import Path
 
 import numpy as np
@@ -85,7 +86,8 @@ def _algo_class(name: str):
 
 
 class _EnvThread(threading.Thread):
-    """A daemon thread that runs `fn` once each time `go` is released, then releases `done`."""
+    """A daemon thread that runs `fn` once each time `go` is released, then releases `done`; an exception
+    is kept in `error` for the caller to take and re-raise."""
 
     def __init__(self, fn):
         super().__init__(daemon=True)
@@ -102,7 +104,7 @@ class _EnvThread(threading.Thread):
                 return
             try:
                 self.fn()
-            except BaseException as e:   # handed to the main thread, re-raised there
+            except BaseException as e:   # handed to the calling thread, re-raised there
                 self.error = e
             self.done.release()
 
@@ -113,11 +115,12 @@ def _threaded_dummy_vec_env():
     class ThreadedDummyVecEnv(DummyVecEnv):
         """DummyVecEnv whose environments step at the same time, env 0 in the calling thread and each other
         env in a thread of its own. mj_step releases the GIL, so the physics of two environments runs on two
-        cores. Results are identical to DummyVecEnv's (each environment is stepped exactly as there; the
-        infos are copied per dict instead of deep-copied: every value is a fresh object each step)."""
+        cores. Results are identical to DummyVecEnv's (test_threaded_vec_env_steps_exactly_like_dummy_vec_env):
+        `_step_one` is the loop body of SB3 2.9's DummyVecEnv.step_wait, for one environment."""
 
         def __init__(self, env_fns):
             super().__init__(env_fns)
+            self._closed = False
             self._threads = [_EnvThread(lambda i=i: self._step_one(i)) for i in range(1, self.num_envs)]
 
         def _step_one(self, i: int) -> None:
@@ -132,18 +135,28 @@ def _threaded_dummy_vec_env():
         def step_wait(self):
             for t in self._threads:
                 t.go.release()
-            self._step_one(0)
-            for t in self._threads:
+            error = None
+            try:
+                self._step_one(0)
+            except BaseException as e:
+                error = e
+            for t in self._threads:          # always wait for every thread, even after an error
                 t.done.acquire()
                 if t.error is not None:
-                    raise t.error
-            return (self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones),
-                    [dict(d) for d in self.buf_infos])
+                    error, t.error = error or t.error, None
+            if error is not None:
+                raise error
+            return (self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones), deepcopy(self.buf_infos))
 
         def close(self) -> None:
+            if self._closed:
+                return
+            self._closed = True
             for t in self._threads:
                 t.stop = True
                 t.go.release()
+            for t in self._threads:
+                t.join()
             super().close()
 
     return ThreadedDummyVecEnv
@@ -162,16 +175,17 @@ def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False):
 
 
 def _speed_settings(model) -> None:
-    """CPU speed settings that leave every number unchanged (checked: same weights after 16k PPO steps):
-    no argument validation in torch.distributions (it re-checks loc/scale on every policy call) and
-    Adam's multi-tensor (foreach) update. Set after building and after loading (a loaded optimiser state
-    brings its own param_groups)."""
+    """CPU speed settings that leave every number unchanged (the committed PPO run, trained without them,
+    is matched by test_slice_matches_committed_run): no argument checks in torch.distributions (they
+    re-check loc and scale on every policy call; a NaN policy output is then no longer refused there, but
+    the curve and the evaluation show it) and, for PPO's single optimiser, Adam's multi-tensor (foreach)
+    update. Set after building and after loading (a loaded optimiser state brings its own param_groups)."""
     import torch
     torch.distributions.Distribution.set_default_validate_args(False)
-    for opt in (getattr(model.policy, "optimizer", None),):
-        if opt is not None and isinstance(opt, torch.optim.Adam):
-            for g in opt.param_groups:
-                g["foreach"] = True
+    opt = getattr(model.policy, "optimizer", None)         # PPO; SAC/TD3/DDPG keep theirs as they are
+    if isinstance(opt, torch.optim.Adam):
+        for g in opt.param_groups:
+            g["foreach"] = True
 
 
 def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
@@ -348,21 +362,23 @@ def train(algo: str, seed: int, *, task_id: str, data_dir: Path, models_dir: Pat
         extra = {"curve": [], "episodes": [], "next_ckpt": checkpoint_every, "wall_s": 0.0, "steps": 0,
                  "fingerprint": fp}
         resumed_from = 0
-    t_start = [time.perf_counter()]
-    cb = _callback(hp, ckpt, checkpoint_every, extra, stop_at, kill_after_checkpoint, wall_budget_s, t_start)
-    remaining = total - model.num_timesteps
-    if remaining > 0:
-        model.learn(total_timesteps=remaining, callback=cb, reset_num_timesteps=False,
-                    tb_log_name=task_id, progress_bar=False)
-    extra["wall_s"] += time.perf_counter() - t_start[0]
-    steps = int(model.num_timesteps)
-    killed = type(cb).killed
-    complete = steps >= total and not killed and not type(cb).budget_hit
-    if killed:      # a simulated crash: nothing but the checkpoint survives
+    try:
+        t_start = [time.perf_counter()]
+        cb = _callback(hp, ckpt, checkpoint_every, extra, stop_at, kill_after_checkpoint, wall_budget_s, t_start)
+        remaining = total - model.num_timesteps
+        if remaining > 0:
+            model.learn(total_timesteps=remaining, callback=cb, reset_num_timesteps=False,
+                        tb_log_name=task_id, progress_bar=False)
+        extra["wall_s"] += time.perf_counter() - t_start[0]
+        steps = int(model.num_timesteps)
+        killed = type(cb).killed
+        complete = steps >= total and not killed and not type(cb).budget_hit
+        if killed:      # a simulated crash: nothing but the checkpoint survives
+            return {"steps": steps, "killed": True, "files": []}
+        files = write_outputs(task_id, algo, seed, model, extra, steps, complete, hp, data_dir, models_dir,
+                              resumed_from)
+    finally:
         venv.close()
-        return {"steps": steps, "killed": True, "files": []}
-    files = write_outputs(task_id, algo, seed, model, extra, steps, complete, hp, data_dir, models_dir, resumed_from)
-    venv.close()
     return {"steps": steps, "complete": complete, "wall_s_total": extra["wall_s"], "resumed_from": resumed_from,
             "files": files}
 

@@ -80,11 +80,13 @@ print(rt.reference_speed_frame().round(2).to_string(index=False))
 
 # %% [markdown]
 # So in our simulation a 10× replay is not "no issue": at 5× and 10× the commanded joint speeds are several
-# times what the servos can follow, and no climb gets over except one of the five 10× beam rolls. At 2× the
-# quasi-static beam climbs still work while the dynamic ledge climbs, whose timing matters, fail — except
-# ledge pinch, the one recording whose motion stays under the limit at 2× (speed-up at the limit 2.2). The
-# paper's remark may mean that its software pipeline handled 10×, or its servos may be faster than the
-# 3 rad/s we use; it gives no success counts for fast replays.
+# times what the servos can follow, and nothing climbs except one of the five 10× beam rolls — a roll that
+# fails at 1× and 2×, so more likely a lucky end state than a working climb. At 2× the quasi-static beam
+# climbs still work, although their fastest moments already exceed the limit, while the dynamic ledge
+# climbs fail — except ledge pinch, the one recording whose 99th-percentile joint speed stays under the
+# limit at 2×. That is a correlation over ten recordings, not a proof of the cause: the beam climbs pass
+# the limit at 2× as well and still get over. The paper's remark may mean that its software pipeline handled 10×, or
+# its servos may be faster than the 3 rad/s we use; it gives no success counts for fast replays.
 
 # %% [markdown]
 # ## What we find

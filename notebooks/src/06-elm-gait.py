@@ -125,7 +125,8 @@ fig = elm_figures.fig_map(summary)
 figures.save(fig, "elm_map");
 
 # %% [markdown]
-# Every trot run with 10 s stages (map, minB, minH and the trot seeds), per (H, B):
+# Every trot run with 10 s stages of the map, minB, minH, minT and trot experiments (not the held-out
+# seeds), per (H, B); a run two experiments share is counted once:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -169,7 +170,7 @@ render.show_clip(clip)
 #   `data/elm` was regenerated with them. As the paper argues, the body decides how robust the learned
 #   attractor is: the same controller, on the same schedule, goes from half to most seeds with the body.
 #   The 19/20 was the best of the bodies tried on those seeds, so it overstates the rate; on seeds never
-#   used for any choice (300-329, below) it is 25/30.
+#   used for any choice (300-329, above) it is 25/30.
 # * **Power cut.** 1 s of limp servos. Without resistance to back-driving our robot collapsed on its belly
 #   and flipped when the power came back; we model the non-back-drivable servo gearboxes as a 1.5 N m
 #   friction on the hip and abduction joints while unpowered (our choice). The robot then stands, stops
@@ -178,10 +179,11 @@ render.show_clip(clip)
 #   several seeds (W_hidden, noise and jitter) and classify every run. At H = 50, B = 5, 8 of the 10
 #   seeds trot stably and come back after the cut; seeds 4 and 9 drift into a different, irregular cycle
 #   during the 30 s run (*erratic*). On 30 held-out seeds (table above) about five in six work with 10 s
-#   stages; 20 s stages help a little, and the failures are mostly *no return* after the cut, different
-#   seeds each time. The target, every seed stable, is **not reached**: on this body about one
-#   controller in six fails with the paper's schedule, and the 10 reported seeds show that rate, not a bad
-#   draw. The walk
+#   stages. 20 s stages make no clear difference (27/30 against 25/30, the intervals overlap): they mend
+#   seeds 308, 316, 318 and 329 but break 307 and 312, and 311 fails with both. Most held-out failures are *no
+#   return* after the cut. The target, every seed stable, is **not reached**: on this body about
+#   one controller in six fails with the paper's schedule, and the 10 reported seeds show that rate, not a
+#   bad draw. The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
@@ -199,7 +201,7 @@ render.show_clip(clip)
 #   stable ones, so the MSE alone does not predict a single run.
 # * **Does N alone decide?** Stability rises with N, as the paper says, but not with N alone: at equal N,
 #   controllers with a buffer do better than memoryless ones (the band table above: from N = 120 up,
-#   buffered runs are stable more often than memoryless ones of the same N), so the buffer's memory is
+#   buffered runs are stable more often than memoryless ones in the same band of N), so the buffer's memory is
 #   worth more than its share of N. A run shared by two experiments (the trot seeds are the map's
 #   H = 50, B = 5 cell) is counted once.
 # * **Real time.** Our RLS step (packed symmetric P, BLAS dspmv + dspr) takes about 1.4 ms at N = 2001 on
