@@ -97,12 +97,13 @@ tables.save(t2, "rl-rewards")
 print(t2.round(3).to_string(index=False))
 
 # %% [markdown]
-# As in the paper, PPO has the highest mean reward of the four. Of the off-policy runs that reached 10⁶
-# steps, DDPG's statistics come close to the paper's, while TD3's mean stays below the paper's; SAC is
-# unfinished (see the table of steps), so its row is not yet comparable.
+# As in the paper, PPO has the highest mean reward of the four and the same order follows: SAC, TD3, then
+# DDPG. DDPG's statistics come close to the paper's; SAC's and TD3's means stay about 20 below the
+# paper's, with a similar spread. SAC learned late (its mean reward stayed near −115 for the first 400k
+# steps, Fig 3), which pulls its mean over all 1000 logged values down.
 #
-# The same statistics over the steps every run has reached (a like-for-like comparison while the
-# off-policy runs are unfinished):
+# The same statistics over the steps every run has reached (like for like; with every run complete this
+# is the whole run, PPO's last rollout aside):
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -197,8 +198,10 @@ print(ra.seed_spread().round(3).to_string(index=False))
 #   reference a few centimetres ahead (on 0° e_x stays positive, Fig 6a) rather than on top of it; the maximum
 #   x error is this margin (its mean is printed under the error table) plus its swing with every undulation cycle.
 #   The paper does not say where its errors are measured from; ours are from the moving reference point.
-# - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts) to use two
-#   cores' worth of simulation per policy evaluation; the update (minibatches of 64, 10 epochs) is unchanged.
+# - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
+#   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
+#   the numbers are those of stepping them one after the other, which a test checks); the update
+#   (minibatches of 64, 10 epochs) is unchanged. `python -m locolab bench rl` times it.
 # - **Off-policy runs** (SAC, TD3, DDPG) are much slower per step (one gradient step per environment
 #   step); a run not yet `complete` in the table of steps above has Table 2 statistics over the steps it
 #   reached only (n), which are not comparable with the paper's 10⁶-step statistics yet.
