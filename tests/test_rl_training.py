@@ -84,6 +84,19 @@ def test_model_zip_has_fixed_dates(tmp_path):
     with zipfile.ZipFile(tmp_path / "models" / "a.zip") as z:
         assert {i.date_time for i in z.infolist()} == {rt.ZIP_DATE}
         assert "start_time" not in z.read("data").decode()
+        # no memory address (they differ between processes) and the optimiser as built: the run-time
+        # foreach setting of _speed_settings is not saved
+        assert " at 0x" not in z.read("data").decode()
+        import io
+        import torch
+        opt = torch.load(io.BytesIO(z.read("policy.optimizer.pth")), weights_only=False)
+        assert {g["foreach"] for g in opt["param_groups"]} == {None}
+
+
+def test_committed_model_zips_hold_no_memory_address():
+    for p in sorted((paths.MODELS / "rl").glob("*.zip")):
+        with zipfile.ZipFile(p) as z:
+            assert b" at 0x" not in z.read("data"), p
 
 
 # -- loading ------------------------------------------------------------------------------------------

@@ -20,6 +20,7 @@ import io
 import os
 import pickle
 import random
+import re
 import shutil
 import threading
 import time
@@ -414,17 +415,35 @@ def save_model(model, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
-    model.save(buf, exclude=_NONDETERMINISTIC)
+    # the optimiser is saved as built (_speed_settings' foreach is a run-time choice, set again on load)
+    opt = getattr(model.policy, "optimizer", None)
+    groups = getattr(opt, "param_groups", [])
+    kept = [g.get("foreach") for g in groups]
+    for g in groups:
+        g["foreach"] = None
+    try:
+        model.save(buf, exclude=_NONDETERMINISTIC)
+    finally:
+        for g, f in zip(groups, kept):
+            g["foreach"] = f
     normalise_zip(buf.getvalue(), path)
     return path
 
 
+_ADDRESS = re.compile(rb" at 0x[0-9a-f]+")
+
+
 def normalise_zip(raw: bytes, path: Path) -> None:
+    """Rewrite an SB3 zip so that it depends on the run alone: fixed entry dates, a fixed system_info, and
+    no memory addresses in the `data` entry (SB3 writes the repr of the policy class's functions, e.g.
+    "<function ActorCriticPolicy.forward at 0x7f...>", which differ from process to process)."""
     with zipfile.ZipFile(io.BytesIO(raw)) as zin, zipfile.ZipFile(path, "w") as zout:
         for name in sorted(zin.namelist()):
             data = zin.read(name)
             if name == "system_info.txt":
                 data = b"saved by locolab (versions in requirements.txt)\n"
+            elif name == "data":
+                data = _ADDRESS.sub(b"", data)
             info = zipfile.ZipInfo(name, date_time=ZIP_DATE)
             info.compress_type = zipfile.ZIP_DEFLATED
             info.external_attr = 0o644 << 16
