@@ -5,14 +5,20 @@ from locolab import exp_reduced_trials as rt, logs, paths
 from locolab.runner import outputs_for
 
 
-def test_slice_regenerates_the_committed_first_trial(tmp_path):
+def _first_trial_matches_committed(tmp_path, task_id):
+    """Run the first trial of a task into tmp_path and compare it with the committed file's first row."""
     out = outputs_for(rt.NAME, False, tmp_path)
     out.data.mkdir(parents=True)
-    task = {**next(t for t in rt.tasks(False) if t["id"] == "beam-flop-refined"), "trials": 1}
+    task = {**next(t for t in rt.tasks(False) if t["id"] == task_id), "trials": 1}
     rt.run(task, out)
-    fresh = logs.read_table(out.data / "beam-flop-refined.parquet")
-    committed = logs.read_table(paths.DATA / rt.NAME / "beam-flop-refined.parquet")
+    fresh = logs.read_table(out.data / f"{task_id}.parquet")
+    committed = logs.read_table(paths.DATA / rt.NAME / f"{task_id}.parquet")
     pd.testing.assert_frame_equal(fresh, committed.iloc[:1].reset_index(drop=True))
+    return out.data / f"{task_id}.parquet"
+
+
+def test_slice_regenerates_the_committed_first_trial(tmp_path):
+    _first_trial_matches_committed(tmp_path, "beam-flop-refined")
 
 
 def test_table2_counts_every_committed_replay():
@@ -34,14 +40,8 @@ def test_quick_tasks_are_a_subset():
 
 def test_speedup_replays_regenerate_and_are_counted(tmp_path):
     assert rt.FAST == {"original-2x": 2.0, "original-5x": 5.0, "original-10x": 10.0}
-    out = outputs_for(rt.NAME, False, tmp_path)
-    out.data.mkdir(parents=True)
-    task = {**next(t for t in rt.tasks(False) if t["id"] == "beam-flop-original-5x"), "trials": 1}
-    rt.run(task, out)
-    fresh = logs.read_table(out.data / "beam-flop-original-5x.parquet")
-    committed = logs.read_table(paths.DATA / rt.NAME / "beam-flop-original-5x.parquet")
-    pd.testing.assert_frame_equal(fresh, committed.iloc[:1].reset_index(drop=True))
-    assert logs.read_metadata(out.data / "beam-flop-original-5x.parquet")["speedup"] == 5.0
+    path = _first_trial_matches_committed(tmp_path, "beam-flop-original-5x")
+    assert logs.read_metadata(path)["speedup"] == 5.0
     t = rt.speedup_table()
     df = rt.load()
     assert len(t) == 10
