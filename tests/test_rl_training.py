@@ -84,8 +84,7 @@ def test_model_zip_has_fixed_dates(tmp_path):
     with zipfile.ZipFile(tmp_path / "models" / "a.zip") as z:
         assert {i.date_time for i in z.infolist()} == {rt.ZIP_DATE}
         assert "start_time" not in z.read("data").decode()
-        # no memory address (they differ between processes) and the optimiser as built: the run-time
-        # foreach setting of _speed_settings is not saved
+        # no memory address (they differ between processes), and the optimiser as SB3 builds it
         assert " at 0x" not in z.read("data").decode()
         import io
         import torch

@@ -89,13 +89,18 @@ def unique_runs(s: pd.DataFrame) -> pd.DataFrame:
     return s.sort_values("id").drop_duplicates(["gait", "H", "B", "train_s", "seed"], keep="first")
 
 
-def map_frame(summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Every (H, B) configuration of the map, minB, minH, minT and trot experiments (trot teacher, 10 s
-    stages): seeds, stable seeds, N. The held-out seeds stay out (they would make one cell 40 seeds deep).
-    Experiments share cells (map and trot at H = 50, B = 5; map and minB at H = 12, B = 0): a (H, B, seed)
-    run by two experiments is the same deterministic run, counted once."""
+def map_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The runs the map is made of: the map, minB, minH, minT and trot experiments (trot teacher, 10 s
+    stages). The held-out seeds stay out (they would make one cell 40 seeds deep). Experiments share
+    cells (map and trot at H = 50, B = 5; map and minB at H = 12, B = 0): a (H, B, seed) run by two
+    experiments is the same deterministic run, kept once."""
     s = load_summary() if summary is None else summary
-    s = unique_runs(s[(s["gait"] == "trot") & (s["train_s"] == 10.0) & s["experiment"].isin(MAP_EXPERIMENTS)])
+    return unique_runs(s[(s["gait"] == "trot") & (s["train_s"] == 10.0) & s["experiment"].isin(MAP_EXPERIMENTS)])
+
+
+def map_frame(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Every (H, B) configuration of `map_runs`: seeds, stable seeds, N."""
+    s = map_runs(summary)
     g = s.groupby(["H", "B"]).agg(N=("N", "first"), seeds=("stable", "size"), stable=("stable", "sum")).reset_index()
     g["fraction"] = g["stable"] / g["seeds"]
     return g
@@ -135,9 +140,8 @@ def fig_map(summary: pd.DataFrame | None = None):
 
 def map_cell(H: int, B: int, summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The logged runs of one (H, B) cell (trot, 10 s stages): seed, kind, speeds."""
-    s = load_summary() if summary is None else summary
-    s = unique_runs(s[(s["H"] == H) & (s["B"] == B) & (s["gait"] == "trot") & (s["train_s"] == 10.0)
-                      & s["experiment"].isin(MAP_EXPERIMENTS)])
+    s = map_runs(summary)
+    s = s[(s["H"] == H) & (s["B"] == B)]
     return s[["id", "N", "seed", "kind", "run_speed_m_s", "train_mse_last_period"]].round(4).reset_index(drop=True)
 
 

@@ -175,18 +175,13 @@ def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False):
     return cls([factory(i) for i in range(n_envs)])
 
 
-def _speed_settings(model) -> None:
-    """CPU speed settings that leave every number unchanged (the committed PPO run, trained without them,
-    is matched by test_slice_matches_committed_run): no argument checks in torch.distributions (they
-    re-check loc and scale on every policy call; a NaN policy output is then no longer refused there, but
-    the curve and the evaluation show it) and, for PPO's single optimiser, Adam's multi-tensor (foreach)
-    update. Set after building and after loading (a loaded optimiser state brings its own param_groups)."""
+def _speed_settings() -> None:
+    """No argument checks in torch.distributions: they re-check loc and scale on every policy call, and
+    no number changes without them (the committed PPO run, trained with them on, is matched by
+    test_slice_matches_committed_run). A NaN policy output is then not refused there, but the curve and
+    the evaluation show it. Process-wide; set when a model is built or loaded."""
     import torch
     torch.distributions.Distribution.set_default_validate_args(False)
-    opt = getattr(model.policy, "optimizer", None)         # PPO; SAC/TD3/DDPG keep theirs as they are
-    if isinstance(opt, torch.optim.Adam):
-        for g in opt.param_groups:
-            g["foreach"] = True
 
 
 def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
@@ -203,7 +198,7 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n), hp["action_noise_sigma"] * np.ones(n))
     model = _algo_class(hp["algo"])("MlpPolicy", venv, seed=seed, device="cpu", verbose=0,
                                    tensorboard_log=str(tb_dir) if tb_dir else None, **kwargs)
-    _speed_settings(model)
+    _speed_settings()
     return model
 
 
@@ -259,7 +254,7 @@ def load_checkpoint(hp: dict, ckpt: Path, monitor_dir: Path, tb_dir: Path | None
     venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, append=True)
     model = _algo_class(hp["algo"]).load(ckpt / "model.zip", env=venv, device="cpu", force_reset=False,
                                           tensorboard_log=str(tb_dir) if tb_dir else None)
-    _speed_settings(model)
+    _speed_settings()
     if (ckpt / "replay_buffer.pkl").exists():
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
     for mon, e in zip(venv.envs, state["envs"]):
@@ -415,17 +410,7 @@ def save_model(model, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
-    # the optimiser is saved as built (_speed_settings' foreach is a run-time choice, set again on load)
-    opt = getattr(model.policy, "optimizer", None)
-    groups = getattr(opt, "param_groups", [])
-    kept = [g.get("foreach") for g in groups]
-    for g in groups:
-        g["foreach"] = None
-    try:
-        model.save(buf, exclude=_NONDETERMINISTIC)
-    finally:
-        for g, f in zip(groups, kept):
-            g["foreach"] = f
+    model.save(buf, exclude=_NONDETERMINISTIC)
     normalise_zip(buf.getvalue(), path)
     return path
 
