@@ -276,6 +276,8 @@ def test_heldout_seeds_were_never_used_for_tuning():
     assert "100-119" in (paths.MJCF / "oncilla.xml").read_text()
     others = set().union(*(set(v["seeds"]) for k, v in SWEEPS.items() if k != "heldout"))
     assert not held & (tuning | others)
+    sens = set(SWEEPS["sensitivity"]["seeds"])     # the sensitivity sweep has seeds of its own too
+    assert not sens & (tuning | held | set().union(*(set(v["seeds"]) for k, v in SWEEPS.items() if k != "sensitivity")))
 
 
 def test_wilson_interval():
@@ -302,12 +304,12 @@ def test_heldout_rates_are_the_summary_counts():
 
 
 def test_runs_shared_by_two_experiments_are_the_same_run():
-    """The map counts a (gait, H, B, stage, seed) run by two experiments once: they must agree."""
+    """The map counts a (gait, H, B, stage, seed, variant) run by two experiments once: they must agree."""
     _need(DATA / "summary.parquet")
     from locolab.elm_figures import map_frame
     from locolab.exp_elm import load_summary
     s = load_summary()
-    key = ["gait", "H", "B", "train_s", "seed"]
+    key = ["gait", "H", "B", "train_s", "seed", "variant"]
     dup = s[s.duplicated(key, keep=False)]
     assert len(dup) >= 6
     cols = ["kind", "stable", "N", "run_shape_corr", "rec_shape_corr", "run_speed_m_s", "train_mse_last_period"]
@@ -315,3 +317,56 @@ def test_runs_shared_by_two_experiments_are_the_same_run():
         assert g[cols].nunique(dropna=False).max() == 1, g["id"].tolist()
     cell = map_frame(s).set_index(["H", "B"]).loc[(50, 5)]
     assert cell["seeds"] == len(set(s[(s.experiment.isin(["trot", "map"])) & (s.H == 50) & (s.B == 5)].seed))
+
+
+def test_teacher_share_schedules():
+    from locolab.elm import teacher_share
+    for mix in ("linear", "cosine", "early"):
+        assert teacher_share(0.0, mix) == pytest.approx(1.0) and teacher_share(1.0, mix) == pytest.approx(0.0)
+    assert teacher_share(0.25, "linear") == pytest.approx(0.75)
+    assert teacher_share(0.25, "cosine") == pytest.approx(0.8535534)      # (1 + cos(pi/4)) / 2
+    assert teacher_share(0.3, "early") == pytest.approx(0.5) and teacher_share(0.7, "early") == 0.0
+    with pytest.raises(errors.UsageError, match="unknown phase-2 schedule"):
+        teacher_share(0.5, "quadratic")
+
+
+def test_episode_variants_change_what_they_name():
+    """jitter sets the spread of the controller period; mix the phase-2 commands; the paper's reading is
+    the default (a short episode, seconds of simulated time)."""
+    from locolab.elm import EpisodeConfig, PHASES, run_episode
+    short = dict(train1_s=1.0, train2_s=1.0, run_s=0.5, cut_s=0.1, recover_s=0.2, qpos_every=0, seed=3)
+    base, _, _ = run_episode(EpisodeConfig(**short))
+    dt = np.diff(base["time_s"].to_numpy())
+    assert dt.std() > 0.0082 * 0.05 and dt.max() > 0.0082 * 1.1
+    flat, _, _ = run_episode(EpisodeConfig(**short, jitter=0.0))
+    dtf = np.diff(flat["time_s"].to_numpy())
+    assert dtf.max() - dtf.min() < 2e-3 * 0.0082 + 1e-6     # only the physics step's rounding is left
+    cos, _, _ = run_episode(EpisodeConfig(**short, mix="cosine"))
+    p1 = base["phase"].to_numpy() == PHASES["train1"]
+    p2 = base["phase"].to_numpy() == PHASES["train2"]
+    cmd = [c for c in base.columns if c.startswith("cmd_")]
+    assert np.array_equal(base.loc[p1, cmd].to_numpy(), cos.loc[p1, cmd].to_numpy())   # phase 1: same
+    assert not np.array_equal(base.loc[p2, cmd].to_numpy(), cos.loc[p2, cmd].to_numpy())
+    with pytest.raises(errors.UsageError, match="jitter"):
+        run_episode(EpisodeConfig(**short, jitter=-0.1))
+
+
+def test_sensitivity_rates_are_the_summary_counts():
+    _need(DATA / "summary.parquet")
+    from locolab.elm_figures import sensitivity_rates
+    from locolab.exp_elm import SENSITIVITY, SWEEPS, load_summary
+    s = load_summary()
+    r = sensitivity_rates(s)
+    assert r["variant"].tolist() == list(SENSITIVITY)
+    sens = s[s["experiment"] == "sensitivity"]
+    assert set(s.loc[s["experiment"] != "sensitivity", "variant"]) == {"paper"}
+    for row in r.itertuples():
+        sel = sens[sens["variant"] == row.variant]
+        assert row.seeds == len(sel) == len(SWEEPS["sensitivity"]["seeds"])
+        assert row.stable == int(sel["stable"].sum())
+    assert r.set_index("variant").loc["paper", "same_as_paper"] == len(SWEEPS["sensitivity"]["seeds"])
+    # the variants are different runs: each changes some seed's training MSE
+    mse = sens.pivot(index="seed", columns="variant", values="train_mse_last_period")
+    for v in SENSITIVITY:
+        if v != "paper":
+            assert not np.allclose(mse[v], mse["paper"])

@@ -52,14 +52,14 @@ def test_los_steers_toward_the_path():
     assert los.action(obs)[16] < 0
 
 
-@pytest.mark.parametrize("controller", ["los", "ppo-s0"])
+@pytest.mark.parametrize("controller", ["los", "ppo-s0", "ppo4-s0"])
 def test_evaluation_rollout_regenerates_committed_file(tmp_path, controller):
     committed = _need(DATA / f"eval-{controller}-0.parquet")
     if controller == "los":
         act = los.action
     else:
         from locolab import rl_training
-        act = ra.policy_controller(rl_training.load_model(_need(paths.MODELS / "rl" / "ppo-s0.zip")))
+        act = ra.policy_controller(rl_training.load_model(_need(paths.MODELS / "rl" / f"{controller}.zip")))
     df = ra.rollout(act, st.TEST_TRAJECTORIES["0"])
     p = logs.write_table(df, tmp_path / committed.name, logs.read_metadata(committed))
     assert _sha(p) == _sha(committed)
@@ -126,3 +126,20 @@ def test_missing_data_is_reported(tmp_path):
         ra.rewards_table(tmp_path)
     with pytest.raises(DataMissing, match="regenerate rl"):
         ra.errors_table(tmp_path)
+
+
+def test_variant_comparison_is_the_logged_runs():
+    _need(DATA / "ppo4-s0-curve.parquet")
+    c = ra.variant_comparison().set_index("run")
+    assert set(c["layout"]) == {"ppo", "ppo4"} and len(c) == 6
+    done = ra.completion_table()
+    for run, r in c.iterrows():
+        curve = ra.load_curve(run)["ep_rew_mean"].to_numpy(np.float64)
+        assert r["mean_reward"] == pytest.approx(curve.mean()) and r["last_reward"] == pytest.approx(curve[-1])
+        assert r["rollouts_completed"] == int((~done[done.controller == run]["failed"]).sum())
+        xs = [ra.max_errors(ra.load_eval(run, t))[0] for t in st.TEST_TRAJECTORIES]
+        assert r["mean_max_err_x_m"] == pytest.approx(np.mean(xs))
+    # the ppo4 runs are four-environment runs: four Monitor streams in their episode logs
+    eps = logs.read_table(DATA / "ppo4-s1-episodes.parquet")
+    assert sorted(eps["env"].unique()) == [0, 1, 2, 3]
+    assert sorted(logs.read_table(DATA / "ppo-s1-episodes.parquet")["env"].unique()) == [0, 1]

@@ -60,15 +60,18 @@ def test_hyperparameter_files_hold_the_papers_settings():
         assert hp["total_timesteps"] == 1_000_000
     ppo = rt.load_hparams("ppo")
     assert ppo["n_steps"] * ppo["n_envs"] == 2048 and ppo["batch_size"] == 64
+    assert rt.algo_of("ppo4-s2") == "ppo" and rt.algo_of("ddpg-s0") == "ddpg"
 
 
-@pytest.mark.parametrize("task, algo, steps", [("ppo-s0", "ppo", 4096), ("sac-s0", "sac", 2000)])
+@pytest.mark.parametrize("task, algo, steps", [("ppo-s0", "ppo", 4096), ("ppo4-s0", "ppo", 4096),
+                                               ("sac-s0", "sac", 2000)])
 def test_slice_matches_committed_run(tmp_path, task, algo, steps):
     """The first `steps` of the committed 10^6-step run, regenerated: the same logged values."""
     committed = DATA / f"{task}-curve.parquet"
     if not committed.exists():
         pytest.skip(f"{committed} not regenerated yet")
-    _run(tmp_path, algo, task, stop_at=steps, hp_overrides=SMALL_BUFFER if algo != "ppo" else None)
+    hp = SMALL_BUFFER if algo != "ppo" else rt.VARIANTS.get(task.split("-")[0], (None, None))[1]
+    _run(tmp_path, algo, task, stop_at=steps, hp_overrides=hp)
     ours = logs.read_table(tmp_path / "data" / f"{task}-curve.parquet")
     full = logs.read_table(committed)
     assert len(ours) >= 1
@@ -168,18 +171,20 @@ def test_committed_models_load_without_warning():
             assert a.shape == (17,)
 
 
-def test_threaded_vec_env_steps_exactly_like_dummy_vec_env(tmp_path):
-    """Two environments stepped in two threads give DummyVecEnv's observations, rewards, dones and infos,
+@pytest.mark.parametrize("n_envs", [2, 4])
+def test_threaded_vec_env_steps_exactly_like_dummy_vec_env(tmp_path, n_envs):
+    """Environments stepped in two threads give DummyVecEnv's observations, rewards, dones and infos,
     resets included (large random actions end episodes early)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv
-    threaded = rt.make_vec_env(2, tmp_path / "t")
+    threaded = rt.make_vec_env(n_envs, tmp_path / "t")
     assert type(threaded) is not DummyVecEnv and isinstance(threaded, DummyVecEnv)
-    plain = DummyVecEnv([lambda: Monitor(rt.SnakeTrackingEnv())] * 2)
+    assert len(threaded._threads) == rt.STEP_THREADS - 1
+    plain = DummyVecEnv([lambda: Monitor(rt.SnakeTrackingEnv())] * n_envs)
     for v in (threaded, plain):
         v.seed(3)
     assert np.array_equal(threaded.reset(), plain.reset())
-    acts = np.random.default_rng(0).uniform(-1, 1, (300, 2, 17)).astype(np.float32)
+    acts = np.random.default_rng(0).uniform(-1, 1, (300, n_envs, 17)).astype(np.float32)
     dones = 0
     for a in acts:
         ot, rt_, dt, it = threaded.step(a)
@@ -194,11 +199,11 @@ def test_threaded_vec_env_steps_exactly_like_dummy_vec_env(tmp_path):
     threaded.close()
 
 
-@pytest.mark.parametrize("broken_env", [0, 1])
-def test_threaded_vec_env_raises_an_env_error_once_and_steps_on(tmp_path, broken_env):
-    """An error in either environment reaches the caller; every thread is waited for, so the next step
+@pytest.mark.parametrize("n_envs,broken_env", [(2, 0), (2, 1), (4, 2), (4, 3)])
+def test_threaded_vec_env_raises_an_env_error_once_and_steps_on(tmp_path, n_envs, broken_env):
+    """An error in any environment reaches the caller; every thread is waited for, so the next step
     works (and does not re-raise the old error), and closing twice is harmless."""
-    venv = rt.make_vec_env(2, tmp_path / "t")
+    venv = rt.make_vec_env(n_envs, tmp_path / "t")
     venv.reset()
     env = venv.envs[broken_env]
     real_step = env.step
@@ -207,10 +212,10 @@ def test_threaded_vec_env_raises_an_env_error_once_and_steps_on(tmp_path, broken
         raise RuntimeError(f"env {broken_env} broke")
     env.step = broken
     with pytest.raises(RuntimeError, match=f"env {broken_env} broke"):
-        venv.step(np.zeros((2, 17), np.float32))
+        venv.step(np.zeros((n_envs, 17), np.float32))
     env.step = real_step
-    obs, rew, done, info = venv.step(np.zeros((2, 17), np.float32))
-    assert obs.shape == (2, rt.OBS_DIM) and np.isfinite(rew).all()
+    obs, rew, done, info = venv.step(np.zeros((n_envs, 17), np.float32))
+    assert obs.shape == (n_envs, rt.OBS_DIM) and np.isfinite(rew).all()
     venv.close()
     venv.close()
     assert not any(t.is_alive() for t in venv._threads)

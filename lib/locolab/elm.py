@@ -4,12 +4,15 @@ buffer, bias input, RLS readout; and one training-and-evaluation episode on the 
 Episode timeline (times in s of simulated time):
   [0, 5)                 normalisation phase: teacher drives the motors, encoder mean and SD are measured
   [5, 5+T1)              training phase 1: teacher drives, RLS learns (inputs with N(0, 0.01^2) noise)
-  [5+T1, 5+T1+T2)        training phase 2: motors get a*teacher + (1-a)*controller, a falls 1 -> 0 linearly;
-                         RLS still learns
+  [5+T1, 5+T1+T2)        training phase 2: motors get a*teacher + (1-a)*controller, a falls 1 -> 0 linearly
+                         (the paper's "reduced over time until it becomes zero"; `teacher_share` has two
+                         other schedules for the sensitivity sweep); RLS still learns
   next run_s (30 s)      running phase: RLS off, no input noise, controller alone
   next cut_s             power cut: every servo limp (the controller keeps computing, its output is ignored)
   next recover_s         power back on, controller alone: the gait must return
 The controller period is 8.2 ms times (1 + u), u ~ U(-0.15, 0.15) drawn per step from the task's seed.
+EpisodeConfig's mix, jitter and noise2_sd default to the paper's reading above; other values are only used
+by the sensitivity sweep (exp_elm.SENSITIVITY).
 """
 from __future__ import annotations
 
@@ -28,6 +31,21 @@ JITTER = 0.15
 NORM_S = 5.0
 NOISE_SD = 0.01
 PHASES = {"norm": 0, "train1": 1, "train2": 2, "run": 3, "cut": 4, "recover": 5}
+MIXES = ("linear", "cosine", "early")
+EARLY_ZERO = 0.6         # "early": the teacher's share reaches zero at this fraction of phase 2
+
+
+def teacher_share(frac: float, mix: str = "linear") -> float:
+    """The teacher's share a of the motor command at fraction frac (0..1) of training phase 2:
+    linear 1 - frac (the paper's reading); cosine (1 + cos(pi frac)) / 2; early max(0, 1 - frac / 0.6)
+    (the controller drives alone, RLS still on, for the last 40 % of the phase)."""
+    if mix == "linear":
+        return 1.0 - frac
+    if mix == "cosine":
+        return 0.5 * (1.0 + float(np.cos(np.pi * frac)))
+    if mix == "early":
+        return max(0.0, 1.0 - frac / EARLY_ZERO)
+    raise UsageError(f"ELM: unknown phase-2 schedule mix={mix!r} (known: {', '.join(MIXES)})")
 
 
 def check_sizes(H, B) -> tuple[int, int]:
@@ -130,6 +148,9 @@ class EpisodeConfig:
     seed: int = 0
     qpos_every: int = 4          # log the full pose every k controller steps (for clips); 0: never
     log_every: int = 1           # log a controller step every k steps
+    mix: str = "linear"          # phase-2 teacher share schedule (teacher_share)
+    jitter: float = JITTER       # controller period 8.2 ms x (1 + U(-jitter, jitter))
+    noise2_sd: float = NOISE_SD  # input noise SD in training phase 2 (phase 1: always NOISE_SD)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -142,6 +163,9 @@ def run_episode(cfg: EpisodeConfig):
     if cfg.gait not in GAITS:
         raise UsageError(f"unknown gait {cfg.gait!r} (known: {sorted(GAITS)})")
     gait = GAITS[cfg.gait]
+    teacher_share(0.0, cfg.mix)                     # an unknown schedule fails before the episode
+    if not 0.0 <= cfg.jitter < 1.0 or not cfg.noise2_sd >= 0.0:
+        raise UsageError(f"ELM: need 0 <= jitter < 1 and noise2_sd >= 0, got {cfg.jitter!r}, {cfg.noise2_sd!r}")
     rng = np.random.default_rng(cfg.seed)
     ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]))
     robot = Quadruped()
@@ -166,7 +190,7 @@ def run_episode(cfg: EpisodeConfig):
             if ctrl.mean is None:
                 ctrl.set_normalization(np.array(norm_samples), "normalisation phase")
             training = t < t3
-            noise = rng.normal(0.0, NOISE_SD, N_SENSORS) if training else None
+            noise = rng.normal(0.0, NOISE_SD if t < t2 else cfg.noise2_sd, N_SENSORS) if training else None
             x = ctrl.features(s, noise)
             if training:
                 yhat = ctrl.output()
@@ -175,7 +199,7 @@ def run_episode(cfg: EpisodeConfig):
                 if t < t2:
                     phase, u = "train1", y
                 else:
-                    a = 1.0 - (t - t2) / cfg.train2_s
+                    a = teacher_share((t - t2) / cfg.train2_s, cfg.mix)
                     phase, u = "train2", a * y + (1.0 - a) * yhat
             else:
                 u = ctrl.output()
@@ -189,7 +213,7 @@ def run_episode(cfg: EpisodeConfig):
             rows.append((t, PHASES[phase], *s, *sent, *y, mse, *robot.trunk_state()))
         if cfg.qpos_every and k % cfg.qpos_every == 0:
             qrows.append((t, *robot.data.qpos))
-        dt = PERIOD_S * (1.0 + rng.uniform(-JITTER, JITTER))
+        dt = PERIOD_S * (1.0 + rng.uniform(-cfg.jitter, cfg.jitter))
         robot.advance(dt)
         t = robot.time
         k += 1

@@ -6,7 +6,7 @@ import pandas as pd
 
 from . import paper
 from .elm import PHASES
-from .exp_elm import PERIOD_STEPS, load_poses, load_run, load_summary
+from .exp_elm import PERIOD_STEPS, SENSITIVITY, load_poses, load_run, load_summary
 from .gait_eval import moving_average
 
 TROT_ID = "trot-H50-B5-T10-s0"
@@ -85,8 +85,8 @@ MAP_EXPERIMENTS = ("map", "minB", "minH", "minT", "trot")
 
 
 def unique_runs(s: pd.DataFrame) -> pd.DataFrame:
-    """One row per distinct configuration (gait, H, B, training time, seed): the first experiment's."""
-    return s.sort_values("id").drop_duplicates(["gait", "H", "B", "train_s", "seed"], keep="first")
+    """One row per distinct configuration (gait, H, B, training time, seed, variant): the first experiment's."""
+    return s.sort_values("id").drop_duplicates(["gait", "H", "B", "train_s", "seed", "variant"], keep="first")
 
 
 def map_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
@@ -220,20 +220,39 @@ def n_bins_table(summary: pd.DataFrame | None = None, bins=(0, 60, 120, 250, 200
     return out.reindex([o for o in order if o in out.index])
 
 
+def _rates(s: pd.DataFrame, by: str, order=None) -> pd.DataFrame:
+    """Per value of `by`: stable / seeds, a 95 % Wilson interval on the stable fraction, the failed seeds
+    with their kind."""
+    rows = []
+    groups = dict(list(s.groupby(by)))
+    for v in (order if order is not None else sorted(groups)):
+        g = groups[v]
+        n, k = len(g), int(g["stable"].sum())
+        lo, hi = wilson_interval(k, n)
+        bad = g[~g["stable"]].sort_values("seed")
+        rows.append({by: v, "seeds": n, "stable": k, "fraction": round(k / n, 3), "ci95": f"{lo:.2f}-{hi:.2f}",
+                     "failed": ", ".join(f"{int(r.seed)} {r.kind}" for r in bad.itertuples()) or "-"})
+    return pd.DataFrame(rows)
+
+
 def heldout_rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The held-out trot runs (H = 50, B = 5, seeds never used in tuning) per stage length: stable / seeds,
     a 95 % Wilson interval on the stable fraction, and the failed seeds with their kind."""
     s = load_summary() if summary is None else summary
-    s = s[s["experiment"] == "heldout"]
-    rows = []
-    for T, g in s.groupby("train_s"):
-        n, k = len(g), int(g["stable"].sum())
-        lo, hi = wilson_interval(k, n)
-        bad = g[~g["stable"]].sort_values("seed")
-        rows.append({"train_s_per_stage": float(T), "seeds": n, "stable": k, "fraction": round(k / n, 3),
-                     "ci95": f"{lo:.2f}-{hi:.2f}",
-                     "failed": ", ".join(f"{int(r.seed)} {r.kind}" for r in bad.itertuples()) or "-"})
-    return pd.DataFrame(rows)
+    s = s[s["experiment"] == "heldout"].assign(train_s_per_stage=lambda d: d["train_s"].astype(float))
+    return _rates(s, "train_s_per_stage")
+
+
+def sensitivity_rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The sensitivity sweep (trot, H = 50, B = 5, seeds 500-539), per variant (exp_elm.SENSITIVITY, the
+    paper's reading first): stable / seeds, Wilson interval, failed seeds; `same_as_paper`: the seeds whose
+    outcome (stable or not) is the paper variant's."""
+    s = load_summary() if summary is None else summary
+    s = s[s["experiment"] == "sensitivity"]
+    out = _rates(s, "variant", [v for v in SENSITIVITY if v in set(s["variant"])])
+    stable = s.pivot(index="seed", columns="variant", values="stable")
+    out["same_as_paper"] = [int((stable[v] == stable["paper"]).sum()) for v in out["variant"]]
+    return out
 
 
 def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -249,8 +268,9 @@ def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
 
 def mse_by_kind(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Training MSE over the last gait period of training, per outcome (all trot runs): the paper's
-    Sec. VI suggests a high training MSE predicts failure, so the MSE could serve as a stopping rule."""
+    Sec. VI suggests a high training MSE predicts failure, so the MSE could serve as a stopping rule.
+    Only runs trained the paper's way (variant "paper")."""
     s = load_summary() if summary is None else summary
-    s = unique_runs(s[s["gait"] == "trot"])
+    s = unique_runs(s[(s["gait"] == "trot") & (s["variant"].fillna("paper") == "paper")])
     g = s.groupby("kind")["train_mse_last_period"].agg(["count", "median", "min", "max"])
     return g.map(lambda v: f"{v:.2g}" if isinstance(v, float) else v)

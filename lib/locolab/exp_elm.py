@@ -36,24 +36,40 @@ SWEEPS = {
     # beyond the paper: how often the trot controller works, on 30 seeds never used in any tuning (the robot's
     # gains were chosen on seeds 100-119), with the paper's 10 s stages and with 20 s stages
     "heldout": dict(gait="trot", grid=[(50, 5, 10.0), (50, 5, 20.0)], seeds=range(300, 330)),
+    # beyond the paper: does the failure rate depend on the training details the paper leaves open? The
+    # trot controller with one detail changed at a time (SENSITIVITY), on 40 seeds of their own
+    "sensitivity": dict(gait="trot", grid=[(50, 5, 10.0)], seeds=range(500, 540), variants=True),
+}
+# The sensitivity sweep's variants: EpisodeConfig fields changed from the paper's reading (elm.py)
+SENSITIVITY = {
+    "paper": {},                          # linear phase-2 schedule, 0.01 noise, +-15 % period jitter
+    "cosine": {"mix": "cosine"},          # the teacher's share falls slowly, then fast, then slowly
+    "early": {"mix": "early"},            # ... reaches zero at 60 % of phase 2 (controller alone, RLS on)
+    "noise2-0.03": {"noise2_sd": 0.03},   # three times the input noise in phase 2
+    "noise2-0": {"noise2_sd": 0.0},       # no input noise in phase 2
+    "jitter-0": {"jitter": 0.0},          # a perfectly regular 8.2 ms period
+    "jitter-0.05": {"jitter": 0.05},      # +-5 %
 }
 
 
-def _task_id(exp, H, B, T, seed) -> str:
-    return f"{exp}-H{H}-B{B}-T{T:g}-s{seed}"
+def _task_id(exp, H, B, T, seed, variant=None) -> str:
+    return f"{exp}{'-' + variant if variant else ''}-H{H}-B{B}-T{T:g}-s{seed}"
 
 
 def tasks(quick: bool) -> list[dict]:
     out = []
     for exp, sw in SWEEPS.items():
         for H, B, T in sw["grid"]:
-            for seed in sw["seeds"]:
-                # full logs (every controller step) and poses only for seed 0 of trot and walk (Fig. 4, clip)
-                t = dict(id=_task_id(exp, H, B, T, seed), seed=int(seed), experiment=exp, gait=sw["gait"],
-                         H=H, B=B, train_s=T, full=bool(sw.get("full", False)) and seed == 0)
-                if quick:
-                    t.update(run_s=6.0, recover_s=6.0)
-                out.append(t)
+            for variant in (SENSITIVITY if sw.get("variants") else (None,)):
+                for seed in sw["seeds"]:
+                    # full logs (every controller step) and poses only for seed 0 of trot and walk (Fig. 4, clip)
+                    t = dict(id=_task_id(exp, H, B, T, seed, variant), seed=int(seed), experiment=exp,
+                             gait=sw["gait"], H=H, B=B, train_s=T, full=bool(sw.get("full", False)) and seed == 0)
+                    if variant:
+                        t["variant"] = variant
+                    if quick:
+                        t.update(run_s=6.0, recover_s=6.0)
+                    out.append(t)
     if quick:   # one task per experiment, shortened
         seen, q = set(), []
         for t in out:
@@ -84,7 +100,7 @@ def run(task: dict, out) -> dict:
     cfg = EpisodeConfig(gait=task["gait"], H=task["H"], B=task["B"], train1_s=task["train_s"],
                         train2_s=task["train_s"], run_s=task.get("run_s", 30.0), cut_s=CUT_S,
                         recover_s=task.get("recover_s", 10.0), seed=task["seed"],
-                        qpos_every=4 if task["full"] else 0)
+                        qpos_every=4 if task["full"] else 0, **SENSITIVITY[task.get("variant", "paper")])
     log, qlog, info = run_episode(cfg)
     ev = evaluate(log, FREQ_HZ)
     meta = {"task": task, "config": cfg.to_dict(), "N": info["N"], "t_phases": info["t_phases"],
@@ -101,9 +117,10 @@ def run(task: dict, out) -> dict:
     return {"files": files, "kind": ev["kind"], "N": info["N"], "steps": info["steps"]}
 
 
-SUMMARY_COLS = ["id", "experiment", "gait", "H", "B", "N", "train_s", "seed", "kind", "stable",
-                "run_amp_ratio", "run_freq_hz", "run_shape_corr", "run_speed_m_s", "rec_amp_ratio",
-                "rec_shape_corr", "rec_speed_m_s", "teacher_speed_m_s", "train_mse_last_period"]
+EVAL_COLS = ["run_amp_ratio", "run_freq_hz", "run_shape_corr", "run_speed_m_s", "rec_amp_ratio",
+             "rec_shape_corr", "rec_speed_m_s", "teacher_speed_m_s", "train_mse_last_period"]
+SUMMARY_COLS = ["id", "experiment", "gait", "H", "B", "N", "train_s", "seed", "kind", "stable", *EVAL_COLS,
+                "variant"]      # variant: the sensitivity sweep's (SENSITIVITY), "paper" for every other run
 
 
 def summary_frame(data_dir) -> pd.DataFrame:
@@ -113,8 +130,8 @@ def summary_frame(data_dir) -> pd.DataFrame:
         t, ev = meta["task"], meta["eval"]
         row = {"id": t["id"], "experiment": t["experiment"], "gait": t["gait"], "H": t["H"], "B": t["B"],
                "N": meta["N"], "train_s": float(t["train_s"]), "seed": t["seed"], "kind": ev["kind"],
-               "stable": bool(ev["stable"])}
-        for c in SUMMARY_COLS[10:]:
+               "stable": bool(ev["stable"]), "variant": t.get("variant", "paper")}
+        for c in EVAL_COLS:
             v = ev.get(c)
             row[c] = np.nan if v is None else float(v)
         rows.append(row)
@@ -131,11 +148,20 @@ def finalize(summaries, out) -> list:
     return [path]
 
 
+def _sweep_text(sw: dict) -> str:
+    """A sweep in one line for the manifest (every data file's entry holds the experiment config)."""
+    seeds = list(sw["seeds"])
+    grid = " ".join(f"({H},{B},{T:g})" for H, B, T in sw["grid"])
+    variants = ", variants " + " ".join(SENSITIVITY) if sw.get("variants") else ""
+    return f"{sw['gait']}, (H,B,s per stage) {grid}, seeds {seeds[0]}-{seeds[-1]}{variants}"
+
+
 registry.experiment(Experiment(
     "elm", "ELM + delay buffer + RLS gait learning on the compliant quadruped (Degrave et al. 2015)",
     tasks, run, finalize,
-    config={"cut_s": CUT_S, "freq_hz": FREQ_HZ, "sweeps": {k: {"gait": v["gait"], "grid": v["grid"],
-            "seeds": list(v["seeds"])} for k, v in SWEEPS.items()}},
+    config={"cut_s": CUT_S, "freq_hz": FREQ_HZ, "sweeps": {k: _sweep_text(v) for k, v in SWEEPS.items()},
+            "sensitivity": {k: ", ".join(f"{f}={x}" for f, x in v.items()) or "the paper's reading"
+                            for k, v in SENSITIVITY.items()}},
     notebook="06-elm-gait"))
 
 
@@ -205,7 +231,8 @@ def minimal_per_seed(df: pd.DataFrame, param: str) -> pd.Series:
 
 
 def elm_table_frame(summary: pd.DataFrame) -> pd.DataFrame:
-    """One row per experiment (heldout: one per stage length). trot, walk, heldout, map: `stable_seeds` of
+    """One row per experiment (heldout: one per stage length; sensitivity: one per variant). trot, walk,
+    heldout, sensitivity, map: `stable_seeds` of
     `seeds` runs are stable. minB, minH,
     minT: the minimal value, mean +- SD over the seeds for which the descending search (see
     `minimal_per_seed`) found one; `stable_seeds` counts those seeds."""
@@ -241,6 +268,11 @@ def elm_table_frame(summary: pd.DataFrame) -> pd.DataFrame:
                     & (summary["train_s"] == T)]
         n, k = count(s)
         rows.append(dict(experiment="heldout", gait="trot", H=str(H), B=str(B), train_s_per_stage=f"{T:g}",
+                         seeds=n, stable_seeds=k, paper_value=P["trot_result"]))
+    for variant in SENSITIVITY:
+        s = summary[(summary["experiment"] == "sensitivity") & (summary["variant"] == variant)]
+        n, k = count(s)
+        rows.append(dict(experiment=f"sensitivity/{variant}", gait="trot", H="50", B="5", train_s_per_stage="10",
                          seeds=n, stable_seeds=k, paper_value=P["trot_result"]))
     s = summary[summary["experiment"] == "map"]
     n, k = count(s)

@@ -1,7 +1,8 @@
 """Plugin: the RL tracking paper (../shared/papers/rl-snake-tracking.txt) -> experiment "rl",
 tables "rl-rewards" and "rl-errors", benchmark "rl". Notebook 05-rl-tracking.
 
-Tasks: one per algorithm and seed (PPO with seeds 0, 1, 2; SAC, TD3, DDPG with seed 0), 10^6 steps each.
+Tasks: one per algorithm and seed (PPO with seeds 0, 1, 2; SAC, TD3, DDPG with seed 0), 10^6 steps each;
+and, beyond the paper, PPO with four environments x 512 steps per rollout (ppo4-s0..s2, rl_training.VARIANTS).
 A task resumes from its latest checkpoint in .scratch/work/rl/<id>/ckpt/ when there is one (set
 LOCOLAB_RL_FRESH=1 to start over); LOCOLAB_RL_WALL_BUDGET_S=<seconds> stops a run at the first 50k-step
 checkpoint after that much wall time, so a long off-policy run spreads over several sessions:
@@ -22,8 +23,12 @@ QUICK_STEPS = {"ppo": 4096, "sac": 1000, "td3": 1000, "ddpg": 1000}
 
 
 def tasks(quick: bool) -> list[dict]:
+    from .rl_training import VARIANTS
     out = [{"id": f"ppo-s{s}", "algo": "ppo", "seed": s} for s in PPO_SEEDS]
     out += [{"id": f"{a}-s0", "algo": a, "seed": 0} for a in OFF_POLICY]
+    # beyond the paper: PPO with four environments x 512 steps (faster; does it learn as well?)
+    for v, (algo, hp) in VARIANTS.items():
+        out += [{"id": f"{v}-s{s}", "algo": algo, "seed": s, "hp": hp} for s in PPO_SEEDS]
     for t in out:
         t["steps"] = QUICK_STEPS[t["algo"]] if quick else 1_000_000
     return out
@@ -37,7 +42,7 @@ def run(task: dict, out) -> dict:
         task["algo"], task["seed"], task_id=task["id"], data_dir=out.data, models_dir=out.models,
         scratch=out.scratch, total_timesteps=task["steps"] if quick else None,
         checkpoint_every=1000 if quick else 50_000,
-        wall_budget_s=float(budget) if budget else None,
+        wall_budget_s=float(budget) if budget else None, hp_overrides=task.get("hp"),
         resume=os.environ.get("LOCOLAB_RL_FRESH") != "1")
 
 

@@ -118,3 +118,49 @@ def fig_filmstrip(obstacle: str, approach: str, trial: int = 1, frames: int = 6,
         return None
     fig = _grid(ims, [f"{obstacle} / {approach}, t = {snaps[i]['t_s']:.0f} s" for i in idx], frames, (16, 2.4))
     return fig
+
+
+# ------------------------------------------------------------- why rolling alone does not climb
+def climb_friction(radius_m: float, step_m: float) -> float:
+    """Friction coefficient a rigid wheel of radius radius_m, driven at its axle, needs to roll up a step
+    of height step_m: at lift-off it touches only the edge, the contact force must carry the weight
+    (vertical), so mu >= tan(theta) with cos(theta) = (R - h) / R. inf when h >= R."""
+    if step_m >= radius_m:
+        return float("inf")
+    c = (radius_m - step_m) / radius_m
+    return float(np.sqrt(1.0 - c * c) / c)
+
+
+def min_climbing_radius(step_m: float, mu: float) -> float:
+    """Smallest rigid-wheel radius (m) that rolls up a step of height step_m with friction mu."""
+    return float(step_m / (1.0 - 1.0 / np.sqrt(1.0 + mu * mu)))
+
+
+def serpenoid_helix_radius(amp_pitch: float, amp_yaw: float, k: float,
+                           module_length_m: float | None = None) -> float:
+    """Radius (m) of the helix the rolling wave bends the body into (continuum estimate): curvature
+    kappa = rms joint amplitude / pair length, torsion tau = phase lag k / pair length (a pitch/yaw pair is
+    two modules), R = kappa / (kappa^2 + tau^2)."""
+    from . import snake_robot as sr
+    pair = 2.0 * (module_length_m or sr.MODULE_LENGTH_M)
+    kappa = np.sqrt((amp_pitch ** 2 + amp_yaw ** 2) / 2.0) / pair
+    tau = k / pair
+    return float(kappa / (kappa ** 2 + tau ** 2))
+
+
+def rolling_climb_frame():
+    """Wheels a rolling snake can be, against the two steps: the friction each needs to roll up them as a
+    rigid wheel (our surfaces have mu = snake_robot.SURFACE_FRICTION)."""
+    import pandas as pd
+    from . import operator as op, snake_robot as sr
+    p = op.approach_params("beam", "roll")
+    r = sr.RADIUS_M
+    helix = serpenoid_helix_radius(p["amp_pitch"], p["amp_yaw"], p["k"]) + r
+    hoop = sr.TOTAL_LENGTH_M / (2 * np.pi) + r
+    steps = {"beam": sw.BEAM_SIDE_M, "ledge": sw.LEDGE_HEIGHT_M}
+    rows = []
+    for name, R in (("body as a log (its own radius)", r), ("committed beam roll's helix", helix),
+                    ("whole snake closed into a hoop", hoop)):
+        rows.append({"wheel": name, "radius_m": round(R, 3),
+                     **{f"mu_needed_{o}": round(climb_friction(R, h), 2) for o, h in steps.items()}})
+    return pd.DataFrame(rows)

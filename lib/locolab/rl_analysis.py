@@ -69,7 +69,7 @@ def controllers(models_dir: Path) -> dict:
     from . import los_guidance, rl_training
     out = {}
     for p in sorted(Path(models_dir).glob("*.zip")):
-        out[p.stem] = policy_controller(rl_training.load_model(p, algo=p.stem.split("-")[0]))
+        out[p.stem] = policy_controller(rl_training.load_model(p, algo=rl_training.algo_of(p.stem)))
     out["los"] = los_guidance.action
     return out
 
@@ -102,6 +102,11 @@ def load_curve(task_id: str, data_dir: Path = DATA) -> pd.DataFrame:
 def load_run(task_id: str, data_dir: Path = DATA) -> dict:
     df = logs.read_table(_need(Path(data_dir) / f"{task_id}-run.parquet"), ["steps", "complete", "wall_s"])
     return {k: df[k].iloc[0].item() for k in df.columns}
+
+
+def _algo_of(task: str) -> str:
+    from .rl_training import algo_of
+    return algo_of(task)
 
 
 def available_tasks(data_dir: Path = DATA) -> list[str]:
@@ -171,7 +176,7 @@ def hours_table(data_dir: Path = DATA) -> pd.DataFrame:
         if not (Path(data_dir) / f"{task}-run.parquet").exists():
             continue
         r = load_run(task, data_dir)
-        algo = ALGO_NAMES[task.split("-")[0]]
+        algo = ALGO_NAMES[_algo_of(task)]
         hours = r["wall_s"] / 3600.0
         per_1e6 = hours * 1e6 / r["steps"] if r["steps"] else float("nan")
         rows.append({"run": task, "algorithm": algo, "steps": int(r["steps"]), "complete": bool(r["complete"]),
@@ -180,11 +185,11 @@ def hours_table(data_dir: Path = DATA) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def seed_spread(data_dir: Path = DATA) -> pd.DataFrame:
+def seed_spread(data_dir: Path = DATA, prefix: str = "ppo") -> pd.DataFrame:
     """PPO over its seeds, each over the steps all PPO seeds have reached (column upto_step): the
     Table 2 statistics per seed, the last logged value, then one row 'across seeds' with the mean and
-    SD over seeds of each column."""
-    curves = {t: load_curve(t, data_dir) for t in available_tasks(data_dir) if t.startswith("ppo-")}
+    SD over seeds of each column. prefix "ppo4": the four-environment runs."""
+    curves = {t: load_curve(t, data_dir) for t in available_tasks(data_dir) if t.startswith(prefix + "-")}
     if not curves:
         raise DataMissing(f"no PPO curves in {data_dir}: run `python -m locolab regenerate rl`")
     upto = min(int(c["step"].iloc[-1]) for c in curves.values())
@@ -273,15 +278,17 @@ def _time_env(n_steps: int = 3000):
     return t_env / n_steps, t_bare / n_steps
 
 
-def _training_rate(algo: str, warm: int, n: int) -> float:
-    """Training steps per second of `algo` with its YAML settings, steady state: the model is built and
-    trained `warm` steps (imports, first rollout, replay warm-up) before `n` more steps are timed."""
+def _training_rate(algo: str, warm: int, n: int, hp_overrides: dict | None = None) -> float:
+    """Training steps per second of `algo` with its YAML settings (updated by hp_overrides), steady state:
+    the model is built and trained `warm` steps (imports, first rollout, replay warm-up) before `n` more
+    steps are timed."""
     import tempfile
     import torch
     from stable_baselines3.common.utils import set_random_seed
     from . import rl_training
     torch.set_num_threads(1)
     hp = rl_training.load_hparams(algo)
+    hp.update(hp_overrides or {})
     with tempfile.TemporaryDirectory() as tmp:
         set_random_seed(0)
         venv = rl_training.make_vec_env(hp.get("n_envs", 1), Path(tmp) / "monitor")
@@ -309,6 +316,11 @@ def bench() -> list:
     out.append(BenchResult("ppo_1e6_minutes", ppo_min, "<= 15 min for 1e6 PPO steps", ppo_min <= 15.0,
                            f"{ppo_min:.1f} min per 1e6 PPO steps ({rates['ppo']:.0f} steps/s)",
                            {f"{a}_steps_per_s": r for a, r in rates.items()}))
+    from .rl_training import VARIANTS
+    r4 = _training_rate("ppo", 2048, 16384, VARIANTS["ppo4"][1])
+    out.append(BenchResult("ppo4_1e6_minutes", 1e6 / r4 / 60.0, "reported (beyond the paper: 4 envs x 512)", True,
+                           f"{1e6 / r4 / 60.0:.1f} min per 1e6 PPO steps with 4 x 512 ({r4:.0f} steps/s; "
+                           f"{r4 / rates['ppo']:.2f}x the 2 x 1024 rate)"))
     for a in ("sac", "td3", "ddpg"):
         h = 1e6 / rates[a] / 3600
         out.append(BenchResult(f"{a}_steps_per_s", rates[a], "reported (no target)", True,
@@ -339,6 +351,8 @@ def plot_curves(data_dir: Path = DATA):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4))
     for task in available_tasks(data_dir):
+        if _algo_of(task) != task.split("-")[0]:
+            continue            # variants (ppo4) are shown on their own, not in Fig 3
         algo = ALGO_NAMES[task.split("-")[0]]
         c = load_curve(task, data_dir)
         seed0 = task.endswith("-s0")
@@ -438,3 +452,25 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
     cam.lookat[:] = [env.data.qpos[0] - 0.3, env.data.qpos[1], 0.0]
     cam.distance, cam.elevation, cam.azimuth = 1.6, -60.0, 90.0
     return render.still(env.model, env.data, camera=cam)
+
+
+def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", "ppo4")) -> pd.DataFrame:
+    """PPO runs of each rollout layout (ppo: 2 envs x 1024, ppo4: 4 x 512), one row per run: the mean and
+    last logged training reward, the mean over the four test trajectories of the maximum |e_x| and |e_y|
+    (m), how many of those rollouts reached the end, and the training hours per 10^6 steps."""
+    rows = []
+    for task in available_tasks(data_dir):
+        if task.split("-")[0] not in prefixes:
+            continue
+        c = load_curve(task, data_dir)["ep_rew_mean"].to_numpy(np.float64)
+        evals = [load_eval(task, t, data_dir) for t in TEST_TRAJECTORIES]
+        errs = [max_errors(e) for e in evals]
+        ok = [not bool(e["terminated"].iloc[-1] > 0) for e in evals]
+        r = load_run(task, data_dir)
+        rows.append({"run": task, "layout": task.split("-")[0], "mean_reward": float(c.mean()), "last_reward": float(c[-1]),
+                     "mean_max_err_x_m": float(np.mean([e[0] for e in errs])),
+                     "mean_max_err_y_m": float(np.mean([e[1] for e in errs])),
+                     "rollouts_completed": int(sum(ok)), "hours_per_1e6_steps": r["wall_s"] / 3600 * 1e6 / r["steps"]})
+    if not rows:
+        raise DataMissing(f"no PPO runs in {data_dir}: run `python -m locolab regenerate rl`")
+    return pd.DataFrame(rows)

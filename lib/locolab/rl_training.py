@@ -69,6 +69,16 @@ def fingerprint(algo: str) -> str:
     return h.hexdigest()
 
 
+# Run variants beyond the paper's settings: task-id prefix -> (algorithm, overrides of its YAML settings)
+VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512})}    # four environments x 512 = 2048-step rollouts
+
+
+def algo_of(name: str) -> str:
+    """The algorithm of a task id or model name: "ppo-s0" -> "ppo", "ppo4-s1" -> "ppo" (VARIANTS)."""
+    prefix = name.split("-")[0]
+    return VARIANTS[prefix][0] if prefix in VARIANTS else prefix
+
+
 def load_hparams(algo: str) -> dict:
     path = HYPERPARAMS / f"{algo}.yml"
     if not path.exists():
@@ -84,6 +94,9 @@ def load_hparams(algo: str) -> dict:
 def _algo_class(name: str):
     import stable_baselines3 as sb3
     return {"PPO": sb3.PPO, "SAC": sb3.SAC, "TD3": sb3.TD3, "DDPG": sb3.DDPG}[name]
+
+
+STEP_THREADS = 2        # threads that step a vector env's environments (this machine's cores)
 
 
 class _EnvThread(threading.Thread):
@@ -114,15 +127,22 @@ def _threaded_dummy_vec_env():
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     class ThreadedDummyVecEnv(DummyVecEnv):
-        """DummyVecEnv whose environments step at the same time, env 0 in the calling thread and each other
-        env in a thread of its own. mj_step releases the GIL, so the physics of two environments runs on two
-        cores. Results are identical to DummyVecEnv's (test_threaded_vec_env_steps_exactly_like_dummy_vec_env):
-        `_step_one` is the loop body of SB3 2.9's DummyVecEnv.step_wait, for one environment."""
+        """DummyVecEnv whose environments step in STEP_THREADS groups at the same time: env i belongs to
+        group i % STEP_THREADS, group 0 steps in the calling thread, each other group in a thread of its own.
+        mj_step releases the GIL, so the physics of the groups runs on as many cores. Results are identical to
+        DummyVecEnv's (test_threaded_vec_env_steps_exactly_like_dummy_vec_env): `_step_one` is the loop body
+        of SB3 2.9's DummyVecEnv.step_wait, for one environment."""
 
         def __init__(self, env_fns):
             super().__init__(env_fns)
             self._closed = False
-            self._threads = [_EnvThread(lambda i=i: self._step_one(i)) for i in range(1, self.num_envs)]
+            groups = [list(range(g, self.num_envs, STEP_THREADS)) for g in range(min(STEP_THREADS, self.num_envs))]
+            self._own = groups[0]
+            self._threads = [_EnvThread(lambda g=g: self._step_group(g)) for g in groups[1:]]
+
+        def _step_group(self, group) -> None:
+            for i in group:
+                self._step_one(i)
 
         def _step_one(self, i: int) -> None:
             obs, self.buf_rews[i], terminated, truncated, self.buf_infos[i] = self.envs[i].step(self.actions[i])
@@ -138,7 +158,7 @@ def _threaded_dummy_vec_env():
                 t.go.release()
             error = None
             try:
-                self._step_one(0)
+                self._step_group(self._own)
             except BaseException as e:
                 error = e
             for t in self._threads:          # always wait for every thread, even after an error
@@ -461,7 +481,7 @@ def load_model(path: Path, algo: str | None = None):
     if "data" not in names or "policy.pth" not in names:
         raise LogError(path, None, "not a stable-baselines3 model (no 'data' or 'policy.pth' entry)")
     if algo is None:
-        algo = path.stem.split("-")[0]
+        algo = algo_of(path.stem)
     cls = _algo_class(algo.upper())
     try:
         model = cls.load(path, device="cpu")

@@ -186,6 +186,39 @@ print(done.round(2).to_string(index=False))
 print(ra.seed_spread().round(3).to_string(index=False))
 
 # %% [markdown]
+# ## Beyond the paper: PPO with four environments — faster, but does it learn as well?
+# Four environments × 512 steps keep the paper's 2048-step rollouts (and the update: minibatches of 64,
+# 10 epochs) but need half the policy calls per step of two × 1024, so PPO trains faster
+# (`python -m locolab bench rl` times both). It changes the data each update sees: each environment's
+# stretch of a rollout is half as long. The same three seeds trained with four environments
+# (`ppo4-s0..s2`, `rl_training.VARIANTS`), beside the two-environment runs above:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(ra.seed_spread(prefix="ppo4").round(3).to_string(index=False))
+
+# %%
+# NBVAL_CHECK_OUTPUT
+cmp_ = ra.variant_comparison()
+print(cmp_.drop(columns="hours_per_1e6_steps").round(3).to_string(index=False))
+print(cmp_.groupby("layout")[["mean_reward", "mean_max_err_x_m", "mean_max_err_y_m"]].mean().round(3).to_string())
+
+# %%
+print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
+
+# %% [markdown]
+# By the training reward the two layouts learn about as well: their means over seeds differ by about
+# one spread over seeds. Their policies differ on the test trajectories: the four-environment ones
+# reach the end of every rollout (`rollouts_completed`), the two-environment ones of half of them, but
+# with larger maximum errors. Beware the comparison of errors: a rollout that eq. 6 ends early has its
+# maximum taken over the steps before it ended, which flatters the failed ones. Neither layout meets the
+# paper's maximum x errors. The committed runs of Fig 3, Table 2 and the error table stay the
+# two-environment ones, the layout the paper's single 2048-step rollout is closest to; the four-environment
+# layout trades a different policy for speed (the ratio of the two training rates is in `bench rl`). The
+# training hours above come from different sessions' machines (ppo-s0 shared its machine with other jobs),
+# so only the bench's ratio, taken in one run, compares the speeds.
+
+# %% [markdown]
 # ## What differs from the paper, and why
 # - **Simulator and robot**: MuJoCo instead of Webots; segment length, radius, servo gains and friction
 #   are ours (the paper gives only the masses and the 64 ms step). Anisotropic friction is what makes a

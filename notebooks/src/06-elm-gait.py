@@ -71,6 +71,28 @@ print(summary[summary["experiment"].isin(["trot", "walk"])][cols].round(2).to_st
 print(elm_figures.heldout_rates(summary).to_string(index=False))
 
 # %% [markdown]
+# ### Is the failure rate a matter of training details the paper leaves open?
+# The paper fixes the stage lengths, the noise of 0.01 and the period's variation "as much as 15 %", but
+# not the shape of the teacher's fading share in phase 2, nor whether the noise stays in phase 2, nor how
+# the period varies. If one of our readings of these caused the failures, changing it should mend them.
+# The sensitivity sweep (`exp_elm.SENSITIVITY`) trains the same H = 50, B = 5 controller on 40 seeds of its
+# own (500-539), changing one detail at a time: a cosine or an early-ending phase-2 schedule
+# (`elm.teacher_share`), three times or no input noise in phase 2, a perfectly regular or a ±5 % period.
+# `same_as_paper` counts the seeds whose outcome (stable or not) is the paper variant's.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(elm_figures.sensitivity_rates(summary).to_string(index=False))
+
+# %% [markdown]
+# No detail mends the failures: no variant is stable on more seeds than the paper's reading, and ending
+# the teacher's share early (the controller alone with RLS still on for the last 4 s) is clearly worse.
+# Yet every variant changes the outcome of many seeds (`same_as_paper`), and the failed seeds differ from
+# variant to variant: *which* seed fails is fragile, *how many* fail is not. So the failure rate is not
+# an artefact of how we read the schedule, the noise or the period; it belongs to this body with a
+# controller of this size (in the stability map below, controllers with more RLS inputs N fail less).
+
+# %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
 
 # %%
@@ -183,7 +205,9 @@ render.show_clip(clip)
 #   seeds 308, 316, 318 and 329 but break 307 and 312, and 311 fails with both. Most held-out failures are *no
 #   return* after the cut. The target, every seed stable, is **not reached**: on this body about
 #   one controller in six fails with the paper's schedule, and the 10 reported seeds show that rate, not a
-#   bad draw. The walk
+#   bad draw. Changing the training details the paper leaves open (the phase-2 schedule, the phase-2
+#   noise, the period's jitter; the sensitivity table above) moves the failures to other seeds but does
+#   not remove them. The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
