@@ -214,11 +214,11 @@ for o in kl.OBSTACLES:
 # %% [markdown]
 # ## Why a roll alone does not get over: a wheel at a step
 # Both rolls fail here (Table I), and every roll our searches found either jams against the face or goes
-# over by writhing rather than rolling (see *What differs*). A simple bound says why. A body that rolls
-# moves like a wheel; a rigid wheel of radius R, driven at its axle, that rolls up a step of height h
-# touches only the edge at the moment it lifts off, so the edge must carry its weight: the contact force
-# is vertical, at an angle θ to the edge's normal with cos θ = (R − h) / R, and friction must supply
-# μ ≥ tan θ. For h ≥ R no friction will do. The wheels a rolling snake can be, with the friction each
+# over only now and then, writhing against the face until it pops over (see *What differs*). A simple
+# bound says why. A body that rolls moves like a wheel; a rigid wheel of radius R, driven at its axle,
+# that rolls up a step of height h touches only the edge at the moment it lifts off, so the edge must
+# carry its weight: the contact force is vertical, at an angle θ to the edge's normal with
+# cos θ = (R − h) / R, and friction must supply μ ≥ tan θ. For h ≥ R no friction will do. The wheels a rolling snake can be, with the friction each
 # needs (ours: μ = 0.6, `snake_robot.SURFACE_FRICTION`), and the smallest wheel that would climb at μ = 0.6:
 
 # %%

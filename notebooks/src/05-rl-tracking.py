@@ -207,8 +207,8 @@ print(cmp_.groupby("layout")[["mean_reward", "mean_max_err_x_m", "mean_max_err_y
 print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
 
 # %% [markdown]
-# By the training reward the two layouts learn about as well: their means over seeds differ by about
-# one spread over seeds. Their policies differ on the test trajectories: the four-environment ones
+# By the training reward the two layouts learn about as well: their means over seeds differ by less
+# than their spread over seeds. Their policies differ on the test trajectories: the four-environment ones
 # reach the end of every rollout (`rollouts_completed`), the two-environment ones of half of them, but
 # with larger maximum errors. Beware the comparison of errors: a rollout that eq. 6 ends early has its
 # maximum taken over the steps before it ended, which flatters the failed ones. Neither layout meets the

@@ -86,7 +86,7 @@ print(elm_figures.sensitivity_rates(summary).to_string(index=False))
 
 # %% [markdown]
 # No detail mends the failures: no variant is stable on more seeds than the paper's reading, and ending
-# the teacher's share early (the controller alone with RLS still on for the last 4 s) is clearly worse.
+# the teacher's share early (the controller alone with RLS still on for the last 4 s) is worse.
 # Yet every variant changes the outcome of many seeds (`same_as_paper`), and the failed seeds differ from
 # variant to variant: *which* seed fails is fragile, *how many* fail is not. So the failure rate is not
 # an artefact of how we read the schedule, the noise or the period; it belongs to this body with a
