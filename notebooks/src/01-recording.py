@@ -218,8 +218,9 @@ for o in kl.OBSTACLES:
 # bound says why. A body that rolls moves like a wheel; a rigid wheel of radius R, driven at its axle,
 # that rolls up a step of height h touches only the edge at the moment it lifts off, so the edge must
 # carry its weight: the contact force is vertical, at an angle θ to the edge's normal with
-# cos θ = (R − h) / R, and friction must supply μ ≥ tan θ. For h ≥ R no friction will do. The wheels a rolling snake can be, with the friction each
-# needs (ours: μ = 0.6, `snake_robot.SURFACE_FRICTION`), and the smallest wheel that would climb at μ = 0.6:
+# cos θ = (R − h) / R, and friction must supply μ ≥ tan θ. For h ≥ R no friction will do. The wheels a
+# rolling snake can be, with the friction each needs (ours: μ = 0.6, `snake_robot.SURFACE_FRICTION`), and
+# the smallest wheel that would climb at μ = 0.6:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -231,13 +232,14 @@ print("smallest wheel that rolls up at mu = %.1f:" % sr.SURFACE_FRICTION,
 # %% [markdown]
 # The body's own radius is a quarter of the beam's height; the helix the committed roll's wave bends the
 # body into (a continuum estimate, `recording_figures.serpenoid_helix_radius`) and even the whole snake
-# closed into a hoop would need well over twice our friction on the beam and far more on the ledge. So a snake cannot *roll* over either
-# obstacle as a rigid wheel: some part must be lifted onto the top, by a change of shape, as the
-# progressions, flops and pinches do. This bound is an idealisation (the body is not rigid, and sections
-# still on the ground can push those at the face), so it does not prove that no roll can climb; it says
-# that a roll that climbs has to lift, which a nearly in-step rolling wave does not. The paper's rolls
-# were a person's; the text does not say what the person did at the face, and the rolls that succeeded
-# there (4/4, 4/5) probably had lifting in them that its one-line description leaves out.
+# closed into a hoop would need well over twice our friction on the beam and far more on the ledge. So
+# a snake cannot *roll* over either obstacle as a rigid wheel: some part must be lifted onto the top, by
+# a change of shape, as the progressions, flops and pinches do. This bound is an idealisation (the body
+# is not rigid, and sections still on the ground can push those at the face), so it does not prove that
+# no roll can climb; it says that a roll that climbs has to lift, which a nearly in-step rolling wave
+# does not. The paper's rolls were a person's; the text does not say what the person did at the face,
+# and the rolls that succeeded there (4/4, 4/5) probably had lifting in them that its one-line
+# description leaves out.
 
 # %% [markdown]
 # ## Data size

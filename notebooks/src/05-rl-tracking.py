@@ -215,8 +215,8 @@ print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
 # paper's maximum x errors. The committed runs of Fig 3, Table 2 and the error table stay the
 # two-environment ones, the layout the paper's single 2048-step rollout is closest to; the four-environment
 # layout trades a different policy for speed (the ratio of the two training rates is in `bench rl`). The
-# training hours above come from different sessions' machines (ppo-s0 shared its machine with other jobs),
-# so only the bench's ratio, taken in one run, compares the speeds.
+# training hours above come from different sessions, machines, code versions and machine loads, so only
+# the bench's ratio, taken in one run, compares the speeds.
 
 # %% [markdown]
 # ## What differs from the paper, and why
