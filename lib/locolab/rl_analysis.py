@@ -12,6 +12,7 @@ import pandas as pd
 
 from . import logs, paper, paths, serpenoid as sp
 from .errors import DataMissing
+from .rl_training import VARIANTS, algo_of
 from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
 
 DATA = paths.DATA / "rl"
@@ -69,7 +70,7 @@ def controllers(models_dir: Path) -> dict:
     from . import los_guidance, rl_training
     out = {}
     for p in sorted(Path(models_dir).glob("*.zip")):
-        out[p.stem] = policy_controller(rl_training.load_model(p, algo=rl_training.algo_of(p.stem)))
+        out[p.stem] = policy_controller(rl_training.load_model(p))      # algorithm from the name (algo_of)
     out["los"] = los_guidance.action
     return out
 
@@ -102,11 +103,6 @@ def load_curve(task_id: str, data_dir: Path = DATA) -> pd.DataFrame:
 def load_run(task_id: str, data_dir: Path = DATA) -> dict:
     df = logs.read_table(_need(Path(data_dir) / f"{task_id}-run.parquet"), ["steps", "complete", "wall_s"])
     return {k: df[k].iloc[0].item() for k in df.columns}
-
-
-def _algo_of(task: str) -> str:
-    from .rl_training import algo_of
-    return algo_of(task)
 
 
 def available_tasks(data_dir: Path = DATA) -> list[str]:
@@ -176,7 +172,7 @@ def hours_table(data_dir: Path = DATA) -> pd.DataFrame:
         if not (Path(data_dir) / f"{task}-run.parquet").exists():
             continue
         r = load_run(task, data_dir)
-        algo = ALGO_NAMES[_algo_of(task)]
+        algo = ALGO_NAMES[algo_of(task)]
         hours = r["wall_s"] / 3600.0
         per_1e6 = hours * 1e6 / r["steps"] if r["steps"] else float("nan")
         rows.append({"run": task, "algorithm": algo, "steps": int(r["steps"]), "complete": bool(r["complete"]),
@@ -316,7 +312,6 @@ def bench() -> list:
     out.append(BenchResult("ppo_1e6_minutes", ppo_min, "<= 15 min for 1e6 PPO steps", ppo_min <= 15.0,
                            f"{ppo_min:.1f} min per 1e6 PPO steps ({rates['ppo']:.0f} steps/s)",
                            {f"{a}_steps_per_s": r for a, r in rates.items()}))
-    from .rl_training import VARIANTS
     r4 = _training_rate("ppo", 2048, 16384, VARIANTS["ppo4"][1])
     out.append(BenchResult("ppo4_1e6_minutes", 1e6 / r4 / 60.0, "reported (beyond the paper: 4 envs x 512)", True,
                            f"{1e6 / r4 / 60.0:.1f} min per 1e6 PPO steps with 4 x 512 ({r4:.0f} steps/s; "
@@ -351,7 +346,7 @@ def plot_curves(data_dir: Path = DATA):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4))
     for task in available_tasks(data_dir):
-        if _algo_of(task) != task.split("-")[0]:
+        if task.split("-")[0] in VARIANTS:
             continue            # variants (ppo4) are shown on their own, not in Fig 3
         algo = ALGO_NAMES[task.split("-")[0]]
         c = load_curve(task, data_dir)
