@@ -207,7 +207,8 @@ def test_committed_episode_timing_and_phases():
 
 
 @pytest.mark.parametrize("task_id", ["trot-H50-B5-T10-s0", "map-H12-B2-T10-s1",
-                                     "sensitivity-servo-6-H50-B5-T10-s500"])
+                                     "sensitivity-servo-6-H50-B5-T10-s500",
+                                     "sensitivity-whid-0.5-H50-B5-T10-s501"])
 def test_regenerated_task_matches_committed_bytes(tmp_path, task_id):
     committed = DATA / "runs" / f"{task_id}.parquet"
     _need(committed)
@@ -416,6 +417,17 @@ def test_episode_config_records_the_servo_limit_only_when_set():
     assert EpisodeConfig(servo_speed_rad_s=6.0).to_dict()["servo_speed_rad_s"] == 6.0
 
 
+def test_w_scale_scales_the_same_draws_and_is_recorded_only_when_set():
+    from locolab.elm import ELMController, EpisodeConfig
+    a = ELMController(50, 5, np.random.default_rng(3))
+    b = ELMController(50, 5, np.random.default_rng(3), w_scale=0.5)
+    assert np.array_equal(b.W_hidden, 0.5 * a.W_hidden) and np.array_equal(b.w_bias, a.w_bias)
+    assert "w_scale" not in EpisodeConfig().to_dict()
+    assert EpisodeConfig(w_scale=0.5).to_dict()["w_scale"] == 0.5
+    with pytest.raises(errors.UsageError, match="w_scale"):
+        ELMController(50, 5, np.random.default_rng(3), w_scale=0.0)
+
+
 def test_failure_causes_are_the_summary_counts():
     from locolab.elm_figures import failure_causes
     from locolab.exp_elm import load_summary
@@ -432,3 +444,28 @@ def test_failure_causes_are_the_summary_counts():
     nr = paper_runs[paper_runs["kind"] == "no_return"]
     assert p.loc["no_return", "fell_over"] == int((~nr["rec_upright"].astype(bool)).sum())
     assert r[r["variant"] == "servo-6"]["runs"].sum() == 40
+
+
+def test_fixed_point_poses_are_the_logged_run_windows():
+    import xml.etree.ElementTree as ET
+    from locolab.elm_figures import fixed_point_poses, knee_spring_rest_rad, unique_runs
+    from locolab.exp_elm import load_run, load_summary
+    from locolab.gait_eval import phase_window
+    s = load_summary()
+    f = fixed_point_poses(s)
+    assert len(f) == len(unique_runs(s[s["kind"] == "fixed_point"])) > 0
+    r = f.iloc[-1]
+    w = phase_window(load_run(r["id"])[0], "run")
+    assert r["knee_rad"] == pytest.approx(w["enc_RH_knee"].mean()) and r["hip_rad"] == pytest.approx(w["enc_RH_hip"].mean())
+    knee_class = ET.parse(paths.MJCF / "oncilla.xml").find(".//default[@class='knee']/joint")
+    rest = float(knee_class.get("springref"))
+    assert knee_spring_rest_rad() == pytest.approx(rest)
+    assert (f["knee_at_spring_rest"] == ((f["knee_rad"] - rest).abs() <= 0.02)).all()
+
+
+def test_smaller_input_weights_saturate_fewer_units():
+    from locolab.elm_figures import tanh_saturation
+    _need(DATA / "runs" / "trot-H50-B5-T10-s0.parquet")
+    t = tanh_saturation(scales=(0.25, 0.5, 1.0))
+    assert (np.diff(t["saturated_share"]) > 0).all() and (np.diff(t["preactivation_sd"]) > 0).all()
+    assert 2.5 < t["preactivation_sd"].iloc[-1] < 4.0      # the notebook's "SD about 3" for N(0, 1) weights

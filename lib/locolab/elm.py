@@ -66,10 +66,13 @@ class ELMController:
     B hidden vectors and a constant bias input, read out by RLS."""
 
     def __init__(self, H: int, B: int, rng: np.random.Generator, n_in: int = N_SENSORS,
-                 n_out: int = N_MOTORS, kernel: str = "packed"):
+                 n_out: int = N_MOTORS, kernel: str = "packed", w_scale: float = 1.0):
         self.H, self.B = check_sizes(H, B)
         self.n_in, self.n_out = n_in, n_out
-        self.W_hidden = rng.standard_normal((self.H, n_in))
+        if not (np.isfinite(w_scale) and w_scale > 0):
+            raise UsageError(f"ELM: the input weight scale w_scale must be > 0, got {w_scale!r}")
+        # w_scale != 1 (beyond the paper): W_hidden ~ N(0, w_scale^2), the same draws scaled (x 1.0 is exact)
+        self.W_hidden = rng.standard_normal((self.H, n_in)) * w_scale
         self.w_bias = rng.standard_normal(self.H)
         self.N = n_rls(self.H, self.B)
         self.x_rls = np.zeros(self.N)
@@ -152,13 +155,16 @@ class EpisodeConfig:
     jitter: float = JITTER       # controller period 8.2 ms x (1 + U(-jitter, jitter))
     noise2_sd: float = NOISE_SD  # input noise SD in training phase 2 (phase 1: always NOISE_SD)
     servo_speed_rad_s: float | None = None   # the robot's servo speed limit (Quadruped); None: none
+    w_scale: float = 1.0         # W_hidden ~ N(0, w_scale^2); the paper: 1
 
     def to_dict(self) -> dict:
-        """The fields; servo_speed_rad_s only when set (it came after the first runs, whose files hold
-        every other field and stay as they were)."""
+        """The fields; servo_speed_rad_s and w_scale only when not the default (they came after the first
+        runs, whose files hold every other field and stay as they were)."""
         d = asdict(self)
         if d["servo_speed_rad_s"] is None:
             del d["servo_speed_rad_s"]
+        if d["w_scale"] == 1.0:
+            del d["w_scale"]
         return d
 
 
@@ -173,7 +179,7 @@ def run_episode(cfg: EpisodeConfig):
     if not 0.0 <= cfg.jitter < 1.0 or not cfg.noise2_sd >= 0.0:
         raise UsageError(f"ELM: need 0 <= jitter < 1 and noise2_sd >= 0, got {cfg.jitter!r}, {cfg.noise2_sd!r}")
     rng = np.random.default_rng(cfg.seed)
-    ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]))
+    ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]), w_scale=cfg.w_scale)
     robot = Quadruped(servo_speed_rad_s=cfg.servo_speed_rad_s)
     t1 = NORM_S
     t2 = t1 + cfg.train1_s

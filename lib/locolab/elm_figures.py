@@ -275,6 +275,51 @@ def failure_causes(summary: pd.DataFrame | None = None, variants=("paper", "serv
     return pd.DataFrame(rows)
 
 
+def tanh_saturation(task_id: str = TROT_ID, scales=(1.0, 0.5)) -> pd.DataFrame:
+    """How saturated the hidden layer of a logged run is for each scale of W_hidden: the SD of the
+    pre-activations W_hidden x + w_bias and the share of |tanh| > 0.9, over its training phase 1, with the
+    run's own hidden weights (drawn as run_episode draws them) and its normalisation (the first 5 s)."""
+    from .elm import ELMController
+    from .quadruped import ENCODERS
+    log, meta = load_run(task_id)
+    cfg = meta["config"]
+    cols = [f"enc_{e}" for e in ENCODERS]
+    norm = log.loc[log["phase"] == PHASES["norm"], cols].to_numpy(np.float64)
+    z = (log.loc[log["phase"] == PHASES["train1"], cols].to_numpy(np.float64) - norm.mean(0)) / norm.std(0)
+    rows = []
+    for sc in scales:
+        c = ELMController(cfg["H"], cfg["B"], np.random.default_rng([cfg["seed"], 1]), w_scale=sc)
+        pre = z @ c.W_hidden.T + c.w_bias
+        rows.append({"w_scale": sc, "preactivation_sd": float(pre.std()),
+                     "saturated_share": float((np.abs(np.tanh(pre)) > 0.9).mean())})
+    return pd.DataFrame(rows)
+
+
+def knee_spring_rest_rad() -> float:
+    """The angle the right hind knee's spring pulls it to (springref in models/mjcf/oncilla.xml), rad."""
+    from .quadruped import Quadruped
+    m = Quadruped().model
+    return float(m.qpos_spring[m.joint("RH_knee").qposadr[0]])
+
+
+def fixed_point_poses(summary: pd.DataFrame | None = None, tol_rad: float = 0.02) -> pd.DataFrame:
+    """Every distinct fixed_point run: the right hind leg's mean hip and knee encoder angles over the run
+    window (rad; the sweep logs keep only that leg), and whether the knee rests within tol_rad of its
+    spring's rest angle. There the cable is slack: the knee can only be pulled, so a command above that
+    angle moves nothing -- a dead zone in which the encoders, the controller's only input, stop changing."""
+    from .gait_eval import phase_window
+    s = load_summary() if summary is None else summary
+    s = unique_runs(s[s["kind"] == "fixed_point"])
+    rest = knee_spring_rest_rad()
+    rows = []
+    for r in s.itertuples():
+        w = phase_window(load_run(r.id)[0], "run")
+        knee = float(w["enc_RH_knee"].mean())
+        rows.append({"id": r.id, "hip_rad": float(w["enc_RH_hip"].mean()), "knee_rad": knee,
+                     "knee_sd_rad": float(w["enc_RH_knee"].std()), "knee_at_spring_rest": abs(knee - rest) <= tol_rad})
+    return pd.DataFrame(rows, columns=["id", "hip_rad", "knee_rad", "knee_sd_rad", "knee_at_spring_rest"])
+
+
 def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
     """Wilson score interval for k successes of n."""
     if n == 0:

@@ -50,6 +50,7 @@ SENSITIVITY = {
     "jitter-0": {"jitter": 0.0},          # a perfectly regular 8.2 ms period
     "jitter-0.05": {"jitter": 0.05},      # +-5 %
     "servo-6": {"servo_speed_rad_s": 6.0},  # the body: servos slew at most 6 rad/s (quadruped.Quadruped)
+    "whid-0.5": {"w_scale": 0.5},        # W_hidden ~ N(0, 0.5^2): the paper's "could be further optimized"
 }
 
 

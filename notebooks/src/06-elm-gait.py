@@ -78,16 +78,27 @@ print(elm_figures.heldout_rates(summary).to_string(index=False))
 # The sensitivity sweep (`exp_elm.SENSITIVITY`) trains the same H = 50, B = 5 controller on 40 seeds of its
 # own (500-539), changing one detail at a time: a cosine or an early-ending phase-2 schedule
 # (`elm.teacher_share`), three times or no input noise in phase 2, a perfectly regular or a ±5 % period.
-# `same_as_paper` counts the seeds whose outcome (stable or not) is the paper variant's. One more variant
-# changes the body, not the training: `servo-6` (below).
+# `same_as_paper` counts the seeds whose outcome (stable or not) is the paper variant's. Two more variants
+# change the body (`servo-6`, below) and the hidden layer: `whid-0.5` draws W_hidden from N(0, 0.5²)
+# instead of N(0, 1), the same draws halved. The paper names this scale as a thing that "could be further
+# optimized": with 8 standardised inputs, N(0, 1) weights give pre-activations of SD about 3, where most
+# tanh units are saturated and act as switches; halved, more of them work in their smooth range (below:
+# the trot run of seed 0, its own weights, over its first training phase).
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(elm_figures.tanh_saturation().round(3).to_string(index=False))
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print(elm_figures.sensitivity_rates(summary).to_string(index=False))
 
 # %% [markdown]
-# No detail mends the failures: no variant is stable on more seeds than the paper's reading, and ending
-# the teacher's share early (the controller alone with RLS still on for the last 4 s) is worse.
+# No detail mends the failures. Of the training details, none is stable on more seeds than the paper's
+# reading, and ending the teacher's share early (the controller alone with RLS still on for the last 4 s)
+# is worse. The halved input weights (`whid-0.5`) are stable on 37 of 40 against 35: their three failures
+# are all *no return* (the gait runs its 30 s on every seed), but the two intervals overlap, so 40 seeds
+# cannot tell the two scales apart.
 # Yet every variant changes the outcome of many seeds (`same_as_paper`), and the failed seeds differ from
 # variant to variant: *which* seed fails is fragile, *how many* fail is not. So the failure rate is not
 # an artefact of how we read the schedule, the noise or the period; it belongs to this body with a
@@ -114,6 +125,29 @@ print(elm_figures.failure_causes(summary).to_string(index=False))
 # and only 26 seeds keep their outcome). So the fall is
 # how a failure to come back shows, not why it happens: the learned cycle does not restart from rest,
 # whether or not the restart kicks the robot over. The body in every other run has no speed limit.
+
+# %% [markdown]
+# ### Where a frozen controller stops: the knee's dead zone
+# A *fixed point* failure is a robot that stands still with its motors on. Where does it stand? The sweep
+# logs keep the right hind leg's encoders; over the last 5 s of the run, every distinct fixed-point run:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+fp = elm_figures.fixed_point_poses(summary)
+print(fp.round(3).to_string(index=False))
+print(f"knee at its spring's rest angle ({elm_figures.knee_spring_rest_rad():.2f} rad, within 0.02): "
+      f"{int(fp.knee_at_spring_rest.sum())} of {len(fp)}")
+
+# %% [markdown]
+# About two thirds of them stop with the knee at the angle its spring holds it to, with the cable slack. That is a
+# property of the Oncilla's knee, which a cable can only flex and a spring extends: any command above the
+# spring's rest angle moves nothing. Once the learned outputs drift into that range, the knees stop, the
+# encoders stop changing, and a controller whose only input is those encoders has nothing left to respond
+# to. The teacher never goes there (its knee command stays at or below −0.30 rad), so nothing in training
+# tells the readout what to do in it. More than half of the fixed points elsewhere (knee flexed) are those
+# of the small controllers (H ≤ 32) of the minimal-H, minimal-B and map sweeps. This is the body's share of the failures, which the
+# paper's real robot has too; a teacher that also visits the dead zone, or a knee whose cable never goes
+# slack, would be the next things to try.
 
 # %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
