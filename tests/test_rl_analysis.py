@@ -52,7 +52,7 @@ def test_los_steers_toward_the_path():
     assert los.action(obs)[16] < 0
 
 
-@pytest.mark.parametrize("controller", ["los", "ppo-s0", "ppo4-s0"])
+@pytest.mark.parametrize("controller", ["los", "ppo-s0", "ppo4-s0", "ppo4n-s0"])
 def test_evaluation_rollout_regenerates_committed_file(tmp_path, controller):
     committed = _need(DATA / f"eval-{controller}-0.parquet")
     if controller == "los":
@@ -131,7 +131,7 @@ def test_missing_data_is_reported(tmp_path):
 def test_variant_comparison_is_the_logged_runs():
     _need(DATA / "ppo4-s0-curve.parquet")
     c = ra.variant_comparison().set_index("run")
-    assert set(c["layout"]) == {"ppo", "ppo4"} and len(c) == 6
+    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n"} and len(c) == 7
     done = ra.completion_table()
     for run, r in c.iterrows():
         curve = ra.load_curve(run)["ep_rew_mean"].to_numpy(np.float64)
@@ -165,3 +165,16 @@ def test_physics_floor_threads_each_replay_the_whole_control_sequence():
     for q in finals:
         np.testing.assert_array_equal(q, d.qpos)
     assert not np.allclose(finals[0], m.qpos0)      # the last 14 steps after the reset moved it
+
+
+def test_obs_norm_stats_are_the_models_filter():
+    from locolab import rl_training
+    z = _need(paths.MODELS / "rl" / "ppo4n-s0.zip")
+    t = ra.obs_norm_stats("ppo4n-s0")
+    fe = rl_training.load_model(z).policy.features_extractor
+    assert list(t["state"]) == ra.STATE_NAMES and len(t) == st.OBS_DIM
+    assert np.allclose(t["sd"] ** 2, fe.var.numpy()) and np.allclose(t["mean"], fe.mean.numpy())
+    # every rollout but the last is in the statistics (the last one is trained on with the filter before it)
+    assert t["observations"].iloc[0] == ra.load_run("ppo4n-s0")["steps"] - 2048
+    with pytest.raises(DataMissing, match="no observation filter"):
+        ra.obs_norm_stats("ppo4-s0")

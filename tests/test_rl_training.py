@@ -33,9 +33,11 @@ def _same_outputs(tmp_path, a, b):
     assert _sha(tmp_path / "models" / f"{a}.zip") == _sha(tmp_path / "models" / f"{b}.zip")
 
 
-@pytest.mark.parametrize("algo, total, every", [("ppo", 4096, 2048), ("td3", 1000, 500)])
-def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every):
-    kw = dict(total_timesteps=total, checkpoint_every=every, hp_overrides=SMALL_BUFFER if algo != "ppo" else None)
+@pytest.mark.parametrize("algo, total, every, hp", [("ppo", 4096, 2048, None), ("td3", 1000, 500, SMALL_BUFFER),
+                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppo4n"][1])])
+def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every, hp):
+    """ppo4n: the running observation statistics are in the checkpoint too."""
+    kw = dict(total_timesteps=total, checkpoint_every=every, hp_overrides=hp)
     a = _run(tmp_path, algo, "a", **kw)
     killed = _run(tmp_path, algo, "b", kill_after_checkpoint=every, **kw)
     assert killed["killed"] and killed["steps"] < total
@@ -45,6 +47,9 @@ def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every
     b = _run(tmp_path, algo, "b", **kw)
     assert b["resumed_from"] == every and a["steps"] == b["steps"] == total
     _same_outputs(tmp_path, "a", "b")
+    if hp and hp.get("obs_norm"):   # the statistics of the rollouts before the last one (4096 - 2048 steps)
+        fe = rt.load_model(tmp_path / "models" / "b.zip", "ppo").policy.features_extractor
+        assert fe.count.item() == pytest.approx(total - 2048, abs=1e-3) and (fe.var.numpy() != 1.0).all()
 
 
 def test_lr_schedule_switches_at_three_quarters():
@@ -64,7 +69,7 @@ def test_hyperparameter_files_hold_the_papers_settings():
 
 
 @pytest.mark.parametrize("task, algo, steps", [("ppo-s0", "ppo", 4096), ("ppo4-s0", "ppo", 4096),
-                                               ("sac-s0", "sac", 2000)])
+                                               ("ppo4n-s0", "ppo", 4096), ("sac-s0", "sac", 2000)])
 def test_slice_matches_committed_run(tmp_path, task, algo, steps):
     """The first `steps` of the committed 10^6-step run, regenerated: the same logged values."""
     committed = DATA / f"{task}-curve.parquet"

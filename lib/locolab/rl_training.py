@@ -70,7 +70,9 @@ def fingerprint(algo: str) -> str:
 
 
 # Run variants beyond the paper's settings: task-id prefix -> (algorithm, overrides of its YAML settings)
-VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512})}    # four environments x 512 = 2048-step rollouts
+VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environments x 512 = 2048-step rollouts
+            # ... and observations standardised by their running statistics, as the original PPO code did
+            "ppo4n": ("ppo", {"n_envs": 4, "n_steps": 512, "obs_norm": True})}
 
 
 def algo_of(name: str) -> str:
@@ -207,12 +209,16 @@ def _speed_settings() -> None:
 def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     import torch
     from stable_baselines3.common.noise import NormalActionNoise
-    skip = {"algo", "total_timesteps", "n_envs", "lr", "net_arch", "activation", "log_every", "action_noise_sigma"}
+    skip = {"algo", "total_timesteps", "n_envs", "lr", "net_arch", "activation", "log_every", "action_noise_sigma",
+            "obs_norm"}
     kwargs = {k: v for k, v in hp.items() if k not in skip}
     lr = hp["lr"]
     kwargs["learning_rate"] = StepLR(lr["initial"], lr["final"], lr["switch_at"], hp["total_timesteps"])
     act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[hp["activation"]]
     kwargs["policy_kwargs"] = {"net_arch": list(hp["net_arch"]), "activation_fn": act}
+    if hp.get("obs_norm"):
+        from .obs_norm import RunningObsNorm
+        kwargs["policy_kwargs"]["features_extractor_class"] = RunningObsNorm
     if "action_noise_sigma" in hp:
         n = venv.action_space.shape[0]
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n), hp["action_noise_sigma"] * np.ones(n))
@@ -296,6 +302,7 @@ def _callback(hp, ckpt: Path, checkpoint_every: int, extra: dict, stop_at: int |
     class Track(BaseCallback):
         killed = False
         budget_hit = False
+        pending_obs = None      # the last rollout's observations, for the running normalisation (obs_norm)
 
         def _row(self):
             buf = self.model.ep_info_buffer
@@ -305,6 +312,9 @@ def _callback(hp, ckpt: Path, checkpoint_every: int, extra: dict, stop_at: int |
                                             float(np.mean([e["l"] for e in buf])), len(self_extra["episodes"])))
 
         def _on_rollout_start(self) -> None:
+            if Track.pending_obs is not None:       # before the checkpoint, so that it holds the update
+                self.model.policy.features_extractor.update(Track.pending_obs)
+                Track.pending_obs = None
             if self.num_timesteps >= extra["next_ckpt"]:
                 extra["wall_s"] += time.perf_counter() - t_start[0]
                 t_start[0] = time.perf_counter()
@@ -333,6 +343,8 @@ def _callback(hp, ckpt: Path, checkpoint_every: int, extra: dict, stop_at: int |
         def _on_rollout_end(self) -> None:
             if log_every == "rollout":
                 self._row()
+            if hp.get("obs_norm"):
+                Track.pending_obs = self.model.rollout_buffer.observations.copy()
 
     return Track()
 

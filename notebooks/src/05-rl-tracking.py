@@ -219,6 +219,40 @@ print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
 # the bench's ratio, taken in one run, compares the speeds.
 
 # %% [markdown]
+# ## Beyond the paper: PPO with the original PPO code's observation filter
+# The paper takes its hyperparameters from the original PPO study. That study's code (OpenAI baselines'
+# ppo1) also standardised every observation by its running mean and SD and clipped it to ±5, a step
+# stable-baselines3's PPO leaves out. Without it our policy sees its tracking errors as small numbers
+# beside the serpenoid coefficients (the filter's statistics are printed below: over training e_x has an SD
+# of 0.08 m, the α and β mostly 0.15–0.3 rad). `ppo4n-s0` is `ppo4-s0` (the same seed, four environments ×
+# 512) with that filter (`locolab.obs_norm`). The statistics change once per rollout, from the rollout
+# before, so a rollout is collected and trained on with the same filter. They are saved in the model file.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+pair = ["ppo4-s0", "ppo4n-s0"]
+print(cmp_.set_index("run").loc[pair].drop(columns="hours_per_1e6_steps").round(3).to_string())
+e4 = err[err.controller.isin(["ppo"] + pair)].pivot(index="trajectory", columns="controller",
+                                                   values=["max_err_x_m", "max_err_y_m"])
+e4[("max_err_x_m", "paper")] = err[err.controller == "ppo"].set_index("trajectory").paper_max_err_x_m
+e4[("max_err_y_m", "paper")] = err[err.controller == "ppo"].set_index("trajectory").paper_max_err_y_m
+print(e4.sort_index(axis=1).round(3).to_string())
+print(done[done.controller.isin(["ppo-s0"] + pair)].round(2).to_string(index=False))
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(ra.obs_norm_stats("ppo4n-s0").round(3).to_string(index=False))
+
+# %% [markdown]
+# By its returns the filter helps. `ppo4n-s0` has the highest mean training reward of the PPO runs above
+# (the paper's PPO: −18.1), reaches the end of all four test trajectories, and has the best return of
+# ppo-s0, ppo4-s0 and itself on each of them (`return` in the completion table). It does not bring the
+# maximum errors under the paper's, though. Its x errors are the smallest of the three runs on 0° and on
+# the combined path, yet above the paper's on all four, and its y errors are larger than ppo-s0's. The
+# return of eq. 6 weighs e_d² over a whole rollout, while the maximum is a single worst step. With one seed
+# this is a direction, not a result: the spread over seeds (above) is as large as the differences.
+
+# %% [markdown]
 # ## What differs from the paper, and why
 # - **Simulator and robot**: MuJoCo instead of Webots; segment length, radius, servo gains and friction
 #   are ours (the paper gives only the masses and the 64 ms step). Anisotropic friction is what makes a
