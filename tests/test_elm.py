@@ -424,8 +424,9 @@ def test_w_scale_scales_the_same_draws_and_is_recorded_only_when_set():
     assert np.array_equal(b.W_hidden, 0.5 * a.W_hidden) and np.array_equal(b.w_bias, a.w_bias)
     assert "w_scale" not in EpisodeConfig().to_dict()
     assert EpisodeConfig(w_scale=0.5).to_dict()["w_scale"] == 0.5
-    with pytest.raises(errors.UsageError, match="w_scale"):
-        ELMController(50, 5, np.random.default_rng(3), w_scale=0.0)
+    for bad in (0.0, None, float("nan")):
+        with pytest.raises(errors.UsageError, match="w_scale"):
+            ELMController(50, 5, np.random.default_rng(3), w_scale=bad)
 
 
 def test_failure_causes_are_the_summary_counts():
@@ -456,7 +457,8 @@ def test_fixed_point_poses_are_the_logged_run_windows():
     assert len(f) == len(unique_runs(s[s["kind"] == "fixed_point"])) > 0
     r = f.iloc[-1]
     w = phase_window(load_run(r["id"])[0], "run")
-    assert r["knee_rad"] == pytest.approx(w["enc_RH_knee"].mean()) and r["hip_rad"] == pytest.approx(w["enc_RH_hip"].mean())
+    assert r["knee_rad"] == pytest.approx(w["enc_RH_knee"].mean())
+    assert r["hip_rad"] == pytest.approx(w["enc_RH_hip"].mean())
     knee_class = ET.parse(paths.MJCF / "oncilla.xml").find(".//default[@class='knee']/joint")
     rest = float(knee_class.get("springref"))
     assert knee_spring_rest_rad() == pytest.approx(rest)
@@ -469,3 +471,5 @@ def test_smaller_input_weights_saturate_fewer_units():
     t = tanh_saturation(scales=(0.25, 0.5, 1.0))
     assert (np.diff(t["saturated_share"]) > 0).all() and (np.diff(t["preactivation_sd"]) > 0).all()
     assert 2.5 < t["preactivation_sd"].iloc[-1] < 4.0      # the notebook's "SD about 3" for N(0, 1) weights
+    with pytest.raises(errors.DataMissing, match="full log"):
+        tanh_saturation("trot-H50-B5-T10-s1")

@@ -52,6 +52,12 @@ def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every
         assert fe.count.item() == pytest.approx(total - 2048, abs=1e-3) and (fe.var.numpy() != 1.0).all()
 
 
+def test_obs_norm_is_refused_for_off_policy_algorithms(tmp_path):
+    from locolab.errors import UsageError
+    with pytest.raises(UsageError, match="PPO only"):
+        _run(tmp_path, "td3", "x", total_timesteps=200, hp_overrides=dict(SMALL_BUFFER, obs_norm=True))
+
+
 def test_lr_schedule_switches_at_three_quarters():
     s = rt.StepLR(3e-4, 3e-5, 750_000, 1_000_000)
     assert s(1.0) == 3e-4 and s(0.26) == 3e-4 and s(0.25) == 3e-5 and s(0.0) == 3e-5

@@ -69,7 +69,7 @@ class ELMController:
                  n_out: int = N_MOTORS, kernel: str = "packed", w_scale: float = 1.0):
         self.H, self.B = check_sizes(H, B)
         self.n_in, self.n_out = n_in, n_out
-        if not (np.isfinite(w_scale) and w_scale > 0):
+        if not (isinstance(w_scale, (int, float, np.floating)) and np.isfinite(w_scale) and w_scale > 0):
             raise UsageError(f"ELM: the input weight scale w_scale must be > 0, got {w_scale!r}")
         # w_scale != 1 (beyond the paper): W_hidden ~ N(0, w_scale^2), the same draws scaled (x 1.0 is exact)
         self.W_hidden = rng.standard_normal((self.H, n_in)) * w_scale

@@ -276,14 +276,19 @@ def failure_causes(summary: pd.DataFrame | None = None, variants=("paper", "serv
 
 
 def tanh_saturation(task_id: str = TROT_ID, scales=(1.0, 0.5)) -> pd.DataFrame:
-    """How saturated the hidden layer of a logged run is for each scale of W_hidden: the SD of the
-    pre-activations W_hidden x + w_bias and the share of |tanh| > 0.9, over its training phase 1, with the
-    run's own hidden weights (drawn as run_episode draws them) and its normalisation (the first 5 s)."""
+    """How saturated the hidden layer of a logged run is for each scale of W_hidden (the N(0, 1) draws
+    times `scale`): the SD of the pre-activations W_hidden x + w_bias (x: the standardised encoders, no
+    noise; dimensionless) and the share of unit-samples with |tanh| > 0.9, over training phase 1, with the
+    run's own draws (as run_episode draws them) and normalisation (its first 5 s). Needs a full log (seed 0
+    of trot or walk): the sweep logs keep only one leg."""
     from .elm import ELMController
+    from .errors import DataMissing
     from .quadruped import ENCODERS
     log, meta = load_run(task_id)
     cfg = meta["config"]
     cols = [f"enc_{e}" for e in ENCODERS]
+    if not set(cols) <= set(log.columns):
+        raise DataMissing(f"{task_id}: its log keeps only some encoders; tanh_saturation needs a full log")
     norm = log.loc[log["phase"] == PHASES["norm"], cols].to_numpy(np.float64)
     z = (log.loc[log["phase"] == PHASES["train1"], cols].to_numpy(np.float64) - norm.mean(0)) / norm.std(0)
     rows = []

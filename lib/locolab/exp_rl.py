@@ -30,7 +30,7 @@ def tasks(quick: bool) -> list[dict]:
     out += [{"id": f"{a}-s0", "algo": a, "seed": 0} for a in OFF_POLICY]
     # beyond the paper: PPO with four environments x 512 steps (faster; does it learn as well?)
     for v, (algo, hp) in VARIANTS.items():
-        out += [{"id": f"{v}-s{s}", "algo": algo, "seed": s, "hp": hp} for s in VARIANT_SEEDS[v]]
+        out += [{"id": f"{v}-s{s}", "algo": algo, "seed": s, "hp": hp} for s in VARIANT_SEEDS.get(v, PPO_SEEDS)]
     for t in out:
         t["steps"] = QUICK_STEPS[t["algo"]] if quick else 1_000_000
     return out

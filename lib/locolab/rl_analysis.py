@@ -514,11 +514,11 @@ STATE_NAMES = ([f"alpha_{i}" for i in range(1, 9)] + [f"beta_{i}" for i in range
 
 def obs_norm_stats(run: str, models_dir: Path = MODELS) -> pd.DataFrame:
     """The observation filter of a normalised run (ppo4n) at the end of its training: per state entry the
-    running mean and SD (m or rad) it divides by, and the number of observations they cover."""
+    running mean and SD it divides by (m for e_d, e_x, e_y; rad for the others), and the number of
+    observations they cover."""
     from .rl_training import load_model
     fe = load_model(_need(Path(models_dir) / f"{run}.zip")).policy.features_extractor
     if not hasattr(fe, "var"):
         raise DataMissing(f"{run}: its policy has no observation filter (only the ppo4n runs have one)")
     return pd.DataFrame({"state": STATE_NAMES, "mean": fe.mean.numpy(), "sd": np.sqrt(fe.var.numpy()),
                          "observations": int(round(fe.count.item()))})
-

@@ -35,7 +35,7 @@ import pandas as pd
 import yaml
 
 from . import logs, paths
-from .errors import LogError
+from .errors import LogError, UsageError
 from .snake_tracking import OBS_DIM, SnakeTrackingEnv
 
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
@@ -217,6 +217,8 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[hp["activation"]]
     kwargs["policy_kwargs"] = {"net_arch": list(hp["net_arch"]), "activation_fn": act}
     if hp.get("obs_norm"):
+        if hp["algo"] != "PPO":     # the filter is updated from PPO's rollout buffer
+            raise UsageError(f"obs_norm is implemented for PPO only, not {hp['algo']}")
         from .obs_norm import RunningObsNorm
         kwargs["policy_kwargs"]["features_extractor_class"] = RunningObsNorm
     if "action_noise_sigma" in hp:

@@ -80,10 +80,12 @@ print(elm_figures.heldout_rates(summary).to_string(index=False))
 # (`elm.teacher_share`), three times or no input noise in phase 2, a perfectly regular or a ±5 % period.
 # `same_as_paper` counts the seeds whose outcome (stable or not) is the paper variant's. Two more variants
 # change the body (`servo-6`, below) and the hidden layer: `whid-0.5` draws W_hidden from N(0, 0.5²)
-# instead of N(0, 1), the same draws halved. The paper names this scale as a thing that "could be further
-# optimized": with 8 standardised inputs, N(0, 1) weights give pre-activations of SD about 3, where most
-# tanh units are saturated and act as switches; halved, more of them work in their smooth range (below:
-# the trot run of seed 0, its own weights, over its first training phase).
+# instead of N(0, 1), the same draws halved (w_bias unchanged). The paper notes that W_hidden and w_bias
+# were "arbitrarily sampled from a standard normal distribution", so that memory and nonlinearity "could be
+# further optimized"; the input weights' scale is the simplest such knob. With 8 standardised inputs, N(0, 1)
+# weights give pre-activations of SD about 3, where two thirds of the tanh outputs are saturated
+# (|tanh| > 0.9) and the units act as switches; halved, more of them work in their smooth range (below: the
+# trot run of seed 0, its own weights and normalisation, over its first training phase, without the noise).
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -139,15 +141,16 @@ print(f"knee at its spring's rest angle ({elm_figures.knee_spring_rest_rad():.2f
       f"{int(fp.knee_at_spring_rest.sum())} of {len(fp)}")
 
 # %% [markdown]
-# About two thirds of them stop with the knee at the angle its spring holds it to, with the cable slack. That is a
-# property of the Oncilla's knee, which a cable can only flex and a spring extends: any command above the
-# spring's rest angle moves nothing. Once the learned outputs drift into that range, the knees stop, the
-# encoders stop changing, and a controller whose only input is those encoders has nothing left to respond
-# to. The teacher never goes there (its knee command stays at or below −0.30 rad), so nothing in training
-# tells the readout what to do in it. More than half of the fixed points elsewhere (knee flexed) are those
-# of the small controllers (H ≤ 32) of the minimal-H, minimal-B and map sweeps. This is the body's share of the failures, which the
-# paper's real robot has too; a teacher that also visits the dead zone, or a knee whose cable never goes
-# slack, would be the next things to try.
+# About two thirds of them stop with the knee at the angle its spring holds it to, with the cable slack.
+# That is a property of the Oncilla's knee, which a cable can only flex and a spring extends: any command
+# above the spring's rest angle moves nothing. There a small change of the learned outputs changes nothing
+# the encoders can see, so the loop through the knee has no gain left to push the robot back into its
+# cycle. The teacher never goes there (its knee command stays at or below −0.30 rad), so nothing in training
+# tells the readout what to do in that range. The dead zone is not the only way to freeze: the other third
+# stop with the knee flexed, more than half of them the small controllers (H ≤ 32) of the minimal-H,
+# minimal-B and map sweeps. But it is the commonest, and the paper's real robot has the same kind of knee. A
+# teacher that also visits the dead zone, or a knee whose cable never goes slack, would be the next things
+# to try.
 
 # %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
