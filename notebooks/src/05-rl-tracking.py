@@ -222,15 +222,14 @@ print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
 # ## Beyond the paper: PPO with the original PPO code's observation filter
 # The paper takes its hyperparameters from the original PPO study. That study's code (OpenAI baselines'
 # ppo1) also standardised every observation by its running mean and SD and clipped it to ±5, a step
-# stable-baselines3's PPO leaves out. Without it our policy sees its tracking errors as small numbers
-# beside the serpenoid coefficients (the filter's statistics are printed below: over training e_x has an SD
-# of 0.08 m, the α and β mostly 0.15–0.3 rad). `ppo4n-s0` is `ppo4-s0` (the same seed, four environments ×
-# 512) with that filter (`locolab.obs_norm`). The statistics change once per rollout, from the rollout
+# stable-baselines3's PPO leaves out. Without it the policy's inputs have very different offsets: over
+# training e_x is 0.11 ± 0.08 m while the β sit near 1.1 rad (the filter's statistics are printed below). `ppo4n-s0` is `ppo4-s0` (the same seed, four environments ×
+# 512) with that filter (`locolab.obs_norm`), and `ppo4n-s1` is seed 1 of it. The statistics change once per rollout, from the rollout
 # before, so a rollout is collected and trained on with the same filter. They are saved in the model file.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-pair = ["ppo4-s0", "ppo4n-s0"]
+pair = ["ppo4-s0", "ppo4n-s0", "ppo4n-s1"]
 print(cmp_.set_index("run").loc[pair].drop(columns="hours_per_1e6_steps").round(3).to_string())
 e4 = err[err.controller.isin(["ppo"] + pair)].pivot(index="trajectory", columns="controller",
                                                    values=["max_err_x_m", "max_err_y_m"])
@@ -241,17 +240,19 @@ print(done[done.controller.isin(["ppo-s0"] + pair)].round(2).to_string(index=Fal
 
 # %%
 # NBVAL_CHECK_OUTPUT
+print(ra.seed_spread(prefix="ppo4n").round(3).to_string(index=False))
 print(ra.obs_norm_stats("ppo4n-s0").round(3).to_string(index=False))
 
 # %% [markdown]
-# By its returns the filter helps. `ppo4n-s0` has the highest mean training reward of the PPO runs above
-# (the paper's PPO: −18.1), reaches the end of all four test trajectories, and has the best return of
-# ppo-s0, ppo4-s0 and itself on each of them (`return` in the completion table). It does not bring the
-# maximum errors under the paper's, though. Its x errors are the smallest of the three runs on 0° and on
-# the combined path, yet above the paper's on all four, and its y errors are larger than ppo-s0's. The
-# return of eq. 6 weighs e_d² over a whole rollout, while the maximum is a single worst step. With one seed
-# this is a direction, not a result: the spread over seeds (above) is as large as the differences.
-
+# The filter helps PPO learn. Over its two seeds the mean training reward is −22.8 (SD 2.2), against
+# −30.7 for the same layout without it and −28.6 for the paper's layout (the means over their three seeds,
+# above; the paper's Table 2 gives −18.1 for its PPO). Both filtered runs reach the end of all four test
+# trajectories. `ppo4n-s1` is the first of our runs to stay under the paper's maximum errors, x and y, on a
+# rollout that reaches the end: on 0° and on +22.5° (x 0.098 against 0.099 there, a millimetre). Its x errors stay above the paper's on −22.5°
+# and on the combined path, and `ppo4n-s0` is above in x on all four. So the filter brings PPO to the
+# paper's level on some trajectories, not all. The reported PPO (Table 2, the `ppo` rows of the error
+# table) stays `ppo-s0`, with the paper's settings as stable-baselines3 reads them, chosen before training.
+# The filtered runs came after it, so they are a second experiment, not a better pick of the first.
 # %% [markdown]
 # ## What differs from the paper, and why
 # - **Simulator and robot**: MuJoCo instead of Webots; segment length, radius, servo gains and friction
