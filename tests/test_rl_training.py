@@ -48,7 +48,9 @@ def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every
     assert b["resumed_from"] == every and a["steps"] == b["steps"] == total
     _same_outputs(tmp_path, "a", "b")
     if hp and hp.get("obs_norm"):   # the statistics of the rollouts before the last one (4096 - 2048 steps)
-        fe = rt.load_model(tmp_path / "models" / "b.zip", "ppo").policy.features_extractor
+        with warnings.catch_warnings():       # a zip outside models/ warns; this one is the test's own
+            warnings.simplefilter("ignore")
+            fe = rt.load_model(tmp_path / "models" / "b.zip", "ppo").policy.features_extractor
         assert fe.count.item() == pytest.approx(total - 2048, abs=1e-3) and (fe.var.numpy() != 1.0).all()
 
 
