@@ -290,11 +290,12 @@ def tanh_saturation(task_id: str = TROT_ID, scales=(1.0, 0.5)) -> pd.DataFrame:
     if not set(cols) <= set(log.columns):
         raise DataMissing(f"{task_id}: its log keeps only some encoders; tanh_saturation needs a full log")
     norm = log.loc[log["phase"] == PHASES["norm"], cols].to_numpy(np.float64)
-    z = (log.loc[log["phase"] == PHASES["train1"], cols].to_numpy(np.float64) - norm.mean(0)) / norm.std(0)
+    train1 = log.loc[log["phase"] == PHASES["train1"], cols].to_numpy(np.float64)
     rows = []
     for sc in scales:
         c = ELMController(cfg["H"], cfg["B"], np.random.default_rng([cfg["seed"], 1]), w_scale=sc)
-        pre = z @ c.W_hidden.T + c.w_bias
+        c.set_normalization(norm, f"{task_id} normalisation phase")
+        pre = ((train1 - c.mean) / c.sd) @ c.W_hidden.T + c.w_bias
         rows.append({"w_scale": sc, "preactivation_sd": float(pre.std()),
                      "saturated_share": float((np.abs(np.tanh(pre)) > 0.9).mean())})
     return pd.DataFrame(rows)
@@ -302,8 +303,8 @@ def tanh_saturation(task_id: str = TROT_ID, scales=(1.0, 0.5)) -> pd.DataFrame:
 
 def knee_spring_rest_rad() -> float:
     """The angle the right hind knee's spring pulls it to (springref in models/mjcf/oncilla.xml), rad."""
-    from .quadruped import Quadruped
-    m = Quadruped().model
+    from .quadruped import load_model
+    m = load_model()
     return float(m.qpos_spring[m.joint("RH_knee").qposadr[0]])
 
 
