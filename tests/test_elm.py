@@ -208,7 +208,9 @@ def test_committed_episode_timing_and_phases():
 
 @pytest.mark.parametrize("task_id", ["trot-H50-B5-T10-s0", "map-H12-B2-T10-s1",
                                      "sensitivity-servo-6-H50-B5-T10-s500",
-                                     "sensitivity-whid-0.5-H50-B5-T10-s501"])
+                                     "sensitivity-whid-0.5-H50-B5-T10-s501",
+                                     "sensitivity-teacher-knee-0.22-H50-B5-T10-s502",
+                                     "sensitivity-knee-pretension-H50-B5-T10-s503"])
 def test_regenerated_task_matches_committed_bytes(tmp_path, task_id):
     committed = DATA / "runs" / f"{task_id}.parquet"
     _need(committed)
@@ -429,6 +431,41 @@ def test_w_scale_scales_the_same_draws_and_is_recorded_only_when_set():
             ELMController(50, 5, np.random.default_rng(3), w_scale=bad)
 
 
+def test_knee_variants_change_the_teacher_and_the_springs_and_are_recorded_only_when_set():
+    from locolab.elm import EpisodeConfig, run_episode
+    from locolab.quadruped import KNEE_ACT, LEGS, Quadruped, set_knee_spring, load_model
+    d = EpisodeConfig().to_dict()
+    assert "knee_stance_rad" not in d and "knee_spring" not in d
+    assert EpisodeConfig(knee_stance_rad=-0.22).to_dict()["knee_stance_rad"] == -0.22
+    assert EpisodeConfig(knee_spring=(-0.05, 10.0)).to_dict()["knee_spring"] == [-0.05, 10.0]
+    short = dict(train1_s=0.5, train2_s=0.5, run_s=0.2, cut_s=0.1, recover_s=0.1, qpos_every=0, seed=3)
+    base, _, _ = run_episode(EpisodeConfig(**short))
+    hi, _, _ = run_episode(EpisodeConfig(**short, knee_stance_rad=-0.22))
+    knees = [f"teach_{leg}_knee" for leg in LEGS]
+    # the teacher's knee command is its stance angle minus the lift: moved by exactly 0.08 rad
+    np.testing.assert_allclose(hi[knees].to_numpy() - base[knees].to_numpy(), 0.08, atol=1e-12)
+    q = Quadruped(knee_spring=(-0.05, 10.0))
+    for leg in LEGS:
+        j = q.model.joint(f"{leg}_knee")
+        assert q.model.qpos_spring[j.qposadr[0]] == -0.05 and q.model.jnt_stiffness[j.id] == 10.0
+    # with the pretensioned spring, a knee commanded to -0.2 rad is held by the cable (it pulls), while the
+    # MJCF spring (rest -0.25) leaves the cable slack there
+    pulls = []
+    for ks in (None, (-0.05, 10.0)):
+        r = Quadruped(knee_spring=ks)
+        r.model.opt.gravity[:] = 0.0             # no load on the legs
+        u = np.zeros(12)
+        u[KNEE_ACT] = -0.2
+        for _ in range(200):
+            r.command(u)
+            r.advance(0.005)
+        pulls.append(float(r.data.actuator_force[KNEE_ACT].min()))
+    assert pulls[0] == pytest.approx(0.0, abs=1e-9) and pulls[1] < -0.5
+    for bad in ((0.5, 10.0), (-0.05, 0.0), (float("nan"), 10.0)):
+        with pytest.raises(ValueError, match="knee spring"):
+            set_knee_spring(load_model(), *bad)
+
+
 def test_failure_causes_are_the_summary_counts():
     from locolab.elm_figures import failure_causes
     from locolab.exp_elm import load_summary
@@ -462,7 +499,9 @@ def test_fixed_point_poses_are_the_logged_run_windows():
     knee_class = ET.parse(paths.MJCF / "oncilla.xml").find(".//default[@class='knee']/joint")
     rest = float(knee_class.get("springref"))
     assert knee_spring_rest_rad() == pytest.approx(rest)
-    assert (f["knee_at_spring_rest"] == ((f["knee_rad"] - rest).abs() <= 0.02)).all()
+    rests = [-0.05 if i.startswith("sensitivity-knee-pretension-") else rest for i in f["id"]]
+    assert f["spring_rest_rad"].tolist() == pytest.approx(rests)
+    assert (f["knee_at_spring_rest"] == ((f["knee_rad"] - f["spring_rest_rad"]).abs() <= 0.02)).all()
 
 
 def test_smaller_input_weights_saturate_fewer_units():
@@ -473,3 +512,24 @@ def test_smaller_input_weights_saturate_fewer_units():
     assert 2.5 < t["preactivation_sd"].iloc[-1] < 4.0      # the notebook's "SD about 3" for N(0, 1) weights
     with pytest.raises(errors.DataMissing, match="full log"):
         tanh_saturation("trot-H50-B5-T10-s1")
+
+
+def test_leg_stalls_are_the_run_windows_where_the_hip_stops():
+    from locolab.elm import PHASES
+    from locolab.elm_figures import knee_spring_rest_rad, leg_stalls
+    from locolab.exp_elm import load_run
+    from locolab.gait_eval import phase_window
+    _need(DATA / "runs" / "trot-H50-B5-T10-s4.parquet")
+    assert len(leg_stalls("trot-H50-B5-T10-s0")) == 0
+    st = leg_stalls("trot-H50-B5-T10-s4")
+    assert len(st) > 0
+    log = load_run("trot-H50-B5-T10-s4")[0]
+    ref = phase_window(log, "train1")["enc_RH_hip"].std()
+    run = log[log["phase"] == PHASES["run"]]
+    t = run["time_s"].to_numpy() - run["time_s"].iloc[0]
+    for r in st.itertuples():
+        w = run[(t >= r.run_s) & (t < r.run_s + 1.0)]
+        assert w["enc_RH_hip"].std() / ref == pytest.approx(r.hip_sd_ratio) and r.hip_sd_ratio < 0.3
+        assert r.knee_minus_rest_rad == pytest.approx(w["enc_RH_knee"].mean() - knee_spring_rest_rad())
+    # a stricter threshold finds a subset of the windows
+    assert set(leg_stalls("trot-H50-B5-T10-s4", frac=0.05)["run_s"]) < set(st["run_s"])

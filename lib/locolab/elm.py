@@ -16,7 +16,7 @@ by the sensitivity sweep (exp_elm.SENSITIVITY).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, asdict
+from dataclasses import dataclass, asdict, replace
 
 import numpy as np
 import pandas as pd
@@ -156,15 +156,20 @@ class EpisodeConfig:
     noise2_sd: float = NOISE_SD  # input noise SD in training phase 2 (phase 1: always NOISE_SD)
     servo_speed_rad_s: float | None = None   # the robot's servo speed limit (Quadruped); None: none
     w_scale: float = 1.0         # W_hidden ~ N(0, w_scale^2); the paper: 1
+    knee_stance_rad: float | None = None     # the teacher's stance knee command (rad); None: the gait's (-0.30)
+    knee_spring: tuple | None = None         # (rest angle rad, stiffness N m/rad) of the knee springs; None: the MJCF's
 
     def to_dict(self) -> dict:
-        """The fields; servo_speed_rad_s and w_scale only when not the default (they came after the first
-        runs, whose files hold every other field and stay as they were)."""
+        """The fields; servo_speed_rad_s, w_scale, knee_stance_rad and knee_spring only when not the default
+        (they came after the first runs, whose files hold every other field and stay as they were)."""
         d = asdict(self)
-        if d["servo_speed_rad_s"] is None:
-            del d["servo_speed_rad_s"]
+        for k in ("servo_speed_rad_s", "knee_stance_rad", "knee_spring"):
+            if d[k] is None:
+                del d[k]
         if d["w_scale"] == 1.0:
             del d["w_scale"]
+        if "knee_spring" in d:
+            d["knee_spring"] = list(d["knee_spring"])
         return d
 
 
@@ -175,12 +180,14 @@ def run_episode(cfg: EpisodeConfig):
     if cfg.gait not in GAITS:
         raise UsageError(f"unknown gait {cfg.gait!r} (known: {sorted(GAITS)})")
     gait = GAITS[cfg.gait]
+    if cfg.knee_stance_rad is not None:
+        gait = replace(gait, knee_stance_rad=float(cfg.knee_stance_rad))
     teacher_share(0.0, cfg.mix)                     # an unknown schedule fails before the episode
     if not 0.0 <= cfg.jitter < 1.0 or not cfg.noise2_sd >= 0.0:
         raise UsageError(f"ELM: need 0 <= jitter < 1 and noise2_sd >= 0, got {cfg.jitter!r}, {cfg.noise2_sd!r}")
     rng = np.random.default_rng(cfg.seed)
     ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]), w_scale=cfg.w_scale)
-    robot = Quadruped(servo_speed_rad_s=cfg.servo_speed_rad_s)
+    robot = Quadruped(servo_speed_rad_s=cfg.servo_speed_rad_s, knee_spring=cfg.knee_spring)
     t1 = NORM_S
     t2 = t1 + cfg.train1_s
     t3 = t2 + cfg.train2_s

@@ -311,19 +311,50 @@ def knee_spring_rest_rad() -> float:
 def fixed_point_poses(summary: pd.DataFrame | None = None, tol_rad: float = 0.02) -> pd.DataFrame:
     """Every distinct fixed_point run: the right hind leg's mean hip and knee encoder angles over the run
     window (rad; the sweep logs keep only that leg), and whether the knee rests within tol_rad of its
-    spring's rest angle. There the cable is slack: the knee can only be pulled, so a command above that
+    spring's rest angle (that run's: `spring_rest_rad`). There the cable is slack: the knee can only be pulled, so a command above that
     angle moves nothing -- a dead zone in which the encoders, the controller's only input, stop changing."""
     from .gait_eval import phase_window
     s = load_summary() if summary is None else summary
     s = unique_runs(s[s["kind"] == "fixed_point"])
-    rest = knee_spring_rest_rad()
     rows = []
     for r in s.itertuples():
+        rest = spring_rest_rad(r.variant)
         w = phase_window(load_run(r.id)[0], "run")
         knee = float(w["enc_RH_knee"].mean())
         rows.append({"id": r.id, "hip_rad": float(w["enc_RH_hip"].mean()), "knee_rad": knee,
-                     "knee_sd_rad": float(w["enc_RH_knee"].std()), "knee_at_spring_rest": abs(knee - rest) <= tol_rad})
-    return pd.DataFrame(rows, columns=["id", "hip_rad", "knee_rad", "knee_sd_rad", "knee_at_spring_rest"])
+                     "knee_sd_rad": float(w["enc_RH_knee"].std()), "spring_rest_rad": rest,
+                     "knee_at_spring_rest": abs(knee - rest) <= tol_rad})
+    return pd.DataFrame(rows, columns=["id", "hip_rad", "knee_rad", "knee_sd_rad", "spring_rest_rad",
+                                       "knee_at_spring_rest"])
+
+
+def spring_rest_rad(variant: str | None = "paper") -> float:
+    """The knee springs' rest angle (rad) a run of this variant had: the MJCF's, unless the sensitivity
+    variant sets its own (knee-pretension)."""
+    ks = SENSITIVITY.get(variant if isinstance(variant, str) else "paper", {}).get("knee_spring")
+    return float(ks[0]) if ks is not None else knee_spring_rest_rad()
+
+
+def leg_stalls(task_id: str, window_s: float = 1.0, frac: float = 0.3) -> pd.DataFrame:
+    """Where the right hind leg stops during the 30 s run: the run phase cut into window_s windows (s); a
+    window stalls when the hip encoder's SD in it is below frac of its SD over the reference window (the
+    last 5 s of training phase 1). One row per stalled window: its start (s into the run), the hip's SD
+    ratio and the knee's mean angle (rad), beside the knee spring's rest angle."""
+    from .gait_eval import phase_window
+    log = load_run(task_id)[0]
+    ref_sd = float(phase_window(log, "train1")["enc_RH_hip"].std())
+    run = log[log["phase"] == PHASES["run"]]
+    t = run["time_s"].to_numpy() - float(run["time_s"].iloc[0])
+    rest = knee_spring_rest_rad()
+    rows = []
+    for k in range(int(np.floor(t[-1] / window_s))):
+        w = run[(t >= k * window_s) & (t < (k + 1) * window_s)]
+        ratio = float(w["enc_RH_hip"].std()) / ref_sd
+        if ratio < frac:
+            knee = float(w["enc_RH_knee"].mean())
+            rows.append({"run_s": k * window_s, "hip_sd_ratio": ratio, "knee_rad": knee,
+                         "knee_minus_rest_rad": knee - rest})
+    return pd.DataFrame(rows, columns=["run_s", "hip_sd_ratio", "knee_rad", "knee_minus_rest_rad"])
 
 
 def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:

@@ -51,6 +51,12 @@ SENSITIVITY = {
     "jitter-0.05": {"jitter": 0.05},      # +-5 %
     "servo-6": {"servo_speed_rad_s": 6.0},  # the body: servos slew at most 6 rad/s (quadruped.Quadruped)
     "whid-0.5": {"w_scale": 0.5},        # W_hidden ~ N(0, 0.5^2): the paper's "could be further optimized"
+    # the knee's dead zone (elm_figures.fixed_point_poses): a teacher whose stance knee command lies above the
+    # spring's rest angle (-0.25 rad), so training visits the range where the cable is slack ...
+    "teacher-knee-0.22": {"knee_stance_rad": -0.22},
+    # ... or knee springs at rest at the knee's extension limit (-0.05 rad), softer (10 N m/rad: about the
+    # MJCF spring's torque at the stance angle), so the cable stays taut for every command in the range
+    "knee-pretension": {"knee_spring": (-0.05, 10.0)},
 }
 
 

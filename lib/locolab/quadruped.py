@@ -40,20 +40,37 @@ def load_model():
     return mujoco.MjModel.from_xml_path(str(MJCF_PATH))
 
 
+def set_knee_spring(model, rest_rad: float, stiffness_nm_rad: float) -> None:
+    """Give every knee spring this rest angle (rad, inside the knee's range) and stiffness (N m/rad, > 0)."""
+    lo, hi = model.joint(f"{LEGS[0]}_knee").range
+    if not (np.isfinite(rest_rad) and lo <= rest_rad <= hi and np.isfinite(stiffness_nm_rad) and stiffness_nm_rad > 0):
+        raise ValueError(f"knee spring: need a rest angle in [{lo:g}, {hi:g}] rad and a stiffness > 0, "
+                         f"got {rest_rad!r}, {stiffness_nm_rad!r}")
+    for leg in LEGS:
+        j = model.joint(f"{leg}_knee")
+        model.qpos_spring[j.qposadr[0]] = rest_rad
+        model.jnt_stiffness[j.id] = stiffness_nm_rad
+
+
 class Quadruped:
     """A MuJoCo model + data with the initial pose, power on/off, and exact-instant stepping.
 
     servo_speed_rad_s (off by default): a powered servo's set point moves toward the command at no more
     than this speed, and starts from where the limp joint is when the power comes back, instead of jumping
     to the command in one step. The sensitivity sweep's servo-6 variant (exp_elm.SENSITIVITY) uses
-    6 rad/s; the teacher gaits need at most 3.2 rad/s at the hips and 5.2 at the knees."""
+    6 rad/s; the teacher gaits need at most 3.2 rad/s at the hips and 5.2 at the knees.
+    knee_spring (rest angle rad, stiffness N m/rad): other knee springs than the MJCF's (`set_knee_spring`;
+    the sweep's knee-pretension variant)."""
 
-    def __init__(self, knee0_rad: float = -0.3, servo_speed_rad_s: float | None = None):
+    def __init__(self, knee0_rad: float = -0.3, servo_speed_rad_s: float | None = None,
+                 knee_spring: tuple | None = None):
         import mujoco
         self._mj = mujoco
         self.model = load_model()
-        self.data = mujoco.MjData(self.model)
         m = self.model
+        if knee_spring is not None:
+            set_knee_spring(m, *knee_spring)
+        self.data = mujoco.MjData(self.model)
         self._gain = m.actuator_gainprm[:, 0].copy()
         self._bias = m.actuator_biasprm[:, :3].copy()
         self.ctrl_lo = m.actuator_ctrlrange[:, 0].copy()

@@ -60,6 +60,26 @@ cols = ["id", "N", "kind", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
 print(summary[summary["experiment"].isin(["trot", "walk"])][cols].round(2).to_string(index=False))
 
 # %% [markdown]
+# What do the two erratic trot seeds do? `elm_figures.leg_stalls` cuts the 30 s run into 1 s windows and
+# lists those in which the right hind hip barely moves (its encoder's SD below 0.3 of the teacher's):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for r in summary[(summary["experiment"] == "trot") & ~summary["stable"]].itertuples():
+    st = elm_figures.leg_stalls(r.id)
+    print(f"{r.id}: {r.kind}, cycle at {r.run_freq_hz:.2f} Hz, shape correlation {r.run_shape_corr:.2f}, "
+          f"{len(st)} stalled 1 s windows")
+    if len(st):
+        print(st.round(3).to_string(index=False))
+
+# %% [markdown]
+# They fail in two different ways. Seed 4 *stops*: 24 s into the run the hind leg stands still for about
+# 3 s, its knee at the stance angle under load (below the spring's rest angle, so the cable still holds
+# it), then the cycle starts again; the last 5 s, which the rules judge, mix standing and trotting. It is a
+# fixed point the controller escapes from. Seed 9 never stops: it trots a little faster than the teacher
+# with a joint pattern that no longer matches the teacher's (correlation below the rule's 0.8).
+
+# %% [markdown]
 # ## Beyond the paper: how often does the trot controller work?
 # The paper shows one working controller. A random hidden layer (W_hidden, w_bias), input noise and
 # period jitter is drawn per seed, so the honest figure is a rate. Seeds 300-329 were never used to tune
@@ -78,8 +98,9 @@ print(elm_figures.heldout_rates(summary).to_string(index=False))
 # The sensitivity sweep (`exp_elm.SENSITIVITY`) trains the same H = 50, B = 5 controller on 40 seeds of its
 # own (500-539), changing one detail at a time: a cosine or an early-ending phase-2 schedule
 # (`elm.teacher_share`), three times or no input noise in phase 2, a perfectly regular or a ±5 % period.
-# `same_as_paper` counts the seeds whose outcome (stable or not) is the paper variant's. Two more variants
-# change the body (`servo-6`, below) and the hidden layer: `whid-0.5` draws W_hidden from N(0, 0.5²)
+# `same_as_paper` counts the seeds whose outcome (stable or not) is the paper variant's. Two variants
+# about the knee's dead zone (`teacher-knee-0.22`, `knee-pretension`) are explained in their own section
+# below. Two more change the body (`servo-6`, below) and the hidden layer: `whid-0.5` draws W_hidden from N(0, 0.5²)
 # instead of N(0, 1), the same draws halved (w_bias unchanged). The paper notes that W_hidden and w_bias
 # were "arbitrarily sampled from a standard normal distribution", so that memory and nonlinearity "could be
 # further optimized"; the input weights' scale is the simplest such knob. With 8 standardised inputs, N(0, 1)
@@ -137,20 +158,31 @@ print(elm_figures.failure_causes(summary).to_string(index=False))
 # NBVAL_CHECK_OUTPUT
 fp = elm_figures.fixed_point_poses(summary)
 print(fp.round(3).to_string(index=False))
-print(f"knee at its spring's rest angle ({elm_figures.knee_spring_rest_rad():.2f} rad, within 0.02): "
-      f"{int(fp.knee_at_spring_rest.sum())} of {len(fp)}")
+for rest, g in fp.groupby("spring_rest_rad", sort=False):
+    print(f"springs at rest at {rest:.2f} rad: knee within 0.02 rad of it in {int(g.knee_at_spring_rest.sum())} "
+          f"of {len(g)} runs")
 
 # %% [markdown]
-# About two thirds of them stop with the knee at the angle its spring holds it to, with the cable slack.
+# With the MJCF's springs (rest at −0.25 rad; every run but the `knee-pretension` variant's, below), about
+# two thirds of them stop with the knee at the angle its spring holds it to, with the cable slack.
 # That is a property of the Oncilla's knee, which a cable can only flex and a spring extends: any command
 # above the spring's rest angle moves nothing. There a small change of the learned outputs changes nothing
 # the encoders can see, so the loop through the knee has no gain left to push the robot back into its
 # cycle. The teacher never goes there (its knee command stays at or below −0.30 rad), so nothing in training
 # tells the readout what to do in that range. The dead zone is not the only way to freeze: the other third
 # stop with the knee flexed, more than half of them the small controllers (H ≤ 32) of the minimal-H,
-# minimal-B and map sweeps. But it is the commonest, and the paper's real robot has the same kind of knee. A
-# teacher that also visits the dead zone, or a knee whose cable never goes slack, would be the next things
-# to try.
+# minimal-B and map sweeps. But it is the commonest, and the paper's real robot has the same kind of knee.
+#
+# Is the dead zone what makes controllers fail? Two more variants of the sensitivity sweep (table above,
+# seeds 500-539) take it away in the two ways it suggests. `teacher-knee-0.22` moves the teacher's stance
+# knee command from −0.30 to −0.22 rad, above the spring's rest, so the slack-cable range is in the
+# training data. `knee-pretension` puts the springs' rest at the knee's extension limit (−0.05 rad), at
+# 10 N m/rad instead of 25 so that they give about the same torque at the stance angle
+# (`quadruped.set_knee_spring`): then the cable pulls against its spring for every command up to −0.05 rad.
+# Neither is stable on more seeds than the paper's reading (33 and 31 of 40, against 35), and with
+# pretensioned springs two of the four fixed points stop with the knee against its extension limit, the same
+# kind of dead zone, moved: commands above −0.05 rad move nothing there either. So the dead zone is where
+# many frozen controllers come to rest, not why controllers fail.
 
 # %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
@@ -259,8 +291,8 @@ render.show_clip(clip)
 #   moving, and the controller must restart the cycle from rest.
 # * **Not every seed works.** The paper reports one working controller per configuration; we run
 #   several seeds (W_hidden, noise and jitter) and classify every run. At H = 50, B = 5, 8 of the 10
-#   seeds trot stably and come back after the cut; seeds 4 and 9 drift into a different, irregular cycle
-#   during the 30 s run (*erratic*). On 30 held-out seeds (table above) about five in six work with 10 s
+#   seeds trot stably and come back after the cut; seeds 4 and 9 are *erratic* during the 30 s run
+#   (seed 4 stands still for about 3 s and starts again, seed 9 settles into a different cycle). On 30 held-out seeds (table above) about five in six work with 10 s
 #   stages. 20 s stages make no clear difference (27/30 against 25/30, the intervals overlap): they mend
 #   seeds 308, 316, 318 and 329 but break 307 and 312, and 311 fails with both. Most held-out failures are *no
 #   return* after the cut. The issue's target, every seed stable, is **not reached**: on this body about
