@@ -131,7 +131,7 @@ def test_missing_data_is_reported(tmp_path):
 def test_variant_comparison_is_the_logged_runs():
     _need(DATA / "ppo4-s0-curve.parquet")
     c = ra.variant_comparison().set_index("run")
-    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n"} and len(c) == 8
+    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n"} and len(c) == 9
     done = ra.completion_table()
     for run, r in c.iterrows():
         curve = ra.load_curve(run)["ep_rew_mean"].to_numpy(np.float64)
@@ -178,3 +178,20 @@ def test_obs_norm_stats_are_the_models_filter():
     assert t["observations"].iloc[0] == ra.load_run("ppo4n-s0")["steps"] - 2048
     with pytest.raises(DataMissing, match="no observation filter"):
         ra.obs_norm_stats("ppo4-s0")
+
+
+def test_under_paper_is_the_error_table_against_the_paper():
+    _need(DATA / "eval-ppo4n-s1-0.parquet")
+    runs = ["ppo-s0", "ppo4n-s1"]
+    t = ra.under_paper(runs)
+    assert t.index.tolist() == runs and list(t.columns) == list(ra.TEST_TRAJECTORIES) + ["of_4"]
+    done = ra.completion_table().set_index(["controller", "trajectory"])
+    for run in runs:
+        for traj in ra.TEST_TRAJECTORIES:
+            ex, ey = ra.max_errors(ra.load_eval(run, traj))
+            px, py = paper.RL["max_errors_m"][traj]
+            want = ex < px and ey < py and not done.loc[(run, traj), "failed"]
+            assert bool(t.loc[run, traj]) == want
+        assert t.loc[run, "of_4"] == int(t.loc[run, list(ra.TEST_TRAJECTORIES)].sum())
+    # ppo4n-s1 is under the paper's maximum errors on 0 deg (0.076 / 0.033 against 0.093 / 0.040)
+    assert bool(t.loc["ppo4n-s1", "0"])

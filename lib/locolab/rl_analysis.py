@@ -231,6 +231,25 @@ def errors_table(data_dir: Path = DATA, controllers_: tuple | None = None) -> pd
                                        "paper_max_err_x_m", "paper_max_err_y_m"])
 
 
+def under_paper(controllers_: list[str], data_dir: Path = DATA) -> pd.DataFrame:
+    """Per PPO run and test trajectory: whether its maximum x and y errors are both below the paper's (PPO)
+    ones on a rollout that reached the end of the trajectory; and, per run, on how many of the four."""
+    err = errors_table(data_dir, tuple(controllers_))
+    done = completion_table(data_dir).set_index(["controller", "trajectory"])
+    rows = []
+    for r in err.itertuples():
+        run = "ppo-s0" if r.controller == "ppo" else r.controller
+        px, py = paper.RL["max_errors_m"][r.trajectory]
+        reached = not bool(done.loc[(run, r.trajectory), "failed"])
+        rows.append({"run": run, "trajectory": r.trajectory, "x_below": r.max_err_x_m < px,
+                     "y_below": r.max_err_y_m < py, "reached_end": reached,
+                     "below_paper": bool(r.max_err_x_m < px and r.max_err_y_m < py and reached)})
+    t = pd.DataFrame(rows).pivot(index="run", columns="trajectory", values="below_paper")
+    t = t.loc[[c for c in controllers_ if c in t.index], list(TEST_TRAJECTORIES)]
+    t["of_4"] = t.sum(axis=1).astype(int)
+    return t
+
+
 def completion_table(data_dir: Path = DATA) -> pd.DataFrame:
     """Whether each evaluation reached the end of its trajectory (or was ended by eq. 6's failure rule)."""
     rows = []

@@ -224,12 +224,13 @@ print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
 # ppo1) also standardised every observation by its running mean and SD and clipped it to ±5, a step
 # stable-baselines3's PPO leaves out. Without it the policy's inputs have very different offsets: over
 # training e_x is 0.11 ± 0.08 m while the β sit near 1.1 rad (the filter's statistics are printed below). `ppo4n-s0` is `ppo4-s0` (the same seed, four environments ×
-# 512) with that filter (`locolab.obs_norm`), and `ppo4n-s1` is seed 1 of it. The statistics change once per rollout, from the rollout
+# 512) with that filter (`locolab.obs_norm`), and `ppo4n-s1`, `ppo4n-s2`, ... are its other seeds. The statistics change once per rollout, from the rollout
 # before, so a rollout is collected and trained on with the same filter. They are saved in the model file.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-pair = ["ppo4-s0", "ppo4n-s0", "ppo4n-s1"]
+filtered = sorted(t for t in ra.available_tasks() if t.startswith("ppo4n-"))
+pair = ["ppo4-s0"] + filtered
 print(cmp_.set_index("run").loc[pair].drop(columns="hours_per_1e6_steps").round(3).to_string())
 e4 = err[err.controller.isin(["ppo"] + pair)].pivot(index="trajectory", columns="controller",
                                                    values=["max_err_x_m", "max_err_y_m"])
@@ -244,15 +245,25 @@ print(ra.seed_spread(prefix="ppo4n").round(3).to_string(index=False))
 print(ra.obs_norm_stats("ppo4n-s0").round(3).to_string(index=False))
 
 # %% [markdown]
-# The filter helps PPO learn. Over its two seeds the mean training reward is −22.8 (SD 2.2), against
+# Every PPO run we trained, against the target: on which test trajectories are both maximum errors below
+# the paper's, on a rollout that reaches the end (`ra.under_paper`)?
+
+# %%
+# NBVAL_CHECK_OUTPUT
+runs = [t for t in ra.available_tasks() if t.startswith("ppo")]
+print(ra.under_paper(runs).to_string())
+
+# %% [markdown]
+# The filter helps PPO learn. Over its three seeds the mean training reward is −23.7 (SD 2.3), against
 # −30.7 for the same layout without it and −28.6 for the paper's layout (the means over their three seeds,
-# above; the paper's Table 2 gives −18.1 for its PPO). Both filtered runs reach the end of all four test
-# trajectories. `ppo4n-s1` is the first of our runs to stay under the paper's maximum errors, x and y, on a
-# rollout that reaches the end: on 0° and on +22.5° (x 0.098 against 0.099 there, a millimetre). Its x errors stay above the paper's on −22.5°
-# and on the combined path, and `ppo4n-s0` is above in x on all four. So the filter brings PPO to the
-# paper's level on some trajectories, not all. The reported PPO (Table 2, the `ppo` rows of the error
-# table) stays `ppo-s0`, with the paper's settings as stable-baselines3 reads them, chosen before training.
-# The filtered runs came after it, so they are a second experiment, not a better pick of the first.
+# above; the paper's Table 2 gives −18.1 for its PPO). Every filtered run reaches the end of all four test
+# trajectories. Against the target (the table just above): `ppo4n-s1` stays under the paper's maximum
+# errors, x and y, on 0° and on +22.5° (x 0.098 against 0.099 there, a millimetre), `ppo4n-s2` on 0°, and
+# `ppo4n-s0` on none; no run of any layout does on −22.5° or on the combined path, where the x errors stay
+# above the paper's (the y errors of `ppo4n-s1` and `ppo4n-s2` on −22.5° are below). So the filter brings PPO
+# to the paper's level on some trajectories, not all. The reported PPO (Table 2, the `ppo` rows of the
+# error table) stays `ppo-s0`, with the paper's settings as stable-baselines3 reads them, chosen before
+# training. The filtered runs came after it, so they are a second experiment, not a better pick of the first.
 # %% [markdown]
 # ## What differs from the paper, and why
 # - **Simulator and robot**: MuJoCo instead of Webots; segment length, radius, servo gains and friction
