@@ -311,8 +311,9 @@ def knee_spring_rest_rad() -> float:
 def fixed_point_poses(summary: pd.DataFrame | None = None, tol_rad: float = 0.02) -> pd.DataFrame:
     """Every distinct fixed_point run: the right hind leg's mean hip and knee encoder angles over the run
     window (rad; the sweep logs keep only that leg), and whether the knee rests within tol_rad of its
-    spring's rest angle (that run's: `spring_rest_rad`). There the cable is slack: the knee can only be pulled, so a command above that
-    angle moves nothing -- a dead zone in which the encoders, the controller's only input, stop changing."""
+    spring's rest angle (that run's: `spring_rest_rad`). There the cable is slack: the knee can only be
+    pulled, so a command above that angle moves nothing -- a dead zone in which the encoders, the
+    controller's only input, stop changing."""
     from .gait_eval import phase_window
     s = load_summary() if summary is None else summary
     s = unique_runs(s[s["kind"] == "fixed_point"])
@@ -339,13 +340,13 @@ def leg_stalls(task_id: str, window_s: float = 1.0, frac: float = 0.3) -> pd.Dat
     """Where the right hind leg stops during the 30 s run: the run phase cut into window_s windows (s); a
     window stalls when the hip encoder's SD in it is below frac of its SD over the reference window (the
     last 5 s of training phase 1). One row per stalled window: its start (s into the run), the hip's SD
-    ratio and the knee's mean angle (rad), beside the knee spring's rest angle."""
+    ratio and the knee's mean angle (rad), less the run's knee spring rest angle (`spring_rest_rad`)."""
     from .gait_eval import phase_window
-    log = load_run(task_id)[0]
+    log, meta = load_run(task_id)
     ref_sd = float(phase_window(log, "train1")["enc_RH_hip"].std())
     run = log[log["phase"] == PHASES["run"]]
     t = run["time_s"].to_numpy() - float(run["time_s"].iloc[0])
-    rest = knee_spring_rest_rad()
+    rest = spring_rest_rad(meta["task"].get("variant", "paper"))
     rows = []
     for k in range(int(np.floor(t[-1] / window_s))):
         w = run[(t >= k * window_s) & (t < (k + 1) * window_s)]

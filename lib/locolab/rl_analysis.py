@@ -241,8 +241,7 @@ def under_paper(controllers_: list[str], data_dir: Path = DATA) -> pd.DataFrame:
         run = "ppo-s0" if r.controller == "ppo" else r.controller
         px, py = paper.RL["max_errors_m"][r.trajectory]
         reached = not bool(done.loc[(run, r.trajectory), "failed"])
-        rows.append({"run": run, "trajectory": r.trajectory, "x_below": r.max_err_x_m < px,
-                     "y_below": r.max_err_y_m < py, "reached_end": reached,
+        rows.append({"run": run, "trajectory": r.trajectory,
                      "below_paper": bool(r.max_err_x_m < px and r.max_err_y_m < py and reached)})
     t = pd.DataFrame(rows).pivot(index="run", columns="trajectory", values="below_paper")
     t = t.loc[[c for c in controllers_ if c in t.index], list(TEST_TRAJECTORIES)]

@@ -74,9 +74,9 @@ for r in summary[(summary["experiment"] == "trot") & ~summary["stable"]].itertup
 
 # %% [markdown]
 # They fail in two different ways. Seed 4 *stops*: 24 s into the run the hind leg stands still for about
-# 3 s, its knee at the stance angle under load (below the spring's rest angle, so the cable still holds
-# it), then the cycle starts again; the last 5 s, which the rules judge, mix standing and trotting. It is a
-# fixed point the controller escapes from. Seed 9 never stops: it trots a little faster than the teacher
+# 3 s, its knee flexed 0.03–0.09 rad below the spring's rest angle (not resting at it, as the dead-zone
+# fixed points below do), then the cycle starts again; the last 5 s, which the rules judge, mix standing
+# and trotting. It is a fixed point the controller escapes from. Seed 9 never stops: it trots a little faster than the teacher
 # with a joint pattern that no longer matches the teacher's (correlation below the rule's 0.8).
 
 # %% [markdown]
