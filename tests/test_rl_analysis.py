@@ -131,7 +131,7 @@ def test_missing_data_is_reported(tmp_path):
 def test_variant_comparison_is_the_logged_runs():
     _need(DATA / "ppo4-s0-curve.parquet")
     c = ra.variant_comparison().set_index("run")
-    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n"} and len(c) == 9
+    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n"} and len(c) == 10
     done = ra.completion_table()
     for run, r in c.iterrows():
         curve = ra.load_curve(run)["ep_rew_mean"].to_numpy(np.float64)

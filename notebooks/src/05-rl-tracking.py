@@ -254,16 +254,18 @@ runs = [t for t in ra.available_tasks() if t.startswith("ppo")]
 print(ra.under_paper(runs).to_string())
 
 # %% [markdown]
-# The filter helps PPO learn. Over its three seeds the mean training reward is −23.7 (SD 2.3), against
-# −30.7 for the same layout without it and −28.6 for the paper's layout (the means over their three seeds,
-# above; the paper's Table 2 gives −18.1 for its PPO). Every filtered run reaches the end of all four test
-# trajectories. Against the target (the table just above): `ppo4n-s1` stays under the paper's maximum
-# errors, x and y, on 0° and on +22.5° (x 0.098 against 0.099 there, a millimetre), `ppo4n-s2` on 0°, and
-# `ppo4n-s0` on none; no run of any layout does on −22.5° or on the combined path, where the x errors stay
-# above the paper's (the y errors of `ppo4n-s1` and `ppo4n-s2` on −22.5° are below). So the filter brings PPO
-# to the paper's level on some trajectories, not all. The reported PPO (Table 2, the `ppo` rows of the
-# error table) stays `ppo-s0`, with the paper's settings as stable-baselines3 reads them, chosen before
-# training. The filtered runs came after it, so they are a second experiment, not a better pick of the first.
+# The filter helps PPO learn, though four seeds show it less clearly than two did. Over its four seeds
+# the mean training reward is −25.2 (SD 3.5), against −30.7 for the same layout without it and −28.6 for
+# the paper's layout (the means over their three seeds, above; the paper's Table 2 gives −18.1 for its
+# PPO); its worst seed, `ppo4n-s3` (−29.6), is no better than those means. Three of the four filtered runs
+# reach the end of all four test trajectories; `ppo4n-s3` fails on 0° at step 300 of 305 (eq. 6). Against
+# the target (the table just above): `ppo4n-s1` stays under the paper's maximum errors, x and y, on 0° and
+# on +22.5° (x 0.098 against 0.099 there, a millimetre), `ppo4n-s2` on 0°, `ppo4n-s0` and `ppo4n-s3` on
+# none. No run of any layout does on −22.5° or on the combined path: where a run's x error is below the
+# paper's there, its y error is above or its rollout failed. So the filter brings PPO to the paper's level
+# on some trajectories, not all. The reported PPO (Table 2, the `ppo` rows of the error table) stays
+# `ppo-s0`, with the paper's settings as stable-baselines3 reads them, chosen before training. The
+# filtered runs came after it, so they are a second experiment, not a better pick of the first.
 # %% [markdown]
 # ## What differs from the paper, and why
 # - **Simulator and robot**: MuJoCo instead of Webots; segment length, radius, servo gains and friction

@@ -300,7 +300,8 @@ render.show_clip(clip)
 #   bad draw. Changing the training details the paper leaves open (the phase-2 schedule, the phase-2
 #   noise, the period's jitter; the sensitivity table above) moves the failures to other seeds but does
 #   not remove them, and a servo speed limit stops the robot falling over at the restart without making
-#   more seeds come back. The walk
+#   more seeds come back; nor does taking the knee's dead zone away (a teacher that visits it, or
+#   pretensioned knee springs), nor halving the hidden layer's input weights. The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
