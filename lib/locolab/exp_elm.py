@@ -54,8 +54,8 @@ SENSITIVITY = {
     # the knee's dead zone (elm_figures.fixed_point_poses): a teacher whose stance knee command lies above the
     # spring's rest angle (-0.25 rad), so training visits the range where the cable is slack ...
     "teacher-knee-0.22": {"knee_stance_rad": -0.22},
-    # ... or knee springs at rest at the knee's extension limit (-0.05 rad), softer (10 N m/rad: about the
-    # MJCF spring's torque at the stance angle), so the cable stays taut for every command in the range
+    # ... or knee springs at rest at the knee's extension limit (-0.05 rad), softer (10 N m/rad, so that they
+    # are not much stronger in stance than the MJCF's), so the cable stays taut for every command up to -0.05
     "knee-pretension": {"knee_spring": (-0.05, 10.0)},
 }
 

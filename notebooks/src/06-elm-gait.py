@@ -76,8 +76,9 @@ for r in summary[(summary["experiment"] == "trot") & ~summary["stable"]].itertup
 # They fail in two different ways. Seed 4 *stops*: 24 s into the run the hind leg stands still for about
 # 3 s, its knee flexed 0.03–0.09 rad below the spring's rest angle (not resting at it, as the dead-zone
 # fixed points below do), then the cycle starts again; the last 5 s, which the rules judge, mix standing
-# and trotting. It is a fixed point the controller escapes from. Seed 9 never stops: it trots a little faster than the teacher
-# with a joint pattern that no longer matches the teacher's (correlation below the rule's 0.8).
+# and trotting. It is a fixed point the controller escapes from. Seed 9 never stops: it trots a little
+# faster than the teacher with a joint pattern that no longer matches the teacher's (correlation below
+# the rule's 0.8).
 
 # %% [markdown]
 # ## Beyond the paper: how often does the trot controller work?
@@ -100,8 +101,8 @@ print(elm_figures.heldout_rates(summary).to_string(index=False))
 # (`elm.teacher_share`), three times or no input noise in phase 2, a perfectly regular or a ±5 % period.
 # `same_as_paper` counts the seeds whose outcome (stable or not) is the paper variant's. Two variants
 # about the knee's dead zone (`teacher-knee-0.22`, `knee-pretension`) are explained in their own section
-# below. Two more change the body (`servo-6`, below) and the hidden layer: `whid-0.5` draws W_hidden from N(0, 0.5²)
-# instead of N(0, 1), the same draws halved (w_bias unchanged). The paper notes that W_hidden and w_bias
+# below. Two more change the body (`servo-6`, below) and the hidden layer: `whid-0.5` draws W_hidden from
+# N(0, 0.5²) instead of N(0, 1), the same draws halved (w_bias unchanged). The paper notes that W_hidden and w_bias
 # were "arbitrarily sampled from a standard normal distribution", so that memory and nonlinearity "could be
 # further optimized"; the input weights' scale is the simplest such knob. With 8 standardised inputs, N(0, 1)
 # weights give pre-activations of SD about 3, where two thirds of the tanh outputs are saturated
@@ -177,8 +178,10 @@ for rest, g in fp.groupby("spring_rest_rad", sort=False):
 # seeds 500-539) take it away in the two ways it suggests. `teacher-knee-0.22` moves the teacher's stance
 # knee command from −0.30 to −0.22 rad, above the spring's rest, so the slack-cable range is in the
 # training data. `knee-pretension` puts the springs' rest at the knee's extension limit (−0.05 rad), at
-# 10 N m/rad instead of 25 so that they give about the same torque at the stance angle
-# (`quadruped.set_knee_spring`): then the cable pulls against its spring for every command up to −0.05 rad.
+# 10 N m/rad instead of 25 (`quadruped.set_knee_spring`): in stance (knee −0.27 to −0.35 rad in the
+# teacher's trot) they push with 2.2–3.0 N m against the MJCF springs' 0.5–2.5, and with the knee flexed
+# in swing far less (9.5 against 19 N m at −1 rad). Then the cable pulls against its spring for every
+# command up to −0.05 rad.
 # Neither is stable on more seeds than the paper's reading (33 and 31 of 40, against 35), and with
 # pretensioned springs two of the four fixed points stop with the knee against its extension limit, the same
 # kind of dead zone, moved: commands above −0.05 rad move nothing there either. So the dead zone is where
@@ -292,7 +295,8 @@ render.show_clip(clip)
 # * **Not every seed works.** The paper reports one working controller per configuration; we run
 #   several seeds (W_hidden, noise and jitter) and classify every run. At H = 50, B = 5, 8 of the 10
 #   seeds trot stably and come back after the cut; seeds 4 and 9 are *erratic* during the 30 s run
-#   (seed 4 stands still for about 3 s and starts again, seed 9 settles into a different cycle). On 30 held-out seeds (table above) about five in six work with 10 s
+#   (seed 4 stands still for about 3 s and starts again, seed 9 settles into a different cycle). On 30
+#   held-out seeds (table above) about five in six work with 10 s
 #   stages. 20 s stages make no clear difference (27/30 against 25/30, the intervals overlap): they mend
 #   seeds 308, 316, 318 and 329 but break 307 and 312, and 311 fails with both. Most held-out failures are *no
 #   return* after the cut. The issue's target, every seed stable, is **not reached**: on this body about
