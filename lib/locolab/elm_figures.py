@@ -1,6 +1,8 @@
 """Figures, clip and the interactive map view of notebook 06-elm-gait; all read committed data/elm/."""
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pandas as pd
 
@@ -301,8 +303,10 @@ def tanh_saturation(task_id: str = TROT_ID, scales=(1.0, 0.5)) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+@functools.lru_cache(maxsize=1)
 def knee_spring_rest_rad() -> float:
-    """The angle the right hind knee's spring pulls it to (springref in models/mjcf/oncilla.xml), rad."""
+    """The angle the right hind knee's spring pulls it to (springref in models/mjcf/oncilla.xml), rad
+    (read once: fixed_point_poses asks for it per run)."""
     from .quadruped import load_model
     m = load_model()
     return float(m.qpos_spring[m.joint("RH_knee").qposadr[0]])
@@ -329,10 +333,10 @@ def fixed_point_poses(summary: pd.DataFrame | None = None, tol_rad: float = 0.02
                                        "knee_at_spring_rest"])
 
 
-def spring_rest_rad(variant: str | None = "paper") -> float:
+def spring_rest_rad(variant: str = "paper") -> float:
     """The knee springs' rest angle (rad) a run of this variant had: the MJCF's, unless the sensitivity
     variant sets its own (knee-pretension)."""
-    ks = SENSITIVITY.get(variant if isinstance(variant, str) else "paper", {}).get("knee_spring")
+    ks = SENSITIVITY.get(variant, {}).get("knee_spring")
     return float(ks[0]) if ks is not None else knee_spring_rest_rad()
 
 
