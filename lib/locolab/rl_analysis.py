@@ -401,7 +401,7 @@ def plot_curves(data_dir: Path = DATA):
     fig, ax = plt.subplots(figsize=(7, 4))
     for task in available_tasks(data_dir):
         if task.split("-")[0] in VARIANTS:
-            continue            # variants (ppo4, ppo4n) are shown on their own, not in Fig 3
+            continue            # variants (ppo4, ppo4n, ppon) are shown on their own, not in Fig 3
         algo = ALGO_NAMES[task.split("-")[0]]
         c = load_curve(task, data_dir)
         seed0 = task.endswith("-s0")
@@ -503,9 +503,9 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
     return render.still(env.model, env.data, camera=cam)
 
 
-def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", "ppo4", "ppo4n")) -> pd.DataFrame:
+def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", "ppo4", "ppo4n", "ppon")) -> pd.DataFrame:
     """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
-    observations), one row per run: the mean and last logged training reward, the mean over the four test
+    observations, ppon: 2 x 1024 with normalised observations), one row per run: the mean and last logged training reward, the mean over the four test
     trajectories of the maximum |e_x| and |e_y| (m), how many of those rollouts reached the end, and the
     training hours per 10^6 steps."""
     rows = []
@@ -531,12 +531,12 @@ STATE_NAMES = ([f"alpha_{i}" for i in range(1, 9)] + [f"beta_{i}" for i in range
 
 
 def obs_norm_stats(run: str, models_dir: Path = MODELS) -> pd.DataFrame:
-    """The observation filter of a normalised run (ppo4n) at the end of its training: per state entry the
+    """The observation filter of a normalised run (ppo4n, ppon) at the end of its training: per state entry the
     running mean and SD it divides by (m for e_d, e_x, e_y; rad for the others), and the number of
     observations they cover."""
     from .rl_training import load_model
     fe = load_model(_need(Path(models_dir) / f"{run}.zip")).policy.features_extractor
     if not hasattr(fe, "var"):
-        raise DataMissing(f"{run}: its policy has no observation filter (only the ppo4n runs have one)")
+        raise DataMissing(f"{run}: its policy has no observation filter (only the ppo4n and ppon runs have one)")
     return pd.DataFrame({"state": STATE_NAMES, "mean": fe.mean.numpy(), "sd": np.sqrt(fe.var.numpy()),
                          "observations": int(round(fe.count.item()))})

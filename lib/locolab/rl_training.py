@@ -72,7 +72,9 @@ def fingerprint(algo: str) -> str:
 # Run variants beyond the paper's settings: task-id prefix -> (algorithm, overrides of its YAML settings)
 VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environments x 512 = 2048-step rollouts
             # ... and observations standardised by their running statistics, as the original PPO code did
-            "ppo4n": ("ppo", {"n_envs": 4, "n_steps": 512, "obs_norm": True})}
+            "ppo4n": ("ppo", {"n_envs": 4, "n_steps": 512, "obs_norm": True}),
+            # the paper's layout (2 environments x 1024) with that filter: the filter's effect without the layout's
+            "ppon": ("ppo", {"obs_norm": True})}
 
 
 def algo_of(name: str) -> str:
