@@ -5,8 +5,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from locolab import logs, los_guidance as los, paper, paths, rl_analysis as ra, snake_tracking as st
-from locolab.errors import DataMissing
+from locolab import exp_rl, logs, los_guidance as los, paper, paths, rl_analysis as ra, snake_tracking as st
+from locolab.errors import DataMissing, LogError
 
 DATA = paths.DATA / "rl"
 
@@ -52,7 +52,7 @@ def test_los_steers_toward_the_path():
     assert los.action(obs)[16] < 0
 
 
-@pytest.mark.parametrize("controller", ["los", "ppo-s0", "ppo4-s0", "ppo4n-s0"])
+@pytest.mark.parametrize("controller", ["los", "ppo-s0", "ppo4-s0", "ppo4n-s0", "ppon-s0"])
 def test_evaluation_rollout_regenerates_committed_file(tmp_path, controller):
     committed = _need(DATA / f"eval-{controller}-0.parquet")
     if controller == "los":
@@ -131,7 +131,9 @@ def test_missing_data_is_reported(tmp_path):
 def test_variant_comparison_is_the_logged_runs():
     _need(DATA / "ppo4-s0-curve.parquet")
     c = ra.variant_comparison().set_index("run")
-    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n"} and len(c) == 10
+    # one row per committed PPO run of every layout (the tasks of exp_rl)
+    ppo_tasks = [t["id"] for t in exp_rl.tasks(False) if t["algo"] == "ppo"]
+    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n", "ppon"} and sorted(c.index) == sorted(ppo_tasks)
     done = ra.completion_table()
     for run, r in c.iterrows():
         curve = ra.load_curve(run)["ep_rew_mean"].to_numpy(np.float64)
@@ -178,6 +180,49 @@ def test_obs_norm_stats_are_the_models_filter():
     assert t["observations"].iloc[0] == ra.load_run("ppo4n-s0")["steps"] - 2048
     with pytest.raises(DataMissing, match="no observation filter"):
         ra.obs_norm_stats("ppo4-s0")
+
+
+def test_completion_cause_is_eq6_on_the_last_row(tmp_path):
+    _need(DATA / "eval-ppon-s0-0.parquet")
+    done = ra.completion_table().set_index(["controller", "trajectory"])
+    for (run, traj), r in done.iterrows():
+        last = ra.load_eval(run, traj).iloc[-1]
+        if r["failed"]:
+            assert r["cause"] == st.failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) != "end"
+        else:
+            assert r["cause"] == "end" and st.failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) is None
+    # ppon-s0 passes the reference point on 0 deg at step 114 (e_x -0.020 m, e_y -0.001 m)
+    assert tuple(done.loc[("ppon-s0", "0"), ["steps", "cause"]]) == (114, "passed")
+    assert done.loc[("ppon-s0", "0"), "end_e_d_m"] == pytest.approx(0.020, abs=5e-4)
+    # a row marked terminated whose errors meet neither rule is refused, naming the file and the field
+    src = DATA / "eval-los-0.parquet"
+    df = ra.load_eval("los", "0")
+    df.loc[df.index[-1], "terminated"] = 1.0
+    logs.write_table(df, tmp_path / src.name, logs.read_metadata(src))
+    with pytest.raises(LogError, match=r"eval-los-0.parquet: field 'terminated': the last row is marked terminated"):
+        ra.completion_table(tmp_path)
+
+
+def test_whole_path_errors_continue_the_committed_rollout():
+    _need(DATA / "eval-ppon-s0-0.parquet")
+    from locolab import rl_training
+    t = ra.whole_path_errors(["ppon-s0"]).set_index("trajectory")
+    assert list(t["cause"]) == ["passed", "passed", "end", "passed"]
+    # -22.5 deg reached the end: the committed maxima
+    assert tuple(t.loc["-22.5", ["max_err_x_m", "max_err_y_m"]]) == ra.max_errors(ra.load_eval("ppon-s0", "-22.5"))
+    # 0 deg passed at step 114: the same rollout up to there, then on to the end of the path
+    committed = ra.load_eval("ppon-s0", "0")
+    act = ra.policy_controller(rl_training.load_model(paths.MODELS / "rl" / "ppon-s0.zip"))
+    whole = ra.rollout(act, st.TEST_TRAJECTORIES["0"], end_on_pass=False)
+    same = [c for c in ra.EVAL_COLUMNS if c not in ("reward", "terminated")]
+    pd.testing.assert_frame_equal(whole[same].iloc[:len(committed)].astype(np.float32), committed[same].astype(np.float32))
+    assert len(whole) > len(committed) and not whole["terminated"].any()
+    assert tuple(t.loc["0", ["max_err_x_m", "max_err_y_m"]]) == ra.max_errors(whole)
+    assert t.loc["0", "steps_past"] == int(((whole.e_x_m < 0) & (whole.e_y_m < 0)).sum()) > 0
+    u = ra.under_paper(["ppon-s0"], whole_path=t.reset_index())
+    for traj, r in t.iterrows():
+        px, py = paper.RL["max_errors_m"][traj]
+        assert bool(u.loc["ppon-s0", traj]) == (r.max_err_x_m < px and r.max_err_y_m < py and r.whole_path_end == "end")
 
 
 def test_under_paper_is_the_error_table_against_the_paper():

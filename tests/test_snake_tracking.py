@@ -111,8 +111,32 @@ def test_reward_eq6_and_failure_rules():
     env.reset(seed=0)
     env.data.qpos[0] += 0.2
     env.data.qpos[1] += 0.05
+    obs, r, term, _, _ = env.step(np.zeros(17))
+    assert term and r == -100.0 and st.failure_kind(*obs[17:20]) == "passed"
+
+
+def test_end_on_pass_off_goes_on_past_the_reference_but_not_when_lost():
+    env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], end_on_pass=False)
+    env.reset(seed=0)
+    env.data.qpos[0] += 0.2
+    env.data.qpos[1] += 0.05
+    obs, r, term, _, _ = env.step(np.zeros(17))
+    ed, eth = obs[17], obs[20]
+    assert st.failure_kind(*obs[17:20]) == "passed" and not term
+    assert r == pytest.approx(-((ed * 1e3) ** 2 / 1e6 + 0.2 * (eth * 1e3) ** 2 / 1e6), rel=1e-5)
+    env.reset(seed=0)
+    env.data.qpos[0] -= 0.6
     _, r, term, _, _ = env.step(np.zeros(17))
     assert term and r == -100.0
+
+
+def test_failure_kind_names_each_rule():
+    assert st.failure_kind(0.5, 0.3, 0.4) == "lost"           # e_d reaches 0.5 m, wherever the robot is
+    assert st.failure_kind(0.6, -0.3, -0.4) == "lost"
+    assert st.failure_kind(0.1, -0.01, -0.01) == "passed"     # ahead of and left of the reference
+    assert st.failure_kind(0.1, -0.01, 0.01) is None          # ahead only: goes on
+    assert st.failure_kind(0.1, 0.01, -0.01) is None          # left only: goes on
+    assert st.failure_kind(0.499, 0.0, 0.0) is None
 
 
 def test_errors_in_the_trajectory_frame():

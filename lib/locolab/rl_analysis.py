@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import logs, paper, paths, serpenoid as sp
-from .errors import DataMissing
+from . import logs, paper, paths, serpenoid as sp, snake_tracking as st
+from .errors import DataMissing, LogError
 from .rl_training import VARIANTS, algo_of
 from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
 
@@ -35,10 +35,11 @@ def _need(path: Path) -> Path:
 
 # -- evaluation rollouts --------------------------------------------------------------------------------
 
-def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS) -> pd.DataFrame:
+def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True) -> pd.DataFrame:
     """Run controller `act(obs) -> action` on trajectory `spec` from reset; one row per control step
-    (row 0 = the reset state). Columns EVAL_COLUMNS; q1..q8 in the paper's numbering (1 = tail)."""
-    env = SnakeTrackingEnv(trajectory=spec)
+    (row 0 = the reset state). Columns EVAL_COLUMNS; q1..q8 in the paper's numbering (1 = tail).
+    end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors)."""
+    env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass)
     obs, _ = env.reset(seed=0)
     rows = []
 
@@ -231,32 +232,81 @@ def errors_table(data_dir: Path = DATA, controllers_: tuple | None = None) -> pd
                                        "paper_max_err_x_m", "paper_max_err_y_m"])
 
 
-def under_paper(controllers_: list[str], data_dir: Path = DATA) -> pd.DataFrame:
+def below_paper(trajectory: str, max_err_x_m: float, max_err_y_m: float, reached_end: bool) -> bool:
+    """The target of the issue for one rollout: both maximum errors below the paper's PPO ones, on a
+    rollout that reached the end of the trajectory."""
+    px, py = paper.RL["max_errors_m"][trajectory]
+    return bool(max_err_x_m < px and max_err_y_m < py and reached_end)
+
+
+def under_paper(controllers_: list[str], data_dir: Path = DATA, whole_path: pd.DataFrame | None = None) -> pd.DataFrame:
     """Per PPO run and test trajectory: whether its maximum x and y errors are both below the paper's (PPO)
-    ones on a rollout that reached the end of the trajectory; and, per run, on how many of the four."""
-    err = errors_table(data_dir, tuple(controllers_))
-    done = completion_table(data_dir).set_index(["controller", "trajectory"])
-    rows = []
-    for r in err.itertuples():
-        run = "ppo-s0" if r.controller == "ppo" else r.controller
-        px, py = paper.RL["max_errors_m"][r.trajectory]
-        reached = not bool(done.loc[(run, r.trajectory), "failed"])
-        rows.append({"run": run, "trajectory": r.trajectory,
-                     "below_paper": bool(r.max_err_x_m < px and r.max_err_y_m < py and reached)})
+    ones on a rollout that reached the end of the trajectory; and, per run, on how many of the four.
+    whole_path: a whole_path_errors frame; the same on its rollouts (a diagnosis, not the target)."""
+    if whole_path is not None:
+        rows = [{"run": r.run, "trajectory": r.trajectory,
+                 "below_paper": below_paper(r.trajectory, r.max_err_x_m, r.max_err_y_m, r.whole_path_end == "end")}
+                for r in whole_path.itertuples()]
+    else:
+        err = errors_table(data_dir, tuple(controllers_))
+        done = completion_table(data_dir).set_index(["controller", "trajectory"])
+        rows = []
+        for r in err.itertuples():
+            run = "ppo-s0" if r.controller == "ppo" else r.controller
+            reached = not bool(done.loc[(run, r.trajectory), "failed"])
+            rows.append({"run": run, "trajectory": r.trajectory,
+                         "below_paper": below_paper(r.trajectory, r.max_err_x_m, r.max_err_y_m, reached)})
     t = pd.DataFrame(rows).pivot(index="run", columns="trajectory", values="below_paper")
     t = t.loc[[c for c in controllers_ if c in t.index], list(TEST_TRAJECTORIES)]
     t["of_4"] = t.sum(axis=1).astype(int)
     return t
 
 
+def whole_path_errors(runs: list[str], data_dir: Path = DATA, models_dir: Path = MODELS) -> pd.DataFrame:
+    """A diagnosis beyond eq. 6: each committed evaluation that eq. 6 ended by passing the reference point
+    is run again with the same policy, letting it go on past that point (end_on_pass=False), to the end
+    of the path or until e_d reaches 0.5 m. One row per run and test trajectory: the cause of the
+    committed rollout, the maximum |e_x|, |e_y| (m) over the whole path (the committed values where it did
+    not pass), how the whole-path rollout ended ("end" or "lost") and on how many of its steps the robot
+    was past the reference point (e_x < 0 and e_y < 0)."""
+    from .rl_training import load_model
+    done = completion_table(data_dir).set_index(["controller", "trajectory"])
+    rows = []
+    for run in runs:
+        act = None
+        for traj, spec in TEST_TRAJECTORIES.items():
+            cause = done.loc[(run, traj), "cause"]
+            df = load_eval(run, traj, data_dir)
+            if cause == "passed":
+                if act is None:
+                    act = policy_controller(load_model(_need(Path(models_dir) / f"{run}.zip")))
+                df = rollout(act, spec, end_on_pass=False)
+            ex, ey = max_errors(df)
+            end = "lost" if bool(df["terminated"].iloc[-1] > 0) else "end"
+            passes = int(((df["e_x_m"] < 0) & (df["e_y_m"] < 0)).sum())
+            rows.append({"run": run, "trajectory": traj, "cause": cause, "max_err_x_m": ex, "max_err_y_m": ey,
+                         "whole_path_end": end, "steps_past": passes})
+    return pd.DataFrame(rows)
+
+
 def completion_table(data_dir: Path = DATA) -> pd.DataFrame:
-    """Whether each evaluation reached the end of its trajectory (or was ended by eq. 6's failure rule)."""
+    """Whether each evaluation reached the end of its trajectory or was ended by eq. 6's failure rule, and
+    how it ended (cause): "end", "lost" (e_d reached 0.5 m) or "passed" (past the reference point), with the
+    distance to the reference point at its last step (end_e_d_m, m)."""
     rows = []
     for p in sorted(Path(data_dir).glob("eval-*.parquet")):
         meta = logs.read_metadata(p)
         df = logs.read_table(p, EVAL_COLUMNS)
+        last = df.iloc[-1]
+        failed = bool(last["terminated"] > 0)
+        cause = st.failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) if failed else "end"
+        if failed and cause is None:
+            raise LogError(p, "terminated", "the last row is marked terminated but its errors "
+                           f"(e_d {last['e_d_m']:.3f} m, e_x {last['e_x_m']:.3f} m, e_y {last['e_y_m']:.3f} m) "
+                           "meet neither failure rule of eq. 6")
         rows.append({"controller": meta["controller"], "trajectory": meta["trajectory"], "steps": int(df["k"].iloc[-1]),
-                     "failed": bool(df["terminated"].iloc[-1] > 0), "return": float(df["reward"].sum())})
+                     "failed": failed, "cause": cause, "end_e_d_m": float(last["e_d_m"]),
+                     "return": float(df["reward"].sum())})
     return pd.DataFrame(rows)
 
 

@@ -116,14 +116,27 @@ def wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
+def failure_kind(e_d_m: float, e_x_m: float, e_y_m: float) -> str | None:
+    """Eq. 6's failure rule: "lost" when the position error e_d reaches FAIL_ERR_M (0.5 m), "passed" when the
+    robot is past the reference point (e_x < 0 and e_y < 0, m); None while the episode goes on."""
+    if e_d_m >= FAIL_ERR_M:
+        return "lost"
+    if e_x_m < 0.0 and e_y_m < 0.0:
+        return "passed"
+    return None
+
+
 class SnakeTrackingEnv(gym.Env):
     """See the module docstring. `trajectory`: fixed spec for every episode (tests, evaluation);
-    None samples one of TRAIN_ANGLES_DEG and TRAIN_LENGTHS_M per episode (training)."""
+    None samples one of TRAIN_ANGLES_DEG and TRAIN_LENGTHS_M per episode (training). end_on_pass=False
+    (diagnosis only, never training) lets an episode go on past the reference point, with eq. 6's
+    ordinary reward; e_d >= 0.5 m still ends it."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
     def __init__(self, trajectory=None, xml_file: str | Path = XML, frame_skip: int = FRAME_SKIP,
-                 render_mode: str | None = None):
+                 render_mode: str | None = None, end_on_pass: bool = True):
+        self.end_on_pass = bool(end_on_pass)
         self.fixed = check_trajectory(trajectory) if trajectory is not None else None
         self.model = mujoco.MjModel.from_xml_path(str(xml_file))
         self.data = mujoco.MjData(self.model)
@@ -227,7 +240,8 @@ class SnakeTrackingEnv(gym.Env):
         self.k += 1
         err = self.errors()
         ed, ex, ey, eth = err[0], err[1], err[2], err[3]
-        terminated = ed >= FAIL_ERR_M or (ex < 0.0 and ey < 0.0)
+        kind = failure_kind(ed, ex, ey)
+        terminated = kind == "lost" or (kind == "passed" and self.end_on_pass)
         if terminated:
             reward = FAIL_REWARD
         else:

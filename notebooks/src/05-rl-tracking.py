@@ -174,9 +174,12 @@ print("PPO's max error below LOS's, x:", int((pp.max_err_x_m < lo.max_err_x_m).s
 print("PPO's mean e_x after the first 10 steps, m:",
       {t: round(float(ra.load_eval("ppo-s0", t).e_x_m.iloc[10:].mean()), 3) for t in st.TEST_TRAJECTORIES})
 done = ra.completion_table()
-print("A rollout that fails (eq. 6: e_d >= 0.5 m or the reference passed) ends early; its maximum errors")
-print("then cover only the steps before the failure:")
+print("A rollout that fails (eq. 6: e_d >= 0.5 m, cause 'lost', or the reference passed, 'passed') ends early;")
+print("its maximum errors then cover only the steps before the failure:")
 print(done.round(2).to_string(index=False))
+print("how the rollouts of each algorithm end:")
+print(done.assign(algorithm=done.controller.str.split("-").str[0]).groupby(["algorithm", "cause"]).size()
+      .unstack(fill_value=0).to_string())
 
 # %% [markdown]
 # ## PPO over three seeds
@@ -266,6 +269,55 @@ print(ra.under_paper(runs).to_string())
 # on some trajectories, not all. The reported PPO (Table 2, the `ppo` rows of the error table) stays
 # `ppo-s0`, with the paper's settings as stable-baselines3 reads them, chosen before training. The
 # filtered runs came after it, so they are a second experiment, not a better pick of the first.
+
+# %% [markdown]
+# ## Beyond the paper: the filter on the paper's layout
+# Is it the filter or the four-environment layout that helps? `ppon-s0..s2` are `ppo-s0..s2` (the paper's
+# two environments × 1024, the same seeds) with the filter, and nothing else changed:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+pairs = ["ppo-s0", "ppon-s0", "ppo-s1", "ppon-s1", "ppo-s2", "ppon-s2"]
+print(cmp_.set_index("run").loc[pairs].drop(columns="hours_per_1e6_steps").round(3).to_string())
+print(ra.seed_spread(prefix="ppon").round(3).to_string(index=False))
+en = err[err.controller.isin(["ppo"] + pairs)].pivot(index="trajectory", columns="controller",
+                                                    values=["max_err_x_m", "max_err_y_m"])
+print(en.round(3).to_string())
+print(done[done.controller.isin(pairs)].round(2).to_string(index=False))
+
+# %% [markdown]
+# The filter, not the layout, is what raises the training reward: on the paper's layout it gives the
+# highest of any PPO we trained, −20.6 (SD 2.1) over three seeds against −28.6 (SD 2.9) without it
+# (the paper: −18.1; `ppon-s2` alone −18.7). It does not bring the test errors down. No `ppon` run is under
+# the paper's maximum errors on any test trajectory (the table of every run, above): their y errors are
+# the larger ones (mean of the four maxima 0.063–0.104 m, against 0.048–0.063 m without the filter), and
+# of their twelve test rollouts six fail — five by passing the reference point (`ppon-s1` on −22.5° at
+# step 304 of 305), and `ppon-s2` on the combined path by losing it (e_d reaches 0.5 m at step 331 of
+# 369, on the last straight piece). So a higher training reward, eq. 6's average over the training trajectories, does not mean lower
+# maximum errors on the test paths, and the target stays unmet with the filter on either layout.
+
+# %% [markdown]
+# ## Does eq. 6's pass rule hide better tracking?
+# All but one of the PPO test rollouts that failed (the table of how the rollouts end, above) failed the
+# same way: the robot got ahead of *and* left of the reference point, a few millimetres to 7 cm from it
+# (`end_e_d_m`). Eq. 6 ends an episode there. (The one other, `ppon-s2` on the combined path, lost it.) As a diagnosis (not a result: training and the error
+# table keep eq. 6 as it is), each of those rollouts is run again with the same policy, letting it go on
+# past the reference point to the end of the path (`ra.whole_path_errors`): are its maximum errors over the
+# whole path below the paper's?
+
+# %%
+# NBVAL_CHECK_OUTPUT
+whole = ra.whole_path_errors(runs)
+print(whole[whole.cause == "passed"].round(3).to_string(index=False))
+print(ra.under_paper(runs, whole_path=whole).to_string())
+
+# %% [markdown]
+# Going on past the reference point does not rescue them: of the twelve rollouts that passed it, two end
+# under the paper's maxima over the whole path (`ppo-s2` and `ppon-s1`, both on −22.5°; `ppon-s1` had
+# passed at step 304 of 305); each of those two runs gets one trajectory under instead of none, and no
+# run gets all four. The largest errors come before the pass or after it, on the turns of the combined path
+# (`ppon-s0` there: 0.254 / 0.213 m). The pass rule ends these rollouts; it does not hide a tracker that
+# meets the paper's numbers.
 # %% [markdown]
 # ## What differs from the paper, and why
 # - **Simulator and robot**: MuJoCo instead of Webots; segment length, radius, servo gains and friction
@@ -279,6 +331,10 @@ print(ra.under_paper(runs).to_string())
 #   reference a few centimetres ahead (on 0° e_x stays positive, Fig 6a) rather than on top of it; the maximum
 #   x error is this margin (its mean is printed under the error table) plus its swing with every undulation cycle.
 #   The paper does not say where its errors are measured from; ours are from the moving reference point.
+#   The policies that keep a smaller margin pay for it: all but one of the PPO test rollouts that fail are
+#   ended by this rule, a few millimetres to 7 cm from the reference point (the table of how the rollouts
+#   end). Letting them go on brings two of twelve under the paper's maxima (the whole-path diagnosis
+#   above), so the rule does not hide better tracking.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
