@@ -215,7 +215,8 @@ def test_whole_path_errors_continue_the_committed_rollout():
     act = ra.policy_controller(rl_training.load_model(paths.MODELS / "rl" / "ppon-s0.zip"))
     whole = ra.rollout(act, st.TEST_TRAJECTORIES["0"], end_on_pass=False)
     same = [c for c in ra.EVAL_COLUMNS if c not in ("reward", "terminated")]
-    pd.testing.assert_frame_equal(whole[same].iloc[:len(committed)].astype(np.float32), committed[same].astype(np.float32))
+    pd.testing.assert_frame_equal(whole[same].iloc[:len(committed)].astype(np.float32),
+                                  committed[same].astype(np.float32))
     assert len(whole) > len(committed) and not whole["terminated"].any()
     assert tuple(t.loc["0", ["max_err_x_m", "max_err_y_m"]]) == ra.max_errors(whole)
     assert t.loc["0", "steps_past"] == int(((whole.e_x_m < 0) & (whole.e_y_m < 0)).sum()) > 0

@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import logs, paper, paths, serpenoid as sp, snake_tracking as st
+from . import logs, paper, paths, serpenoid as sp
 from .errors import DataMissing, LogError
 from .rl_training import VARIANTS, algo_of
-from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
+from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv, failure_kind
 
 DATA = paths.DATA / "rl"
 MODELS = paths.MODELS / "rl"
@@ -299,7 +299,7 @@ def completion_table(data_dir: Path = DATA) -> pd.DataFrame:
         df = logs.read_table(p, EVAL_COLUMNS)
         last = df.iloc[-1]
         failed = bool(last["terminated"] > 0)
-        cause = st.failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) if failed else "end"
+        cause = failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) if failed else "end"
         if failed and cause is None:
             raise LogError(p, "terminated", "the last row is marked terminated but its errors "
                            f"(e_d {last['e_d_m']:.3f} m, e_x {last['e_x_m']:.3f} m, e_y {last['e_y_m']:.3f} m) "
@@ -555,9 +555,9 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
 
 def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", "ppo4", "ppo4n", "ppon")) -> pd.DataFrame:
     """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
-    observations, ppon: 2 x 1024 with normalised observations), one row per run: the mean and last logged training reward, the mean over the four test
-    trajectories of the maximum |e_x| and |e_y| (m), how many of those rollouts reached the end, and the
-    training hours per 10^6 steps."""
+    observations, ppon: 2 x 1024 with normalised observations), one row per run: the mean and last logged
+    training reward, the mean over the four test trajectories of the maximum |e_x| and |e_y| (m), how many
+    of those rollouts reached the end, and the training hours per 10^6 steps."""
     rows = []
     for task in available_tasks(data_dir):
         if task.split("-")[0] not in prefixes:
