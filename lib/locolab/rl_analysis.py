@@ -276,11 +276,12 @@ def whole_path_errors(runs: list[str], data_dir: Path = DATA, models_dir: Path =
         act = None
         for traj, spec in TEST_TRAJECTORIES.items():
             cause = done.loc[(run, traj), "cause"]
-            df = load_eval(run, traj, data_dir)
             if cause == "passed":
                 if act is None:
                     act = policy_controller(load_model(_need(Path(models_dir) / f"{run}.zip")))
                 df = rollout(act, spec, end_on_pass=False)
+            else:
+                df = load_eval(run, traj, data_dir)
             ex, ey = max_errors(df)
             end = "lost" if bool(df["terminated"].iloc[-1] > 0) else "end"
             passes = int(((df["e_x_m"] < 0) & (df["e_y_m"] < 0)).sum())
@@ -553,7 +554,7 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
     return render.still(env.model, env.data, camera=cam)
 
 
-def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", "ppo4", "ppo4n", "ppon")) -> pd.DataFrame:
+def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", *VARIANTS)) -> pd.DataFrame:
     """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
     observations, ppon: 2 x 1024 with normalised observations), one row per run: the mean and last logged
     training reward, the mean over the four test trajectories of the maximum |e_x| and |e_y| (m), how many
