@@ -13,7 +13,8 @@
 # Here: the same interface in MuJoCo (model `models/mjcf/planar_snake.xml`, environment
 # `locolab/SnakeTracking-v0` in `locolab.snake_tracking`), stable-baselines3 training
 # (`locolab.rl_training`, hyperparameters in `lib/locolab/hyperparams/*.yml`), runs through
-# `python -m locolab regenerate rl`. This notebook only loads `data/rl/` and `models/rl/`.
+# `python -m locolab regenerate rl`. This notebook loads `data/rl/` and `models/rl/` (and, for the
+# grounds beyond the paper, `data/rl-friction/`); the few rollouts it re-runs are diagnoses.
 
 # %% tags=["parameters"]
 REGENERATE = False
@@ -30,6 +31,7 @@ pd.set_option("display.width", 160)
 if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from checkpoints), then evaluates
     from locolab import runner
     runner.regenerate("rl", command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-friction", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
 # ## Set-up: robot, frames, state, action, reward
@@ -318,6 +320,67 @@ print(ra.under_paper(runs, whole_path=whole).to_string())
 # run gets all four. The largest errors come before the pass or after it, on the turns of the combined path
 # (`ppon-s0` there: 0.254 / 0.213 m). The pass rule ends these rollouts; it does not hide a tracker that
 # meets the paper's numbers.
+# %% [markdown]
+# ## Beyond the paper: grounds the policies never saw
+# The paper's closing section names "environments with variable friction coefficients" as future work,
+# and its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
+# environments" while a learned policy adapts through experience. Both can be tried here without
+# retraining: the three PPO policies trained with the paper's settings, and the LOS controller, run on the
+# four test paths on grounds whose sliding friction along each segment (0.1) and across it (1.0) is
+# multiplied by 0.5, 1 or 2, nine grounds in all (`python -m locolab regenerate rl-friction`, half a
+# minute; `locolab.exp_rl_friction`). The evaluation is the error table's; each rollout that eq. 6 ends
+# by a pass is also let go on past the reference point, as in the diagnosis above. Factors (1, 1) are the
+# training ground, and those rows are the committed evaluation rollouts (a test checks it).
+
+# %%
+from locolab import exp_rl_friction as rf
+
+fig = rf.plot()
+
+# %%
+# NBVAL_CHECK_OUTPUT
+fric = rf.friction_table()
+cols = ["controller", "scale_along", "scale_across", "reached_end", "passed", "lost", "whole_reached_end",
+        "below_paper", "whole_below_paper", "speed_m_s"]
+print(fric[cols].round(3).to_string(index=False))
+
+# %% [markdown]
+# The learned policies do not carry over to other grounds; the classical controller, less accurate on the
+# training ground, gets to the end of the paths on more of them.
+# - **More friction across the body** (factor 2): every PPO policy slows to 0.045–0.064 m/s (the reference
+#   point moves at 0.10) and loses the reference point on every path and every ground with that factor,
+#   36 rollouts of 36. Where the friction along the body is not raised too, LOS keeps 0.084–0.086 m/s and
+#   reaches the end of all four paths, 0.38–0.43 m behind at worst.
+# - **Less friction** (either factor 0.5, the other not raised): the PPO robots are faster (0.105–0.138
+#   m/s), and they pass the reference point in 35 of 36 rollouts, which eq. 6 counts as a failure. Let go
+#   on past it, they reach the end of every path on these grounds (one exception: `ppo-s2`, 2 of 4 with
+#   both factors 0.5), with worst errors of 0.13–0.50 m against 0.10–0.15 m on the training ground. So
+#   they still steer along the path but do not slow down to the reference point.
+# - Let go on past the reference point, a PPO policy reaches the end of all four paths on 5 of the 9
+#   grounds (each seed); LOS does on 7. Under eq. 6 as written, LOS does on 6, PPO on 1 or 2
+#   (the training ground is not among them for any seed).
+# - No controller is under the paper's maxima on more than one path of any ground; LOS, whose errors on the
+#   training ground are the largest, is under them once, on 0° with the friction along the body halved.
+#
+# Raising both factors slows every controller (to 0.045–0.056 m/s), so the speed is not set by the
+# friction ratio alone, as it would be for a massless snake with stiff joints (Coulomb forces that all
+# scale together leave a quasi-static motion unchanged). Inertia and the servos' finite gain break that.
+# How far the joints of the LOS-driven robot on 0° follow their command (SD of the measured joint angles
+# over steps 60–150 against that of the commanded ones), on the training ground and with both factors doubled:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rf.joint_swing().round(3).to_string(index=False))
+
+# %% [markdown]
+# With both factors doubled the joints swing 8 % less than commanded, against 2 % on the training ground.
+#
+# What the policies learned is a tracking behaviour for the ground they trained on. The errors in their
+# state do not make them push as hard as LOS does when they fall behind (0.045–0.064 against 0.084–0.086
+# m/s with the friction across doubled), nor hold back when they get ahead, on a ground where the same
+# coefficients give another speed. Training on a range of grounds (domain randomisation) would be the
+# next step; this workbook has not tried it.
+
 # %% [markdown]
 # ## What differs from the paper, and why
 # - **Simulator and robot**: MuJoCo instead of Webots; segment length, radius, servo gains and friction

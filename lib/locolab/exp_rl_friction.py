@@ -1,0 +1,186 @@
+"""Plugin: beyond the RL tracking paper -> experiment "rl-friction", table "rl-friction". Notebook 05.
+
+The paper's closing section names "environments with variable friction coefficients" as future work, and
+its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
+environments" while a learned policy adapts. Here the committed policies, trained on one ground only,
+and the LOS baseline are run on the four test trajectories with the ground friction changed: the sliding
+coefficient along each segment (0.1 in the MJCF) and across it (1.0) are each multiplied by 0.5, 1 or 2,
+nine grounds in all (the anisotropy ratio across/along goes from 2.5 to 40; it is 10 where they trained).
+Same evaluation as the error table: deterministic actions, eq. 6's failure rule ends a rollout. Each
+rollout is run a second time going on past the reference point (end_on_pass=False, as in
+rl_analysis.whole_path_errors; e_d >= 0.5 m still ends it): a robot faster than the reference passes it,
+which eq. 6 counts as a failure, and the second run shows whether it still tracks the path.
+One task per controller; data/rl-friction/<controller>.parquet, one row per ground and trajectory.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import logs, paths, registry
+from .errors import DataMissing
+from .registry import Experiment
+
+NAME = "rl-friction"
+CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "los")     # PPO with the paper's settings, three seeds; LOS
+SCALES = (0.5, 1.0, 2.0)
+GROUNDS = tuple((a, c) for a in SCALES for c in SCALES)   # (along, across) friction factors
+COLUMNS = ["controller", "trajectory", "scale_along", "scale_across", "mu_along", "mu_across", "steps",
+           "cause", "max_err_x_m", "max_err_y_m", "mean_e_d_m", "speed_m_s", "below_paper",
+           "whole_steps", "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
+
+
+def tasks(quick: bool) -> list[dict]:
+    if quick:
+        return [{"id": "ppo-s0", "controller": "ppo-s0", "grounds": [[0.5, 1.0]], "trajectories": ["0"]}]
+    from .snake_tracking import TEST_TRAJECTORIES
+    return [{"id": c, "controller": c, "grounds": [list(g) for g in GROUNDS],
+             "trajectories": list(TEST_TRAJECTORIES)} for c in CONTROLLERS]
+
+
+def controller(name: str, models_dir: Path | None = None):
+    """act(obs) -> action for a committed policy (models/rl/<name>.zip) or "los"."""
+    from . import los_guidance, rl_analysis, rl_training
+    if name == "los":
+        return los_guidance.action
+    path = Path(models_dir or rl_analysis.MODELS) / f"{name}.zip"
+    if not path.exists():
+        raise DataMissing(f"{path} is missing: run `python -m locolab regenerate rl --only {name}`")
+    return rl_analysis.policy_controller(rl_training.load_model(path))
+
+
+def summarize(df: pd.DataFrame, trajectory: str) -> dict:
+    """One evaluation rollout (rl_analysis.rollout frame) -> how it ended and its errors (m, m/s)."""
+    from .rl_analysis import below_paper, max_errors
+    from .snake_tracking import failure_kind
+    last = df.iloc[-1]
+    cause = failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) if last["terminated"] > 0 else "end"
+    ex, ey = max_errors(df)
+    t = float(df["t_s"].iloc[-1])
+    dist = float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0], df["y_m"].iloc[-1] - df["y_m"].iloc[0]))
+    return {"steps": int(df["k"].iloc[-1]), "cause": cause, "max_err_x_m": ex, "max_err_y_m": ey,
+            "mean_e_d_m": float(df["e_d_m"].mean()), "speed_m_s": dist / t if t > 0 else 0.0,
+            "below_paper": below_paper(trajectory, ex, ey, cause == "end")}
+
+
+def run(task: dict, out) -> dict:
+    import torch
+    from . import rl_analysis
+    from .snake_tracking import TEST_TRAJECTORIES
+    torch.set_num_threads(1)
+    act = controller(task["controller"])
+    base = rl_analysis.SnakeTrackingEnv().model.pair_friction[0, :2].copy()
+    rows = []
+    for along, across in task["grounds"]:
+        for traj in task["trajectories"]:
+            spec = TEST_TRAJECTORIES[traj]
+            first = summarize(rl_analysis.rollout(act, spec, friction=(along, across)), traj)
+            whole = first
+            if first["cause"] == "passed":
+                whole = summarize(rl_analysis.rollout(act, spec, end_on_pass=False, friction=(along, across)), traj)
+            rows.append({"controller": task["controller"], "trajectory": traj, "scale_along": along,
+                         "scale_across": across, "mu_along": base[0] * along, "mu_across": base[1] * across,
+                         **first, **{f"whole_{k}": whole[k] for k in ("steps", "cause", "max_err_x_m",
+                                                                     "max_err_y_m", "below_paper")}})
+    path = out.data / f"{task['controller']}.parquet"
+    logs.write_table(pd.DataFrame(rows, columns=COLUMNS), path,
+                     {"controller": task["controller"], "grounds": task["grounds"],
+                      "trajectories": task["trajectories"],
+                      "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions"})
+    return {"files": [path], "below_paper": int(sum(r["below_paper"] for r in rows)), "rollouts": len(rows)}
+
+
+registry.experiment(Experiment(
+    NAME, "beyond the RL paper: the committed PPO policies and LOS on grounds with other friction",
+    tasks, run, config={"controllers": list(CONTROLLERS), "grounds": [list(g) for g in GROUNDS]},
+    notebook="05-rl-tracking"))
+
+
+def load(root: Path | None = None) -> pd.DataFrame:
+    """Every committed rollout summary of the experiment, controllers in CONTROLLERS order."""
+    folder = (paths.REPO if root is None else Path(root)) / "data" / NAME
+    files = [folder / f"{c}.parquet" for c in CONTROLLERS if (folder / f"{c}.parquet").exists()]
+    if not files:
+        raise DataMissing(f"{folder} has no rollouts: run `python -m locolab regenerate {NAME}`")
+    return pd.concat([logs.read_table(f, COLUMNS) for f in files], ignore_index=True)
+
+
+@registry.table(NAME, "Beyond the RL paper: per controller and ground, test trajectories completed and "
+                "under the paper's maximum errors", experiment=NAME)
+def friction_table(root: Path | None = None) -> pd.DataFrame:
+    """One row per controller and ground, of the four test trajectories: how many reached the end of the
+    path (eq. 6 did not end them), how many it ended by a pass and how many by losing the reference point
+    (e_d >= 0.5 m), how many reached the end under the paper's PPO maximum errors; the same two counts
+    for the rollouts let go on past the reference point (whole_*); the worst maximum |e_x| and |e_y| (m)
+    over the four, of the eq. 6 rollouts and of the whole-path ones; the eq. 6 rollouts' mean speed (m/s;
+    the reference point moves at 0.10)."""
+    df = load(root)
+    g = df.groupby(["controller", "scale_along", "scale_across"], sort=False)
+    t = g.agg(mu_along=("mu_along", "first"), mu_across=("mu_across", "first"),
+              reached_end=("cause", lambda c: int((c == "end").sum())),
+              passed=("cause", lambda c: int((c == "passed").sum())),
+              lost=("cause", lambda c: int((c == "lost").sum())),
+              below_paper=("below_paper", "sum"),
+              whole_reached_end=("whole_cause", lambda c: int((c == "end").sum())),
+              whole_below_paper=("whole_below_paper", "sum"), worst_err_x_m=("max_err_x_m", "max"),
+              worst_err_y_m=("max_err_y_m", "max"), whole_worst_err_x_m=("whole_max_err_x_m", "max"),
+              whole_worst_err_y_m=("whole_max_err_y_m", "max"), speed_m_s=("speed_m_s", "mean"),
+              trajectories=("trajectory", "count")).reset_index()
+    for c in ("below_paper", "whole_below_paper"):
+        t[c] = t[c].astype(int)
+    return t
+
+
+def joint_swing(controller_name: str = "los", trajectory: str = "0", grounds=((1.0, 1.0), (2.0, 2.0)),
+                skip_steps: int = 60, steps: int = 150) -> pd.DataFrame:
+    """How far the joints follow their commanded serpenoid on each ground: SD of the 8 measured joint
+    angles over control steps skip_steps..steps of a fresh rollout, against the SD of the angles eq. 5
+    commanded on those steps (rad; mean over the joints), and their ratio."""
+    from . import rl_analysis, serpenoid as sp
+    from .snake_tracking import TEST_TRAJECTORIES
+    act = controller(controller_name)
+    rows = []
+    for along, across in grounds:
+        df = rl_analysis.rollout(act, TEST_TRAJECTORIES[trajectory], max_steps=steps, friction=(along, across))
+        if len(df) <= skip_steps + 2:
+            raise DataMissing(f"{controller_name} on {trajectory} at ({along}, {across}) ended at step "
+                              f"{len(df) - 1}, before step {skip_steps}")
+        q = df[[f"q{i}_rad" for i in range(1, 9)]].to_numpy()[skip_steps:]
+        p = df[[f"p{i}" for i in range(17)]].to_numpy()
+        # the command held during step k was set from the parameters after action k, at wave index k - 1
+        cmd = np.array([sp.joint_angles(p[k], k - 1) for k in range(skip_steps, len(df))])
+        measured, commanded = float(q.std(axis=0).mean()), float(cmd.std(axis=0).mean())
+        rows.append({"scale_along": along, "scale_across": across, "measured_sd_rad": measured,
+                     "commanded_sd_rad": commanded, "ratio": measured / commanded})
+    return pd.DataFrame(rows)
+
+
+def plot(root: Path | None = None):
+    """Per controller, a 3 x 3 map over the (along, across) friction factors: the test trajectories (of 4)
+    that reached the end under eq. 6 and when let go on past the reference point, and, in colour, the
+    worst maximum tracking error max(|e_x|, |e_y|) of the latter over the four (m)."""
+    import matplotlib.pyplot as plt
+    t = friction_table(root)
+    ctrls = [c for c in CONTROLLERS if c in set(t["controller"])]
+    fig, axes = plt.subplots(1, len(ctrls), figsize=(3.4 * len(ctrls), 3.6), squeeze=False)
+    n = len(SCALES)
+    for ax, c in zip(axes[0], ctrls):
+        err, label = np.full((n, n), np.nan), {}
+        for r in t[t.controller == c].itertuples():
+            i, j = SCALES.index(r.scale_across), SCALES.index(r.scale_along)
+            err[i, j] = max(r.whole_worst_err_x_m, r.whole_worst_err_y_m)
+            label[i, j] = f"{r.reached_end} | {r.whole_reached_end}\n{err[i, j]:.2f} m"
+        im = ax.imshow(err, origin="lower", cmap="viridis_r", vmin=0.0, vmax=0.5)
+        for (i, j), text in label.items():
+            ax.text(j, i, text, ha="center", va="center", fontsize=8,
+                    color="white" if err[i, j] > 0.3 else "black")
+        ax.set_xticks(range(n), [f"{x:g}" for x in SCALES])
+        ax.set_yticks(range(n), [f"{x:g}" for x in SCALES])
+        ax.set_xlabel("friction factor along the body")
+        ax.set_title(c)
+    axes[0][0].set_ylabel("friction factor across the body")
+    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.8, label="worst max error, whole path (m)")
+    fig.suptitle("test trajectories reaching the end, of 4: eq. 6 | let past the reference point", fontsize=10)
+    return fig
