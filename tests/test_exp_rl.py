@@ -10,12 +10,16 @@ def test_tasks_one_per_algorithm_and_seed():
     tasks = exp.tasks(False)
     ids = [t["id"] for t in tasks]
     assert ids == ["ppo-s0", "ppo-s1", "ppo-s2", "sac-s0", "td3-s0", "ddpg-s0", "ppo4-s0", "ppo4-s1", "ppo4-s2",
-                   "ppo4n-s0", "ppo4n-s1", "ppo4n-s2", "ppo4n-s3", "ppon-s0", "ppon-s1", "ppon-s2"]
+                   "ppo4n-s0", "ppo4n-s1", "ppo4n-s2", "ppo4n-s3", "ppon-s0", "ppon-s1", "ppon-s2",
+                   "ppor-s0", "ppor-s1", "ppor-s2"]
     ppo4 = [t for t in tasks if t["id"].startswith("ppo4")]
     assert all(t["algo"] == "ppo" and t["hp"]["n_envs"] * t["hp"]["n_steps"] == 2048 for t in ppo4)
     assert [t["id"] for t in ppo4 if t["hp"].get("obs_norm")] == ["ppo4n-s0", "ppo4n-s1", "ppo4n-s2", "ppo4n-s3"]
     # ppon: the paper's layout (the YAML's 2 x 1024, no override) with the observation filter
     assert [t["hp"] for t in tasks if t["id"].startswith("ppon")] == [{"obs_norm": True}] * 3
+    # ppor: the paper's settings on a ground drawn per episode (friction factors in [0.5, 2])
+    ppor = [t["hp"] for t in tasks if t["id"].startswith("ppor")]
+    assert ppor == [{"env_kwargs": {"friction_range": [0.5, 2.0]}}] * 3
     assert all(isinstance(t["seed"], int) and t["steps"] == 1_000_000 for t in tasks)
     assert all(t["steps"] < 10_000 for t in exp.tasks(True))
     assert {"rl-rewards", "rl-errors"} <= set(registry.TABLES) and "rl" in registry.BENCHES

@@ -10,21 +10,24 @@ from locolab.runner import outputs_for
 from locolab.snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
 
 
-def test_scale_friction_scales_the_two_sliding_coefficients_only():
-    m = SnakeTrackingEnv().model
+def test_set_friction_scales_the_two_sliding_coefficients_only():
+    env = SnakeTrackingEnv()
+    m = env.model
     before = m.pair_friction.copy()
-    ra.scale_friction(m, 0.5, 2.0)
+    env.set_friction(0.5, 2.0)
     np.testing.assert_allclose(m.pair_friction[:, 0], 0.5 * before[:, 0])
     np.testing.assert_allclose(m.pair_friction[:, 1], 2.0 * before[:, 1])
     np.testing.assert_array_equal(m.pair_friction[:, 2:], before[:, 2:])
+    env.set_friction(1.0, 1.0)                  # factors act on the MJCF's values, not on the last ones
+    np.testing.assert_array_equal(m.pair_friction, before)
     assert before[0, 0] < before[0, 1]          # lower along the segment than across it
 
 
 @pytest.mark.parametrize("along,across,field", [(0.0, 1.0, "along"), (1.0, float("nan"), "across"),
-                                                (1.0, 50.0, "across")])
+                                                (1.0, 50.0, "across"), ("x", 1.0, "along")])
 def test_bad_friction_factor_is_refused_by_name(along, across, field):
     with pytest.raises(UsageError, match=f"friction scale {field}="):
-        ra.scale_friction(SnakeTrackingEnv().model, along, across)
+        SnakeTrackingEnv().set_friction(along, across)
 
 
 def test_friction_changes_the_rollout():
@@ -72,6 +75,12 @@ def test_table_counts_every_committed_rollout():
     assert (df.whole_steps >= df.steps).all()
     assert (t.whole_reached_end >= t.reached_end).all()
     assert (t.below_paper <= t.reached_end).all()
+    s = fr.summary().set_index("controller")
+    for c, g in t.groupby("controller"):
+        assert s.loc[c, "rollouts"] == 36 and s.loc[c, "reached_end"] == g.reached_end.sum()
+        assert s.loc[c, "grounds_all_four"] == (g.reached_end == 4).sum()
+        own = df[(df.controller == c) & (df.scale_along == 1.0) & (df.scale_across == 1.0)]
+        assert s.loc[c, "own_ground_worst_err_x_m"] == pytest.approx(own.max_err_x_m.max())
 
 
 def test_missing_data_names_the_command(tmp_path):

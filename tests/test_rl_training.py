@@ -34,9 +34,11 @@ def _same_outputs(tmp_path, a, b):
 
 
 @pytest.mark.parametrize("algo, total, every, hp", [("ppo", 4096, 2048, None), ("td3", 1000, 500, SMALL_BUFFER),
-                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppo4n"][1])])
+                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppo4n"][1]),
+                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppor"][1])])
 def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every, hp):
-    """ppo4n: the running observation statistics are in the checkpoint too."""
+    """ppo4n: the running observation statistics are in the checkpoint too; ppor: each environment's
+    current ground friction."""
     kw = dict(total_timesteps=total, checkpoint_every=every, hp_overrides=hp)
     a = _run(tmp_path, algo, "a", **kw)
     killed = _run(tmp_path, algo, "b", kill_after_checkpoint=every, **kw)
@@ -77,7 +79,8 @@ def test_hyperparameter_files_hold_the_papers_settings():
 
 
 @pytest.mark.parametrize("task, algo, steps", [("ppo-s0", "ppo", 4096), ("ppo4-s0", "ppo", 4096),
-                                               ("ppo4n-s0", "ppo", 4096), ("sac-s0", "sac", 2000)])
+                                               ("ppo4n-s0", "ppo", 4096), ("ppor-s0", "ppo", 4096),
+                                               ("sac-s0", "sac", 2000)])
 def test_slice_matches_committed_run(tmp_path, task, algo, steps):
     """The first `steps` of the committed 10^6-step run, regenerated: the same logged values."""
     committed = DATA / f"{task}-curve.parquet"
@@ -232,3 +235,16 @@ def test_threaded_vec_env_raises_an_env_error_once_and_steps_on(tmp_path, n_envs
     venv.close()
     venv.close()
     assert not any(t.is_alive() for t in venv._threads)
+
+
+def test_env_kwargs_reach_every_environment_and_stay_out_of_the_model(tmp_path):
+    venv = rt.make_vec_env(2, tmp_path / "m", env_kwargs=rt.VARIANTS["ppor"][1]["env_kwargs"])
+    try:
+        venv.seed(3)
+        venv.reset()
+        scales = [e.unwrapped.friction_scale for e in venv.envs]
+        assert all(0.5 <= f <= 2.0 for s in scales for f in s) and scales[0] != scales[1]
+        model = rt.build_model(dict(rt.load_hparams("ppo"), **rt.VARIANTS["ppor"][1]), venv, 0, None)
+        assert model.n_steps == 1024
+    finally:
+        venv.close()

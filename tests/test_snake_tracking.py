@@ -9,6 +9,7 @@ import gymnasium as gym
 import mujoco
 
 from locolab import paths, serpenoid as sp, snake_tracking as st
+from locolab.errors import UsageError
 
 XML = paths.MJCF / "planar_snake.xml"
 
@@ -162,6 +163,50 @@ def test_state_round_trip_is_exact():
     b.set_state(state)
     yb = [b.step(x)[0] for x in acts[30:]]
     assert np.array_equal(np.array(ya), np.array(yb))
+
+
+def test_friction_range_draws_a_ground_per_episode_and_none_draws_nothing():
+    plain, rand = st.SnakeTrackingEnv(), st.SnakeTrackingEnv(friction_range=(0.5, 2.0))
+    mu0 = plain.model.pair_friction.copy()
+    seen = []
+    for seed in range(6):
+        plain.reset(seed=seed)
+        rand.reset(seed=seed)
+        along, across = rand.friction_scale
+        seen.append((along, across))
+        assert 0.5 <= along <= 2.0 and 0.5 <= across <= 2.0
+        np.testing.assert_allclose(rand.model.pair_friction[:, :2], mu0[:, :2] * [along, across])
+        assert plain.friction_scale == (1.0, 1.0)
+        np.testing.assert_array_equal(plain.model.pair_friction, mu0)
+        assert rand.path.pieces == plain.path.pieces        # the trajectory is drawn before the ground
+    assert len(set(seen)) == 6
+    again = st.SnakeTrackingEnv(friction_range=(0.5, 2.0))
+    again.reset(seed=4)
+    assert again.friction_scale == seen[4]
+    # without a range the environment draws exactly what it drew before the option existed
+    a, b = st.SnakeTrackingEnv(), st.SnakeTrackingEnv(friction_range=None)
+    a.reset(seed=9)
+    b.reset(seed=9)
+    assert a.np_random.bit_generator.state == b.np_random.bit_generator.state
+
+
+def test_state_round_trip_carries_the_ground():
+    a = st.SnakeTrackingEnv(friction_range=(0.5, 2.0))
+    a.reset(seed=2)
+    state = a.get_state()
+    b = st.SnakeTrackingEnv()
+    b.set_state(state)
+    assert b.friction_scale == a.friction_scale
+    np.testing.assert_array_equal(b.model.pair_friction, a.model.pair_friction)
+    x = np.full(17, 0.3)
+    assert np.array_equal(a.step(x)[0], b.step(x)[0])
+
+
+@pytest.mark.parametrize("rng, match", [((0.0, 2.0), "range low"), ((0.5, 40.0), "range high"),
+                                        ((2.0, 0.5), "low above high")])
+def test_bad_friction_range_is_a_clear_error(rng, match):
+    with pytest.raises(UsageError, match=match):
+        st.SnakeTrackingEnv(friction_range=rng)
 
 
 @pytest.mark.parametrize("spec, field", [([(50.0, 1.0)], "angle_deg"), ([(0.0, 0.0)], "length_m"),

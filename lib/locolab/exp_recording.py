@@ -187,8 +187,14 @@ def table1() -> pd.DataFrame:
     return table1_frame()
 
 
+BENCH_REPEATS = 3
+
+
 @registry.bench("recording", "replay: simulated seconds per wall second on one core (target >= 50x)")
 def bench_recording() -> list[BenchResult]:
+    """One whole logged replay trial (world built from its MJCF, variation applied, 20 Hz logging), timed
+    BENCH_REPEATS times; the fastest counts (as timeit does: the others carry other load on a shared
+    machine, and the first also warm-up), every time is reported."""
     out = []
     for o, a in (("beam", "tail_to_head"), ("ledge", "head_to_tail")):
         try:
@@ -197,13 +203,17 @@ def bench_recording() -> list[BenchResult]:
             continue
         fn = replay.from_samples(t_s, theta)
         dur = float(t_s[-1])
-        t0 = time.perf_counter()
-        _, ok, info = replay.replay_trial(o, fn, dur, trial_seed(o, a, 1))
-        wall = time.perf_counter() - t0
-        ratio = info["sim_s"] / wall
+        walls = []
+        for _ in range(BENCH_REPEATS):
+            t0 = time.perf_counter()
+            _, ok, info = replay.replay_trial(o, fn, dur, trial_seed(o, a, 1))
+            walls.append(time.perf_counter() - t0)
+        ratio = info["sim_s"] / min(walls)
+        each = ", ".join(f"{info['sim_s'] / w:.0f}x" for w in walls)
         out.append(BenchResult(f"recording-{o}", ratio, ">= 50x real time", ratio >= 50,
-                               f"{ratio:.0f}x real time", {"sim_s": round(info["sim_s"], 1), "wall_s": round(wall, 2),
-                                                           "logging": "on (20 Hz: commands, encoders, accelerometers)"}))
+                               f"{ratio:.0f}x real time (fastest of {BENCH_REPEATS}: {each})",
+                               {"sim_s": round(info["sim_s"], 1), "wall_s": [round(w, 2) for w in walls],
+                                "logging": "on (20 Hz: commands, encoders, accelerometers)"}))
     if not out:
         raise DataMissing("no reference recordings: run `python -m locolab regenerate recording`")
     return out

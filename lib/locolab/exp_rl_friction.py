@@ -24,7 +24,8 @@ from .errors import DataMissing
 from .registry import Experiment
 
 NAME = "rl-friction"
-CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "los")     # PPO with the paper's settings, three seeds; LOS
+# PPO with the paper's settings, three seeds; LOS; PPO trained on random grounds (rl_training.VARIANTS "ppor")
+CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "los", "ppor-s0", "ppor-s1", "ppor-s2")
 SCALES = (0.5, 1.0, 2.0)
 GROUNDS = tuple((a, c) for a in SCALES for c in SCALES)   # (along, across) friction factors
 COLUMNS = ["controller", "trajectory", "scale_along", "scale_across", "mu_along", "mu_across", "steps",
@@ -133,6 +134,24 @@ def friction_table(root: Path | None = None) -> pd.DataFrame:
     return t
 
 
+def summary(root: Path | None = None) -> pd.DataFrame:
+    """One row per controller over the nine grounds: rollouts that reached the end of their path (of 36)
+    under eq. 6 and let go on past the reference point, grounds on which all four paths did, and the worst
+    maximum |e_x|, |e_y| (m) over the four paths on the MJCF's own ground (factors 1, 1)."""
+    t = friction_table(root)
+    rows = []
+    for c in [c for c in CONTROLLERS if c in set(t["controller"])]:
+        s = t[t.controller == c]
+        own = s[(s.scale_along == 1.0) & (s.scale_across == 1.0)].iloc[0]
+        rows.append({"controller": c, "rollouts": int(s.trajectories.sum()), "reached_end": int(s.reached_end.sum()),
+                     "whole_reached_end": int(s.whole_reached_end.sum()),
+                     "grounds_all_four": int((s.reached_end == s.trajectories).sum()),
+                     "whole_grounds_all_four": int((s.whole_reached_end == s.trajectories).sum()),
+                     "own_ground_worst_err_x_m": float(own.worst_err_x_m),
+                     "own_ground_worst_err_y_m": float(own.worst_err_y_m)})
+    return pd.DataFrame(rows)
+
+
 def joint_swing(controller_name: str = "los", trajectory: str = "0", grounds=((1.0, 1.0), (2.0, 2.0)),
                 skip_steps: int = 60, steps: int = 150) -> pd.DataFrame:
     """How far the joints follow their commanded serpenoid on each ground: SD of the 8 measured joint
@@ -157,16 +176,23 @@ def joint_swing(controller_name: str = "los", trajectory: str = "0", grounds=((1
     return pd.DataFrame(rows)
 
 
-def plot(root: Path | None = None):
-    """Per controller, a 3 x 3 map over the (along, across) friction factors: the test trajectories (of 4)
-    that reached the end under eq. 6 and when let go on past the reference point, and, in colour, the
-    worst maximum tracking error max(|e_x|, |e_y|) of the latter over the four (m)."""
+def plot(controllers: tuple | None = None, root: Path | None = None):
+    """Per controller (default: every one with data), a 3 x 3 map over the (along, across) friction
+    factors: the test trajectories (of 4) that reached the end under eq. 6 and when let go on past the
+    reference point, and, in colour, the worst maximum tracking error max(|e_x|, |e_y|) of the latter over
+    the four (m). Four maps per row."""
     import matplotlib.pyplot as plt
     t = friction_table(root)
-    ctrls = [c for c in CONTROLLERS if c in set(t["controller"])]
-    fig, axes = plt.subplots(1, len(ctrls), figsize=(3.4 * len(ctrls), 3.6), squeeze=False)
+    ctrls = [c for c in (controllers or CONTROLLERS) if c in set(t["controller"])]
+    if not ctrls:
+        raise DataMissing(f"no rl-friction rollouts of {controllers}: run `python -m locolab regenerate {NAME}`")
+    ncols = min(4, len(ctrls))
+    nrows = -(-len(ctrls) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.4 * ncols, 3.4 * nrows + 0.4), squeeze=False)
+    for ax in axes.flat[len(ctrls):]:
+        ax.axis("off")
     n = len(SCALES)
-    for ax, c in zip(axes[0], ctrls):
+    for ax, c in zip(axes.flat, ctrls):
         err, label = np.full((n, n), np.nan), {}
         for r in t[t.controller == c].itertuples():
             i, j = SCALES.index(r.scale_across), SCALES.index(r.scale_along)
@@ -180,7 +206,8 @@ def plot(root: Path | None = None):
         ax.set_yticks(range(n), [f"{x:g}" for x in SCALES])
         ax.set_xlabel("friction factor along the body")
         ax.set_title(c)
-    axes[0][0].set_ylabel("friction factor across the body")
-    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.8, label="worst max error, whole path (m)")
+    for row in axes:
+        row[0].set_ylabel("friction factor across the body")
+    fig.colorbar(im, ax=axes.ravel().tolist(), shrink=0.8, label="worst max error, whole path (m)")
     fig.suptitle("test trajectories reaching the end, of 4: eq. 6 | let past the reference point", fontsize=10)
     return fig

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from . import logs, paper, paths, serpenoid as sp
-from .errors import DataMissing, LogError, UsageError
+from .errors import DataMissing, LogError
 from .rl_training import VARIANTS, algo_of
 from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv, failure_kind
 
@@ -35,25 +35,16 @@ def _need(path: Path) -> Path:
 
 # -- evaluation rollouts --------------------------------------------------------------------------------
 
-def scale_friction(model, along: float = 1.0, across: float = 1.0) -> None:
-    """Multiply the sliding friction of every segment-ground contact pair: `along` the segment (the pair's
-    first tangent, 0.1 in the MJCF) and `across` it (second tangent, 1.0). Factors > 0, in place."""
-    for name, f in (("along", along), ("across", across)):
-        if not (np.isfinite(f) and 0.05 <= f <= 20.0):
-            raise UsageError(f"friction scale {name}={f!r}: expected a finite factor in [0.05, 20]")
-    model.pair_friction[:, 0] *= along
-    model.pair_friction[:, 1] *= across
-
-
 def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True,
             friction: tuple[float, float] = (1.0, 1.0)) -> pd.DataFrame:
     """Run controller `act(obs) -> action` on trajectory `spec` from reset; one row per control step
     (row 0 = the reset state). Columns EVAL_COLUMNS; q1..q8 in the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
-    friction: (along, across) factors on the ground friction (scale_friction); (1, 1) is the trained world."""
+    friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
+    MJCF's, where the policies trained."""
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass)
     if tuple(friction) != (1.0, 1.0):
-        scale_friction(env.model, *friction)
+        env.set_friction(*friction)
     obs, _ = env.reset(seed=0)
     rows = []
 

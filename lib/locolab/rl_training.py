@@ -74,7 +74,10 @@ VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environmen
             # ... and observations standardised by their running statistics, as the original PPO code did
             "ppo4n": ("ppo", {"n_envs": 4, "n_steps": 512, "obs_norm": True}),
             # the paper's layout (2 environments x 1024) with that filter: the filter's effect without the layout's
-            "ppon": ("ppo", {"obs_norm": True})}
+            "ppon": ("ppo", {"obs_norm": True}),
+            # the paper's settings trained on grounds of random friction (domain randomisation, beyond the
+            # paper): factors along and across the segments drawn log-uniformly from [0.5, 2] per episode
+            "ppor": ("ppo", {"env_kwargs": {"friction_range": [0.5, 2.0]}})}
 
 
 def algo_of(name: str) -> str:
@@ -187,14 +190,16 @@ def _threaded_dummy_vec_env():
     return ThreadedDummyVecEnv
 
 
-def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False):
-    """`n_envs` Monitor-wrapped environments; more than one step in parallel threads (same results)."""
+def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False, env_kwargs: dict | None = None):
+    """`n_envs` Monitor-wrapped environments (SnakeTrackingEnv(**env_kwargs)); more than one step in
+    parallel threads (same results)."""
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv
     monitor_dir.mkdir(parents=True, exist_ok=True)
+    kw = dict(env_kwargs or {})
 
     def factory(i):
-        return lambda: Monitor(SnakeTrackingEnv(), str(monitor_dir / f"env{i}"), override_existing=not append)
+        return lambda: Monitor(SnakeTrackingEnv(**kw), str(monitor_dir / f"env{i}"), override_existing=not append)
     cls = _threaded_dummy_vec_env() if n_envs > 1 else DummyVecEnv
     return cls([factory(i) for i in range(n_envs)])
 
@@ -212,7 +217,7 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     import torch
     from stable_baselines3.common.noise import NormalActionNoise
     skip = {"algo", "total_timesteps", "n_envs", "lr", "net_arch", "activation", "log_every", "action_noise_sigma",
-            "obs_norm"}
+            "obs_norm", "env_kwargs"}
     kwargs = {k: v for k, v in hp.items() if k not in skip}
     lr = hp["lr"]
     kwargs["learning_rate"] = StepLR(lr["initial"], lr["final"], lr["switch_at"], hp["total_timesteps"])
@@ -281,7 +286,7 @@ def load_checkpoint(hp: dict, ckpt: Path, monitor_dir: Path, tb_dir: Path | None
         if p.exists():
             with open(p, "r+b") as f:
                 f.truncate(e["monitor_bytes"])
-    venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, append=True)
+    venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, append=True, env_kwargs=hp.get("env_kwargs"))
     model = _algo_class(hp["algo"]).load(ckpt / "model.zip", env=venv, device="cpu", force_reset=False,
                                           tensorboard_log=str(tb_dir) if tb_dir else None)
     _speed_settings()
@@ -389,7 +394,7 @@ def train(algo: str, seed: int, *, task_id: str, data_dir: Path, models_dir: Pat
     if not (resume and (ckpt / "state.pkl").exists()):
         shutil.rmtree(work, ignore_errors=True)
         set_random_seed(seed)
-        venv = make_vec_env(hp.get("n_envs", 1), monitor_dir)
+        venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, env_kwargs=hp.get("env_kwargs"))
         model = build_model(hp, venv, seed, tb_dir)
         extra = {"curve": [], "episodes": [], "next_ckpt": checkpoint_every, "wall_s": 0.0, "steps": 0,
                  "fingerprint": fp}

@@ -32,7 +32,7 @@ import locolab  # noqa: F401  (selects the GL backend before mujoco)
 import mujoco
 
 from . import paths, serpenoid as sp
-from .errors import LocolabError
+from .errors import LocolabError, UsageError
 
 XML = paths.MJCF / "planar_snake.xml"
 FRAME_SKIP = 16                       # 16 x 4 ms = 64 ms control step (the paper's Webots step)
@@ -47,6 +47,7 @@ TRAIN_LENGTHS_M = (1.0, 1.25, 1.5, 1.75, 2.0)
 ANGLE_LIMIT_DEG = 45.0                # supported range of a piece's angle
 LENGTH_RANGE_M = (0.2, 5.0)           # supported range of a piece's length
 MAX_PIECES = 8
+FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
 OBS_DIM, ACT_DIM = 23, 17
 TEST_TRAJECTORIES = {
     "0": [(0.0, 2.0)],
@@ -126,17 +127,38 @@ def failure_kind(e_d_m: float, e_x_m: float, e_y_m: float) -> str | None:
     return None
 
 
+def check_friction_factor(name: str, factor) -> float:
+    """A factor on the ground friction: finite and within FRICTION_FACTOR_RANGE, else a UsageError."""
+    lo, hi = FRICTION_FACTOR_RANGE
+    try:
+        f = float(factor)
+    except (TypeError, ValueError):
+        f = float("nan")
+    if not (math.isfinite(f) and lo <= f <= hi):
+        raise UsageError(f"friction scale {name}={factor!r}: expected a finite factor in [{lo:g}, {hi:g}]")
+    return f
+
+
 class SnakeTrackingEnv(gym.Env):
     """See the module docstring. `trajectory`: fixed spec for every episode (tests, evaluation);
     None samples one of TRAIN_ANGLES_DEG and TRAIN_LENGTHS_M per episode (training). end_on_pass=False
     (diagnosis only, never training) lets an episode go on past the reference point, with eq. 6's
-    ordinary reward; e_d >= 0.5 m still ends it."""
+    ordinary reward; e_d >= 0.5 m still ends it. friction_range=(lo, hi) (beyond the paper: domain
+    randomisation): at every reset the ground friction along and across the segments is multiplied by
+    two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
     def __init__(self, trajectory=None, xml_file: str | Path = XML, frame_skip: int = FRAME_SKIP,
-                 render_mode: str | None = None, end_on_pass: bool = True):
+                 render_mode: str | None = None, end_on_pass: bool = True,
+                 friction_range: tuple[float, float] | None = None):
         self.end_on_pass = bool(end_on_pass)
+        if friction_range is not None:
+            lo, hi = (check_friction_factor(n, f) for n, f in zip(("range low", "range high"), friction_range))
+            if lo > hi:
+                raise UsageError(f"friction_range {tuple(friction_range)!r}: low above high")
+            friction_range = (lo, hi)
+        self.friction_range = friction_range
         self.fixed = check_trajectory(trajectory) if trajectory is not None else None
         self.model = mujoco.MjModel.from_xml_path(str(xml_file))
         self.data = mujoco.MjData(self.model)
@@ -154,6 +176,8 @@ class SnakeTrackingEnv(gym.Env):
         self._mass = [float(self.model.body_mass[self.model.body(f"seg{i}").id]) for i in range(9)]
         self._mtot = sum(self._mass)
         self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self._friction0 = self.model.pair_friction[:, :2].copy()
+        self.friction_scale = (1.0, 1.0)
         self.params = sp.PARAMS0.copy()
         self.k = 0
         self.path = Polyline(self.fixed or [(0.0, 1.0)])
@@ -224,6 +248,9 @@ class SnakeTrackingEnv(gym.Env):
             a = TRAIN_ANGLES_DEG[int(self.np_random.integers(len(TRAIN_ANGLES_DEG)))]
             l = TRAIN_LENGTHS_M[int(self.np_random.integers(len(TRAIN_LENGTHS_M)))]
             spec = [(a, l)]
+        if self.friction_range is not None:
+            lo, hi = np.log(self.friction_range)
+            self.set_friction(*np.exp(self.np_random.uniform(lo, hi, size=2)))
         mujoco.mj_resetData(self.model, self.data)
         mujoco.mj_forward(self.model, self.data)
         self.path = Polyline(spec, origin=self.com_xy())
@@ -252,12 +279,21 @@ class SnakeTrackingEnv(gym.Env):
     def _info(self, err) -> dict:
         return {"e_x_m": err[1], "e_y_m": err[2], "e_theta_rad": err[3]}
 
+    def set_friction(self, along: float, across: float) -> None:
+        """Ground friction of every segment-floor pair = the MJCF's times `along` (the sliding coefficient
+        along the segment, 0.1) and `across` (across it, 1.0); factors in FRICTION_FACTOR_RANGE."""
+        along, across = check_friction_factor("along", along), check_friction_factor("across", across)
+        self.model.pair_friction[:, 0] = self._friction0[:, 0] * along
+        self.model.pair_friction[:, 1] = self._friction0[:, 1] * across
+        self.friction_scale = (along, across)
+
     # -- checkpoints (exact resume) ---------------------------------------------------------------
     def get_state(self) -> dict:
         st = np.empty(mujoco.mj_stateSize(self.model, self._spec))
         mujoco.mj_getState(self.model, self.data, st, self._spec)
         return {"mj": st, "params": self.params.copy(), "k": self.k, "pieces": self.path.pieces,
-                "origin": self.path.start_xy[0], "rng": self.np_random.bit_generator.state}
+                "origin": self.path.start_xy[0], "rng": self.np_random.bit_generator.state,
+                "friction": self.friction_scale}
 
     def set_state(self, state: dict) -> None:
         mujoco.mj_setState(self.model, self.data, np.asarray(state["mj"]), self._spec)
@@ -265,6 +301,7 @@ class SnakeTrackingEnv(gym.Env):
         self.k = int(state["k"])
         self.path = Polyline(state["pieces"], origin=state["origin"])
         self.np_random.bit_generator.state = state["rng"]
+        self.set_friction(*state.get("friction", (1.0, 1.0)))
 
     def render(self):
         from . import render

@@ -314,7 +314,7 @@ print(whole[whole.cause == "passed"].round(3).to_string(index=False))
 print(ra.under_paper(runs, whole_path=whole).to_string())
 
 # %% [markdown]
-# Going on past the reference point does not rescue them: of the twelve rollouts that passed it, two end
+# Going on past the reference point does not rescue them: of the thirteen rollouts that passed it, two end
 # under the paper's maxima over the whole path (`ppo-s2` and `ppon-s1`, both on −22.5°; `ppon-s1` had
 # passed at step 304 of 305); each of those two runs gets one trajectory under instead of none, and no
 # run gets all four. The largest errors come before the pass or after it, on the turns of the combined path
@@ -335,14 +335,15 @@ print(ra.under_paper(runs, whole_path=whole).to_string())
 # %%
 from locolab import exp_rl_friction as rf
 
-fig = rf.plot()
+one_ground = ("ppo-s0", "ppo-s1", "ppo-s2", "los")
+fig = rf.plot(one_ground)
 
 # %%
 # NBVAL_CHECK_OUTPUT
 fric = rf.friction_table()
 cols = ["controller", "scale_along", "scale_across", "reached_end", "passed", "lost", "whole_reached_end",
         "below_paper", "whole_below_paper", "speed_m_s"]
-print(fric[cols].round(3).to_string(index=False))
+print(fric[fric.controller.isin(one_ground)][cols].round(3).to_string(index=False))
 
 # %% [markdown]
 # The learned policies do not carry over to other grounds; the classical controller, less accurate on the
@@ -378,8 +379,47 @@ print(rf.joint_swing().round(3).to_string(index=False))
 # What the policies learned is a tracking behaviour for the ground they trained on. The errors in their
 # state do not make them push as hard as LOS does when they fall behind (0.045–0.064 against 0.084–0.086
 # m/s with the friction across doubled), nor hold back when they get ahead, on a ground where the same
-# coefficients give another speed. Training on a range of grounds (domain randomisation) would be the
-# next step; this workbook has not tried it.
+# coefficients give another speed. Training on a range of grounds (domain randomisation) is the next step;
+# the next section tries it.
+
+# %% [markdown]
+# ## Beyond the paper: PPO trained on random grounds
+# `ppor-s0..s2` are `ppo-s0..s2` (the paper's settings, the same seeds, 10⁶ steps) trained with the
+# ground drawn anew at every episode: both friction factors log-uniform in [0.5, 2]
+# (`SnakeTrackingEnv(friction_range=(0.5, 2))`, `rl_training.VARIANTS`), so the training grounds span the
+# nine above. The policy is not told the ground; it can only read it from its errors. They ran through
+# the same evaluation: the test paths on the MJCF's ground (the error table) and the nine grounds.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(ra.variant_comparison(prefixes=("ppo", "ppor")).drop(columns="hours_per_1e6_steps").round(3)
+      .to_string(index=False))
+print(ra.seed_spread(prefix="ppor").round(3).to_string(index=False))
+print(rf.summary().round(3).to_string(index=False))
+
+# %%
+fig = rf.plot(("ppor-s0", "ppor-s1", "ppor-s2", "los"))
+
+# %% [markdown]
+# Trained on random grounds, PPO becomes as robust as LOS, and as inaccurate.
+# - On the nine grounds, 25–28 of the 36 rollouts of a randomised policy reach the end of their path under
+#   eq. 6, against 6–10 for the policies trained on one ground and 24 for LOS; all four paths on 3–7 of
+#   the nine grounds, against 1–2 and 6. With the friction across the body halved or unchanged only
+#   `ppor-s0` loses the reference point, on the four paths of the ground (2, 0.5), where LOS loses it
+#   too. With it doubled they slow down as the others do, and lose it on 4, 7 and 11 of those 12
+#   rollouts (seeds 0, 1, 2; LOS: 4, PPO on one ground: 12 each).
+# - They seldom pass the reference point (4 of their 108 rollouts, all `ppor-s1`, against 35 of 36 for PPO
+#   on one ground where the friction is lower): they keep further behind it. That costs accuracy. On the
+#   MJCF's own ground their maximum errors are 0.165–0.219 m in x and 0.127–0.161 m in y (means over the
+#   four test paths), against 0.071–0.120 and 0.048–0.063 for PPO trained there, and the
+#   largest are about LOS's (0.19–0.28 against 0.19 m). They meet the paper's maxima on no test path.
+# - Their mean training reward, −44.0 (SD 4.9 over seeds), is below the one-ground runs' −28.6. That is
+#   not a like-for-like comparison: their episodes run on harder grounds too.
+#
+# So with this state (errors, heading and the serpenoid coefficients, no measure of the ground) PPO trades
+# accuracy for robustness much as the classical controller does; it does not find a policy that is both.
+# A state that let the policy see how the body actually moves (its speed, or the joints' lag behind their
+# commands, as in the table above) might; it is not tried here.
 
 # %% [markdown]
 # ## What differs from the paper, and why
@@ -396,7 +436,7 @@ print(rf.joint_swing().round(3).to_string(index=False))
 #   The paper does not say where its errors are measured from; ours are from the moving reference point.
 #   The policies that keep a smaller margin pay for it: all but one of the PPO test rollouts that fail are
 #   ended by this rule, a few millimetres to 7 cm from the reference point (the table of how the rollouts
-#   end). Letting them go on brings two of twelve under the paper's maxima (the whole-path diagnosis
+#   end). Letting them go on brings two of thirteen under the paper's maxima (the whole-path diagnosis
 #   above), so the rule does not hide better tracking.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
