@@ -27,7 +27,6 @@ import time
 import warnings
 import zipfile
 import zlib
-from copy import deepcopy
 from pathlib import Path
 
 import numpy as np
@@ -174,7 +173,9 @@ def _threaded_dummy_vec_env():
                     error, t.error = error or t.error, None
             if error is not None:
                 raise error
-            return (self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones), deepcopy(self.buf_infos))
+            # SB3 deep-copies the infos; a new list does: every step stores new dicts (a Monitor-wrapped
+            # SnakeTrackingEnv returns a new info dict each step, its terminal observation a new array)
+            return (self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones), list(self.buf_infos))
 
         def close(self) -> None:
             if self._closed:

@@ -45,5 +45,5 @@ def joint_angles(params: np.ndarray, k: int, omega: float = OMEGA_RAD_PER_STEP) 
 
 def update(params: np.ndarray, action: np.ndarray) -> np.ndarray:
     """params + action * DELTA_MAX, clipped to the bounds (action in [-1, 1]^17, clipped too)."""
-    a = np.clip(action, -1.0, 1.0)
-    return np.clip(params + a * DELTA_MAX, LOW, HIGH)
+    a = np.minimum(np.maximum(action, -1.0), 1.0)           # np.clip's values, without its overhead
+    return np.minimum(np.maximum(params + a * DELTA_MAX, LOW), HIGH)

@@ -238,7 +238,7 @@ class SnakeTrackingEnv(gym.Env):
         o = np.empty(OBS_DIM, dtype=np.float32)
         o[:17] = self.params
         o[17:] = err[:6]
-        return np.clip(o, self._obs_lo, self._obs_hi)
+        return np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
 
     # -- gym API --------------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
