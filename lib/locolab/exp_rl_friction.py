@@ -2,8 +2,9 @@
 
 The paper's closing section names "environments with variable friction coefficients" as future work, and
 its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
-environments" while a learned policy adapts. Here the committed policies, trained on one ground only,
-and the LOS baseline are run on the four test trajectories with the ground friction changed: the sliding
+environments" while a learned policy adapts. Here the committed policies (PPO with the paper's settings,
+trained on one ground; the same trained on random grounds, ppor) and the LOS baseline are run on the
+four test trajectories with the ground friction changed: the sliding
 coefficient along each segment (0.1 in the MJCF) and across it (1.0) are each multiplied by 0.5, 1 or 2,
 nine grounds in all (the anisotropy ratio across/along goes from 2.5 to 40; it is 10 where they trained).
 Same evaluation as the error table: deterministic actions, eq. 6's failure rule ends a rollout. Each
@@ -69,10 +70,10 @@ def summarize(df: pd.DataFrame, trajectory: str) -> dict:
 def run(task: dict, out) -> dict:
     import torch
     from . import rl_analysis
-    from .snake_tracking import TEST_TRAJECTORIES
+    from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
     torch.set_num_threads(1)
     act = controller(task["controller"])
-    base = rl_analysis.SnakeTrackingEnv().model.pair_friction[0, :2].copy()
+    base = SnakeTrackingEnv().model.pair_friction[0, :2].copy()
     rows = []
     for along, across in task["grounds"]:
         for traj in task["trajectories"]:
@@ -94,7 +95,7 @@ def run(task: dict, out) -> dict:
 
 
 registry.experiment(Experiment(
-    NAME, "beyond the RL paper: the committed PPO policies and LOS on grounds with other friction",
+    NAME, "beyond the RL paper: the committed PPO policies (one ground, random grounds) and LOS on nine grounds",
     tasks, run, config={"controllers": list(CONTROLLERS), "grounds": [list(g) for g in GROUNDS]},
     notebook="05-rl-tracking"))
 

@@ -173,8 +173,9 @@ def _threaded_dummy_vec_env():
                     error, t.error = error or t.error, None
             if error is not None:
                 raise error
-            # SB3 deep-copies the infos; a new list does: every step stores new dicts (a Monitor-wrapped
-            # SnakeTrackingEnv returns a new info dict each step, its terminal observation a new array)
+            # SB3's DummyVecEnv returns a deep copy of the infos; a new list of them is enough here, since
+            # every step stores new ones (a Monitor-wrapped SnakeTrackingEnv returns a new info dict each
+            # step, and a new array as its terminal observation)
             return (self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones), list(self.buf_infos))
 
         def close(self) -> None:
