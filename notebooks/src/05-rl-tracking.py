@@ -403,11 +403,15 @@ fig = rf.plot(("ppor-s0", "ppor-s1", "ppor-s2", "los"))
 # %% [markdown]
 # Trained on random grounds, PPO becomes as robust as LOS, and as inaccurate.
 # - On the nine grounds, 25–28 of the 36 rollouts of a randomised policy reach the end of their path under
-#   eq. 6, against 6–10 for the policies trained on one ground and 24 for LOS; all four paths on 3–7 of
-#   the nine grounds, against 1–2 and 6. With the friction across the body halved or unchanged only
-#   `ppor-s0` loses the reference point, on the four paths of the ground (2, 0.5), where LOS loses it
-#   too. With it doubled they slow down as the others do, and lose it on 4, 7 and 11 of those 12
-#   rollouts (seeds 0, 1, 2; LOS: 4, PPO on one ground: 12 each).
+#   eq. 6, against 6–10 for the paper's settings trained on one ground and 24 for LOS; all four paths on
+#   3–7 of the nine grounds, against 1–2 and 6. The one-ground policies of the other layouts (`ppo4`,
+#   `ppo4n`, `ppon`, also in the table) reach the end in 8–24 of 36 (18–26 let past the reference point);
+#   the best of them, `ppo4n-s1`, matches LOS's 24 with a worst error on the MJCF's ground of 0.135 /
+#   0.055 m, the best trade-off found here, on one seed of four.
+# - With the friction across the body halved or unchanged only `ppor-s0` loses the reference point, on
+#   the four paths of the ground (2, 0.5), where LOS loses it too. With it doubled the randomised policies
+#   slow down as the others do, and lose it on 4, 7 and 11 of those 12 rollouts (seeds 0, 1, 2; LOS: 4,
+#   the paper's settings on one ground: 12 each).
 # - They seldom pass the reference point (4 of their 108 rollouts, all `ppor-s1`, against 35 of 36 for PPO
 #   on one ground where the friction is lower): they keep further behind it. That costs accuracy. On the
 #   MJCF's own ground their maximum errors are 0.165–0.219 m in x and 0.127–0.161 m in y (means over the
