@@ -244,6 +244,7 @@ def test_env_kwargs_reach_every_environment_and_stay_out_of_the_model(tmp_path):
         venv.reset()
         scales = [e.unwrapped.friction_scale for e in venv.envs]
         assert all(0.5 <= f <= 2.0 for s in scales for f in s) and scales[0] != scales[1]
+        # env_kwargs is the environments' setting: PPO() would refuse it as an unknown argument
         model = rt.build_model(dict(rt.load_hparams("ppo"), **rt.VARIANTS["ppor"][1]), venv, 0, None)
         assert model.n_steps == 1024
     finally:
