@@ -33,8 +33,8 @@ def test_bad_friction_factor_is_refused_by_name(along, across, field):
 def test_friction_changes_the_rollout():
     """The same LOS controller on the same path: less friction along the body, a faster robot."""
     spec = TEST_TRAJECTORIES["0"]
-    slow = fr.summarize(ra.rollout(fr.controller("los"), spec, max_steps=60, friction=(2.0, 1.0)), "0")
-    fast = fr.summarize(ra.rollout(fr.controller("los"), spec, max_steps=60, friction=(0.5, 1.0)), "0")
+    slow = fr.summarize(ra.rollout(ra.controller("los"), spec, max_steps=60, friction=(2.0, 1.0)), "0")
+    fast = fr.summarize(ra.rollout(ra.controller("los"), spec, max_steps=60, friction=(0.5, 1.0)), "0")
     assert fast["speed_m_s"] > slow["speed_m_s"] + 0.01
 
 

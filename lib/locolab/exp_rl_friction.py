@@ -45,23 +45,10 @@ def tasks(quick: bool) -> list[dict]:
              "trajectories": list(TEST_TRAJECTORIES)} for c in CONTROLLERS]
 
 
-def controller(name: str, models_dir: Path | None = None):
-    """act(obs) -> action for a committed policy (models/rl/<name>.zip) or "los"."""
-    from . import los_guidance, rl_analysis, rl_training
-    if name == "los":
-        return los_guidance.action
-    path = Path(models_dir or rl_analysis.MODELS) / f"{name}.zip"
-    if not path.exists():
-        raise DataMissing(f"{path} is missing: run `python -m locolab regenerate rl --only {name}`")
-    return rl_analysis.policy_controller(rl_training.load_model(path))
-
-
 def summarize(df: pd.DataFrame, trajectory: str) -> dict:
     """One evaluation rollout (rl_analysis.rollout frame) -> how it ended and its errors (m, m/s)."""
-    from .rl_analysis import below_paper, max_errors
-    from .snake_tracking import failure_kind
-    last = df.iloc[-1]
-    cause = failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) if last["terminated"] > 0 else "end"
+    from .rl_analysis import below_paper, ending, max_errors
+    cause = ending(df)
     ex, ey = max_errors(df)
     t = float(df["t_s"].iloc[-1])
     dist = float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0], df["y_m"].iloc[-1] - df["y_m"].iloc[0]))
@@ -75,7 +62,7 @@ def run(task: dict, out) -> dict:
     from . import rl_analysis
     from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
     torch.set_num_threads(1)
-    act = controller(task["controller"])
+    act = rl_analysis.controller(task["controller"])
     base = SnakeTrackingEnv().model.pair_friction[0, :2].copy()
     rows = []
     for along, across in task["grounds"]:
@@ -163,7 +150,7 @@ def joint_swing(controller_name: str = "los", trajectory: str = "0", grounds=((1
     commanded on those steps (rad; mean over the joints), and their ratio."""
     from . import rl_analysis, serpenoid as sp
     from .snake_tracking import TEST_TRAJECTORIES
-    act = controller(controller_name)
+    act = rl_analysis.controller(controller_name)
     rows = []
     for along, across in grounds:
         df = rl_analysis.rollout(act, TEST_TRAJECTORIES[trajectory], max_steps=steps, friction=(along, across))

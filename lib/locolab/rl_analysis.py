@@ -43,8 +43,7 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
     MJCF's, where the policies trained."""
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass)
-    if tuple(friction) != (1.0, 1.0):
-        env.set_friction(*friction)
+    env.set_friction(*friction)
     obs, _ = env.reset(seed=0)
     rows = []
 
@@ -71,14 +70,18 @@ def policy_controller(model):
     return lambda obs: model.predict(obs, deterministic=True)[0]
 
 
+def controller(name: str, models_dir: Path = MODELS):
+    """act(obs) -> action: "los", or the trained policy models_dir/<name>.zip (algorithm from the name)."""
+    from . import los_guidance, rl_training
+    if name == "los":
+        return los_guidance.action
+    return policy_controller(rl_training.load_model(_need(Path(models_dir) / f"{name}.zip")))
+
+
 def controllers(models_dir: Path) -> dict:
     """{name: act} for every trained policy in models_dir and the LOS baseline."""
-    from . import los_guidance, rl_training
-    out = {}
-    for p in sorted(Path(models_dir).glob("*.zip")):
-        out[p.stem] = policy_controller(rl_training.load_model(p))      # algorithm from the name (algo_of)
-    out["los"] = los_guidance.action
-    return out
+    names = [p.stem for p in sorted(Path(models_dir).glob("*.zip"))] + ["los"]
+    return {n: controller(n, models_dir) for n in names}
 
 
 def evaluate_all(data_dir: Path, models_dir: Path) -> list[Path]:
@@ -274,7 +277,6 @@ def whole_path_errors(runs: list[str], data_dir: Path = DATA, models_dir: Path =
     committed rollout, the maximum |e_x|, |e_y| (m) over the whole path (the committed values where it did
     not pass), how the whole-path rollout ended ("end" or "lost") and on how many of its steps the robot
     was past the reference point (e_x < 0 and e_y < 0)."""
-    from .rl_training import load_model
     done = completion_table(data_dir).set_index(["controller", "trajectory"])
     rows = []
     for run in runs:
@@ -283,7 +285,7 @@ def whole_path_errors(runs: list[str], data_dir: Path = DATA, models_dir: Path =
             cause = done.loc[(run, traj), "cause"]
             if cause == "passed":
                 if act is None:
-                    act = policy_controller(load_model(_need(Path(models_dir) / f"{run}.zip")))
+                    act = controller(run, models_dir)
                 df = rollout(act, spec, end_on_pass=False)
             else:
                 df = load_eval(run, traj, data_dir)
@@ -295,6 +297,20 @@ def whole_path_errors(runs: list[str], data_dir: Path = DATA, models_dir: Path =
     return pd.DataFrame(rows)
 
 
+def ending(df: pd.DataFrame, source="rollout") -> str:
+    """How an evaluation rollout (rollout() frame) ended: "end", or eq. 6's "lost" / "passed" from its last
+    row. A row marked terminated whose errors meet neither rule is refused, naming `source`."""
+    last = df.iloc[-1]
+    if not last["terminated"] > 0:
+        return "end"
+    cause = failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"])
+    if cause is None:
+        raise LogError(source, "terminated", "the last row is marked terminated but its errors "
+                       f"(e_d {last['e_d_m']:.3f} m, e_x {last['e_x_m']:.3f} m, e_y {last['e_y_m']:.3f} m) "
+                       "meet neither failure rule of eq. 6")
+    return cause
+
+
 def completion_table(data_dir: Path = DATA) -> pd.DataFrame:
     """Whether each evaluation reached the end of its trajectory or was ended by eq. 6's failure rule, and
     how it ended (cause): "end", "lost" (e_d reached 0.5 m) or "passed" (past the reference point), with the
@@ -304,14 +320,9 @@ def completion_table(data_dir: Path = DATA) -> pd.DataFrame:
         meta = logs.read_metadata(p)
         df = logs.read_table(p, EVAL_COLUMNS)
         last = df.iloc[-1]
-        failed = bool(last["terminated"] > 0)
-        cause = failure_kind(last["e_d_m"], last["e_x_m"], last["e_y_m"]) if failed else "end"
-        if failed and cause is None:
-            raise LogError(p, "terminated", "the last row is marked terminated but its errors "
-                           f"(e_d {last['e_d_m']:.3f} m, e_x {last['e_x_m']:.3f} m, e_y {last['e_y_m']:.3f} m) "
-                           "meet neither failure rule of eq. 6")
+        cause = ending(df, p)
         rows.append({"controller": meta["controller"], "trajectory": meta["trajectory"], "steps": int(df["k"].iloc[-1]),
-                     "failed": failed, "cause": cause, "end_e_d_m": float(last["e_d_m"]),
+                     "failed": cause != "end", "cause": cause, "end_e_d_m": float(last["e_d_m"]),
                      "return": float(df["reward"].sum())})
     return pd.DataFrame(rows)
 
