@@ -206,6 +206,7 @@ def test_threaded_vec_env_steps_exactly_like_dummy_vec_env(tmp_path, n_envs):
         ot, rt_, dt, it = threaded.step(a)
         op, rp, dp, ip = plain.step(a)
         assert np.array_equal(ot, op) and np.array_equal(rt_, rp) and np.array_equal(dt, dp)
+        assert not np.shares_memory(ot, threaded.buf_obs[None])     # a copy, as DummyVecEnv's
         for x, y in zip(it, ip):
             assert sorted(x) == sorted(y)
             assert all(np.array_equal(x[k], y[k]) for k in x if k != "episode")

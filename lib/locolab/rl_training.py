@@ -178,6 +178,10 @@ def _threaded_dummy_vec_env():
             # step, and a new array as its terminal observation)
             return (self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones), list(self.buf_infos))
 
+        def _obs_from_buf(self):
+            # DummyVecEnv deep-copies its dict of observation buffers; a Box observation is one array
+            return self.buf_obs[None].copy() if self.keys == [None] else super()._obs_from_buf()
+
         def close(self) -> None:
             if self._closed:
                 return
@@ -206,13 +210,16 @@ def make_vec_env(n_envs: int, monitor_dir: Path, append: bool = False, env_kwarg
     return cls([factory(i) for i in range(n_envs)])
 
 
-def _speed_settings() -> None:
+def _speed_settings(model) -> None:
     """No argument checks in torch.distributions: they re-check loc and scale on every policy call, and
     no number changes without them (the committed PPO run, trained with them on, is matched by
     test_slice_matches_committed_run). A NaN policy output is then not refused there, but the curve and
-    the evaluation show it. Process-wide; set when a model is built or loaded."""
+    the evaluation show it. Process-wide; set when a model is built or loaded. And PPO's policy calls in
+    plain torch operations (lean_policy), bit-identical, on this model's policy."""
     import torch
+    from . import lean_policy
     torch.distributions.Distribution.set_default_validate_args(False)
+    lean_policy.install(model.policy)      # an off-policy algorithm's policy is left as it is
 
 
 def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
@@ -235,7 +242,7 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n), hp["action_noise_sigma"] * np.ones(n))
     model = _algo_class(hp["algo"])("MlpPolicy", venv, seed=seed, device="cpu", verbose=0,
                                    tensorboard_log=str(tb_dir) if tb_dir else None, **kwargs)
-    _speed_settings()
+    _speed_settings(model)
     return model
 
 
@@ -291,7 +298,7 @@ def load_checkpoint(hp: dict, ckpt: Path, monitor_dir: Path, tb_dir: Path | None
     venv = make_vec_env(hp.get("n_envs", 1), monitor_dir, append=True, env_kwargs=hp.get("env_kwargs"))
     model = _algo_class(hp["algo"]).load(ckpt / "model.zip", env=venv, device="cpu", force_reset=False,
                                           tensorboard_log=str(tb_dir) if tb_dir else None)
-    _speed_settings()
+    _speed_settings(model)
     if (ckpt / "replay_buffer.pkl").exists():
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
     for mon, e in zip(venv.envs, state["envs"]):
