@@ -35,10 +35,11 @@ def _same_outputs(tmp_path, a, b):
 
 @pytest.mark.parametrize("algo, total, every, hp", [("ppo", 4096, 2048, None), ("td3", 1000, 500, SMALL_BUFFER),
                                                    ("ppo", 4096, 2048, rt.VARIANTS["ppo4n"][1]),
-                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppor"][1])])
+                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppor"][1]),
+                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppovr"][1])])
 def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every, hp):
     """ppo4n: the running observation statistics are in the checkpoint too; ppor: each environment's
-    current ground friction."""
+    current ground friction; ppovr: also the positions behind the measured velocity."""
     kw = dict(total_timesteps=total, checkpoint_every=every, hp_overrides=hp)
     a = _run(tmp_path, algo, "a", **kw)
     killed = _run(tmp_path, algo, "b", kill_after_checkpoint=every, **kw)
@@ -79,7 +80,7 @@ def test_hyperparameter_files_hold_the_papers_settings():
 
 
 @pytest.mark.parametrize("task, algo, steps", [("ppo-s0", "ppo", 4096), ("ppo4-s0", "ppo", 4096),
-                                               ("ppo4n-s0", "ppo", 4096), ("ppor-s0", "ppo", 4096),
+                                               ("ppo4n-s0", "ppo", 4096), ("ppor-s0", "ppo", 4096), ("ppovr-s0", "ppo", 4096),
                                                ("sac-s0", "sac", 2000)])
 def test_slice_matches_committed_run(tmp_path, task, algo, steps):
     """The first `steps` of the committed 10^6-step run, regenerated: the same logged values."""
@@ -167,6 +168,17 @@ def test_wrong_observation_size_is_a_clear_error(tmp_path):
         rt.load_model(path)
 
 
+def test_speed_obs_model_loads_and_rolls_out_in_its_own_state(tmp_path):
+    """A policy trained with speed_obs (25 values) loads, and rollout gives it the 25-value state."""
+    from locolab import rl_analysis as ra
+    _run(tmp_path, "ppo", "ppovr-x", total_timesteps=2048, hp_overrides=rt.VARIANTS["ppovr"][1])
+    with pytest.warns(UserWarning, match="outside"):
+        act = ra.policy_controller(rt.load_model(tmp_path / "models" / "ppovr-x.zip"))
+    assert act.model.observation_space.shape == (25,) and act.speed_obs
+    df = ra.rollout(act, [(0.0, 1.0)], max_steps=20)
+    assert len(df) == 21
+
+
 def test_missing_model_and_hyperparameters(tmp_path):
     with pytest.raises(LogError, match="does not exist"):
         rt.load_model(tmp_path / "ppo-none.zip")
@@ -182,8 +194,10 @@ def test_committed_models_load_without_warning():
         warnings.simplefilter("error")
         for z in zips:
             m = rt.load_model(z)
-            obs = np.zeros(23, dtype=np.float32)
-            a, _ = m.predict(obs, deterministic=True)
+            hp = rt.VARIANTS.get(z.stem.split("-")[0], (None, {}))[1]
+            speed = hp.get("env_kwargs", {}).get("speed_obs", False)     # the 25-value state of speed_obs
+            assert m.observation_space.shape == ((25,) if speed else (23,)), z
+            a, _ = m.predict(np.zeros(m.observation_space.shape, dtype=np.float32), deterministic=True)
             assert a.shape == (17,)
 
 

@@ -230,3 +230,43 @@ def test_combined_trajectory_switches_pieces():
         if term or trunc:
             break
     assert round(math.radians(0.0), 4) in seen and len(seen) >= 1
+
+
+# -- speed_obs (beyond the paper) ---------------------------------------------------------------------------
+
+def test_speed_obs_adds_the_mean_velocity_over_one_wave_period():
+    from gymnasium.utils.env_checker import check_env
+    from locolab import los_guidance
+    env = st.SnakeTrackingEnv(trajectory=[(30.0, 2.0)], speed_obs=True)
+    check_env(env, skip_render_check=True)
+    paper = st.SnakeTrackingEnv(trajectory=[(30.0, 2.0)])
+    o, _ = env.reset(seed=0)
+    p, _ = paper.reset(seed=0)
+    assert o.shape == (st.SPEED_OBS_DIM,) == env.observation_space.shape and tuple(o[23:]) == (0.0, 0.0)
+    assert st.SPEED_WINDOW_STEPS == 63                  # 2 pi / omega: one wave period
+    com = [env.com_xy()]
+    c, s = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))
+    for k in range(1, 101):
+        a = los_guidance.action(p)
+        o = env.step(a)[0]
+        p = paper.step(a)[0]
+        com.append(env.com_xy())
+        assert np.array_equal(o[:23], p)                 # the paper's 23 values are untouched
+        k0 = max(0, k - st.SPEED_WINDOW_STEPS)
+        d = (np.array(com[k]) - np.array(com[k0])) / ((k - k0) * env.dt)
+        np.testing.assert_allclose(o[23:], [c * d[0] + s * d[1], -s * d[0] + c * d[1]], atol=1e-6)
+    assert 0.05 < o[23] < 0.15 and abs(o[24]) < 0.03      # LOS moves along the piece at about 0.1 m/s
+
+
+def test_speed_obs_state_round_trip_is_exact():
+    acts = np.random.default_rng(4).uniform(-1, 1, (90, 17))
+    a = st.SnakeTrackingEnv(speed_obs=True)
+    a.reset(seed=3)
+    for x in acts[:40]:
+        a.step(x)
+    state = a.get_state()
+    ya = [a.step(x)[0] for x in acts[40:]]
+    b = st.SnakeTrackingEnv(speed_obs=True)
+    b.set_state(state)
+    yb = [b.step(x)[0] for x in acts[40:]]
+    assert np.array_equal(np.array(ya), np.array(yb)) and np.abs(np.array(ya)[:, 23:]).max() > 0

@@ -13,7 +13,7 @@ import pandas as pd
 from . import logs, paper, paths, serpenoid as sp
 from .errors import DataMissing, LogError
 from .rl_training import VARIANTS, algo_of
-from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv, failure_kind
+from .snake_tracking import SPEED_OBS_DIM, TEST_TRAJECTORIES, SnakeTrackingEnv, failure_kind
 
 DATA = paths.DATA / "rl"
 MODELS = paths.MODELS / "rl"
@@ -41,8 +41,8 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     (row 0 = the reset state). Columns EVAL_COLUMNS; q1..q8 in the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
-    MJCF's, where the policies trained."""
-    env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass)
+    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, else the paper's)."""
+    env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False))
     env.set_friction(*friction)
     obs, _ = env.reset(seed=0)
     rows = []
@@ -66,8 +66,16 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     return pd.DataFrame(rows, columns=EVAL_COLUMNS)
 
 
-def policy_controller(model):
-    return lambda obs: model.predict(obs, deterministic=True)[0]
+class policy_controller:
+    """act(obs) -> action of a trained policy (deterministic); speed_obs: whether it reads the 25-value
+    state of SnakeTrackingEnv(speed_obs=True), which rollout then builds."""
+
+    def __init__(self, model):
+        self.model = model
+        self.speed_obs = tuple(model.observation_space.shape) == (SPEED_OBS_DIM,)
+
+    def __call__(self, obs):
+        return self.model.predict(obs, deterministic=True)[0]
 
 
 def controller(name: str, models_dir: Path = MODELS):
@@ -572,7 +580,8 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
 
 def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", *VARIANTS)) -> pd.DataFrame:
     """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
-    observations, ppon: 2 x 1024 with normalised observations), one row per run: the mean and last logged
+    observations, ppon: 2 x 1024 with normalised observations, ppor: 2 x 1024 on random grounds, ppovr: so
+    with the measured velocity in the state, ppov: that state on the MJCF's ground), one row per run: the mean and last logged
     training reward, the mean over the four test trajectories of the maximum |e_x| and |e_y| (m), how many
     of those rollouts reached the end, and the training hours per 10^6 steps."""
     rows = []

@@ -35,7 +35,7 @@ import yaml
 
 from . import logs, paths
 from .errors import LogError, UsageError
-from .snake_tracking import OBS_DIM, SnakeTrackingEnv
+from .snake_tracking import OBS_DIM, SPEED_OBS_DIM, SnakeTrackingEnv
 
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
 ALGOS = ("ppo", "sac", "td3", "ddpg")
@@ -76,7 +76,12 @@ VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environmen
             "ppon": ("ppo", {"obs_norm": True}),
             # the paper's settings trained on grounds of random friction (domain randomisation, beyond the
             # paper): factors along and across the segments drawn log-uniformly from [0.5, 2] per episode
-            "ppor": ("ppo", {"env_kwargs": {"friction_range": [0.5, 2.0]}})}
+            "ppor": ("ppo", {"env_kwargs": {"friction_range": [0.5, 2.0]}}),
+            # ... with the measured velocity of the body in the state (SnakeTrackingEnv(speed_obs=True), 25
+            # values), so that the policy can see how fast the ground lets it move
+            "ppovr": ("ppo", {"env_kwargs": {"friction_range": [0.5, 2.0], "speed_obs": True}}),
+            # the paper's settings with that state, on the MJCF's ground alone
+            "ppov": ("ppo", {"env_kwargs": {"speed_obs": True}})}
 
 
 def algo_of(name: str) -> str:
@@ -518,6 +523,7 @@ def load_model(path: Path, algo: str | None = None):
     except Exception as exc:  # noqa: BLE001  (SB3 raises many kinds)
         raise LogError(path, None, f"cannot load as {algo.upper()} ({type(exc).__name__}: {exc})") from None
     shape = tuple(model.observation_space.shape)
-    if shape != (OBS_DIM,):
-        raise LogError(path, "observation_space", f"shape {shape}, but SnakeTracking-v0 observations have shape ({OBS_DIM},)")
+    if shape not in ((OBS_DIM,), (SPEED_OBS_DIM,)):
+        raise LogError(path, "observation_space", f"shape {shape}, but SnakeTracking-v0 observations have shape "
+                                                  f"({OBS_DIM},), or ({SPEED_OBS_DIM},) with speed_obs")
     return model

@@ -15,6 +15,9 @@ Frames and units (SI; angles in rad):
 - e_theta = wrap(psi_los - theta): psi_los points from p to a look-ahead target LOOKAHEAD_M ahead
   of p's projection on the current piece, as in line-of-sight guidance.
 State (23): [alpha_1..8, beta_1..8, gamma, e_d, e_x, e_y, e_theta, theta, vartheta].
+With speed_obs (beyond the paper) two more, 25 in all: [..., v_x, v_y], the centre of mass's mean velocity
+(m/s) over the last SPEED_WINDOW_STEPS control steps (one serpenoid wave period, so the undulation
+averages out; fewer right after a reset, 0 at it), in the frame of the piece holding the reference point.
 Action (17): [d_alpha_1..8, d_beta_1..8, d_gamma] in [-1, 1], scaled by serpenoid.DELTA_MAX and added.
 Reward (eq. 6, C = 1e3, B = 1e6): -100 and the episode terminates when e_d >= 0.5 m or the reference
 is passed (e_x < 0 and e_y < 0); otherwise -((e_d C)^2 / B + 0.2 (e_theta C)^2 / B). The episode is
@@ -49,6 +52,9 @@ LENGTH_RANGE_M = (0.2, 5.0)           # supported range of a piece's length
 MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
 OBS_DIM, ACT_DIM = 23, 17
+SPEED_OBS_DIM = OBS_DIM + 2           # ... with speed_obs
+SPEED_WINDOW_STEPS = int(round(2 * math.pi / sp.OMEGA_RAD_PER_STEP))   # 63 steps = 4.03 s
+SPEED_LIMIT_M_S = 1.0                 # observation bound on v_x, v_y
 TEST_TRAJECTORIES = {
     "0": [(0.0, 2.0)],
     "+22.5": [(22.5, 2.0)],
@@ -145,14 +151,17 @@ class SnakeTrackingEnv(gym.Env):
     (diagnosis only, never training) lets an episode go on past the reference point, with eq. 6's
     ordinary reward; e_d >= 0.5 m still ends it. friction_range=(lo, hi) (beyond the paper: domain
     randomisation): at every reset the ground friction along and across the segments is multiplied by
-    two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's."""
+    two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's. speed_obs=True
+    (beyond the paper) adds the measured velocity to the state (module docstring)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
     def __init__(self, trajectory=None, xml_file: str | Path = XML, frame_skip: int = FRAME_SKIP,
                  render_mode: str | None = None, end_on_pass: bool = True,
-                 friction_range: tuple[float, float] | None = None):
+                 friction_range: tuple[float, float] | None = None, speed_obs: bool = False):
         self.end_on_pass = bool(end_on_pass)
+        self.speed_obs = bool(speed_obs)
+        self.obs_dim = SPEED_OBS_DIM if self.speed_obs else OBS_DIM
         if friction_range is not None:
             lo, hi = (check_friction_factor(n, f) for n, f in zip(("range low", "range high"), friction_range))
             if lo > hi:
@@ -167,6 +176,9 @@ class SnakeTrackingEnv(gym.Env):
         self.render_mode = render_mode
         hi = np.concatenate([sp.HIGH, [10.0, 10.0, 10.0, math.pi, math.pi, math.pi]]).astype(np.float32)
         lo = np.concatenate([sp.LOW, [0.0, -10.0, -10.0, -math.pi, -math.pi, -math.pi]]).astype(np.float32)
+        if self.speed_obs:
+            hi = np.concatenate([hi, [SPEED_LIMIT_M_S] * 2]).astype(np.float32)
+            lo = np.concatenate([lo, [-SPEED_LIMIT_M_S] * 2]).astype(np.float32)
         self.observation_space = gym.spaces.Box(lo, hi, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
         self._obs_lo, self._obs_hi = lo, hi
@@ -181,6 +193,7 @@ class SnakeTrackingEnv(gym.Env):
         self.params = sp.PARAMS0.copy()
         self.k = 0
         self.path = Polyline(self.fixed or [(0.0, 1.0)])
+        self._com_hist: list[tuple[float, float]] = []   # speed_obs: the last SPEED_WINDOW_STEPS + 1 positions
         self._renderer = None
 
     # -- geometry -------------------------------------------------------------------------------
@@ -234,10 +247,24 @@ class SnakeTrackingEnv(gym.Env):
         theta = self.heading()
         return math.hypot(ex, ey), ex, ey, wrap(psi_los - theta), theta, self.path.angle[i], s_ref, (rx, ry)
 
+    def velocity(self) -> tuple[float, float]:
+        """speed_obs's (v_x, v_y), m/s: the centre of mass's mean velocity over the positions kept, in the
+        frame of the piece holding the reference point; (0, 0) with one position (right after a reset)."""
+        h = self._com_hist
+        if len(h) < 2:
+            return 0.0, 0.0
+        t = (len(h) - 1) * self.dt
+        dx, dy = (h[-1][0] - h[0][0]) / t, (h[-1][1] - h[0][1]) / t
+        i = self.path.piece(min(LEAD_M + self.k * self.dt * V_REF_M_S, self.path.total))
+        c, si = self.path.cos[i], self.path.sin[i]
+        return c * dx + si * dy, -si * dx + c * dy
+
     def _obs(self, err) -> np.ndarray:
-        o = np.empty(OBS_DIM, dtype=np.float32)
+        o = np.empty(self.obs_dim, dtype=np.float32)
         o[:17] = self.params
-        o[17:] = err[:6]
+        o[17:23] = err[:6]
+        if self.speed_obs:
+            o[23:] = self.velocity()
         return np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
 
     # -- gym API --------------------------------------------------------------------------------
@@ -257,6 +284,7 @@ class SnakeTrackingEnv(gym.Env):
         self.params = sp.PARAMS0.copy()
         self.k = 0
         self._ctrl[:] = sp.joint_angles(self.params, 0)[::-1]
+        self._com_hist = [self.com_xy()] if self.speed_obs else []
         err = self.errors()
         return self._obs(err), self._info(err)
 
@@ -265,6 +293,10 @@ class SnakeTrackingEnv(gym.Env):
         self._ctrl[:] = sp.joint_angles(self.params, self.k)[::-1]   # ctrl[0] = joint behind the head = i=8
         mujoco.mj_step(self.model, self.data, self.frame_skip)
         self.k += 1
+        if self.speed_obs:
+            self._com_hist.append(self.com_xy())
+            if len(self._com_hist) > SPEED_WINDOW_STEPS + 1:
+                del self._com_hist[0]
         err = self.errors()
         ed, ex, ey, eth = err[0], err[1], err[2], err[3]
         kind = failure_kind(ed, ex, ey)
@@ -293,7 +325,7 @@ class SnakeTrackingEnv(gym.Env):
         mujoco.mj_getState(self.model, self.data, st, self._spec)
         return {"mj": st, "params": self.params.copy(), "k": self.k, "pieces": self.path.pieces,
                 "origin": self.path.start_xy[0], "rng": self.np_random.bit_generator.state,
-                "friction": self.friction_scale}
+                "friction": self.friction_scale, "com_hist": list(self._com_hist)}
 
     def set_state(self, state: dict) -> None:
         mujoco.mj_setState(self.model, self.data, np.asarray(state["mj"]), self._spec)
@@ -302,6 +334,7 @@ class SnakeTrackingEnv(gym.Env):
         self.path = Polyline(state["pieces"], origin=state["origin"])
         self.np_random.bit_generator.state = state["rng"]
         self.set_friction(*state.get("friction", (1.0, 1.0)))
+        self._com_hist = [tuple(p) for p in state.get("com_hist", [])]
 
     def render(self):
         from . import render

@@ -301,7 +301,7 @@ print(done[done.controller.isin(pairs)].round(2).to_string(index=False))
 # %% [markdown]
 # ## Does eq. 6's pass rule hide better tracking?
 # All but one of the PPO test rollouts that failed (the table of how the rollouts end, above) failed the
-# same way: the robot got ahead of *and* left of the reference point, a few millimetres to 7 cm from it
+# same way: the robot got ahead of *and* left of the reference point, a few millimetres to 12 cm from it
 # (`end_e_d_m`). Eq. 6 ends an episode there. (The one other, `ppon-s2` on the combined path, lost it.) As a diagnosis (not a result: training and the error
 # table keep eq. 6 as it is), each of those rollouts is run again with the same policy, letting it go on
 # past the reference point to the end of the path (`ra.whole_path_errors`): are its maximum errors over the
@@ -314,11 +314,12 @@ print(whole[whole.cause == "passed"].round(3).to_string(index=False))
 print(ra.under_paper(runs, whole_path=whole).to_string())
 
 # %% [markdown]
-# Going on past the reference point does not rescue them: of the thirteen rollouts that passed it, two end
+# Going on past the reference point does not rescue them: of the fifteen rollouts that passed it, two end
 # under the paper's maxima over the whole path (`ppo-s2` and `ppon-s1`, both on −22.5°; `ppon-s1` had
 # passed at step 304 of 305); each of those two runs gets one trajectory under instead of none, and no
-# run gets all four. The largest errors come before the pass or after it, on the turns of the combined path
-# (`ppon-s0` there: 0.254 / 0.213 m). The pass rule ends these rollouts; it does not hide a tracker that
+# run gets all four (`ppovr-s2`, let go on past it on the combined path, loses it later). The largest
+# errors come before the pass or after it, on the turns of the combined path (`ppon-s0` there: 0.254 /
+# 0.213 m). The pass rule ends these rollouts; it does not hide a tracker that
 # meets the paper's numbers.
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -327,8 +328,8 @@ print(ra.under_paper(runs, whole_path=whole).to_string())
 # environments" while a learned policy adapts through experience. Both can be tried here without
 # retraining: the three PPO policies trained with the paper's settings, and the LOS controller, run on the
 # four test paths on grounds whose sliding friction along each segment (0.1) and across it (1.0) is
-# multiplied by 0.5, 1 or 2, nine grounds in all (`python -m locolab regenerate rl-friction`, half a
-# minute; `locolab.exp_rl_friction`). The evaluation is the error table's; each rollout that eq. 6 ends
+# multiplied by 0.5, 1 or 2, nine grounds in all (`python -m locolab regenerate rl-friction --workers 2`,
+# about 3 minutes; `locolab.exp_rl_friction`). The evaluation is the error table's; each rollout that eq. 6 ends
 # by a pass is also let go on past the reference point, as in the diagnosis above. Factors (1, 1) are the
 # training ground, and those rows are the committed evaluation rollouts (a test checks it).
 
@@ -422,8 +423,61 @@ fig = rf.plot(("ppor-s0", "ppor-s1", "ppor-s2", "los"))
 #
 # So with this state (errors, heading and the serpenoid coefficients, no measure of the ground) PPO trades
 # accuracy for robustness much as the classical controller does; it does not find a policy that is both.
-# A state that let the policy see how the body actually moves (its speed, or the joints' lag behind their
-# commands, as in the table above) might; it is not tried here.
+# A state that lets the policy see how the body actually moves might; the next section tries one.
+
+# %% [markdown]
+# ## Beyond the paper: a state that shows how the body moves
+# The paper's state holds the errors, the heading and the serpenoid's own coefficients: nothing tells the
+# policy how fast the ground lets the body go, except how its errors drift. `ppovr-s0..s2` are
+# `ppor-s0..s2` (random grounds, the paper's settings, the same seeds, 10⁶ steps) with two more state
+# values, 25 in all: the centre of mass's mean velocity over the last wave period (63 control steps,
+# 4.03 s, so that the undulation averages out), along the current piece and across it
+# (`SnakeTrackingEnv(speed_obs=True)`, `SnakeTrackingEnv.velocity`). It needs nothing the paper's state
+# does not already use: the position of the centre of mass, over time. `ppov-s0..s2` are the same state
+# trained on the MJCF's ground alone, as `ppo-s0..s2` were. Both went through the same evaluation as every
+# policy above: the test paths on the MJCF's ground (the error table) and the nine grounds.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+speed_runs = ("ppo", "ppor", "ppovr", "ppov")
+cmp_speed = ra.variant_comparison(prefixes=speed_runs)
+print(cmp_speed.drop(columns="hours_per_1e6_steps").round(3).to_string(index=False))
+print(cmp_speed.groupby("layout", sort=False)[["mean_reward", "mean_max_err_x_m", "mean_max_err_y_m",
+                                               "rollouts_completed"]].mean().round(3).to_string())
+for prefix in ("ppovr", "ppov"):
+    print(ra.seed_spread(prefix=prefix).round(3).to_string(index=False))
+summ = rf.summary()
+print(summ[summ.controller.str.split("-").str[0].isin(speed_runs + ("los",))].round(3).to_string(index=False))
+
+# %%
+fig = rf.plot(("ppovr-s0", "ppovr-s1", "ppovr-s2", "los", "ppov-s0", "ppov-s1", "ppov-s2"))
+
+# %% [markdown]
+# Seeing its own speed, PPO trained on random grounds is the most robust controller here, and it loses
+# less accuracy than `ppor` did.
+# - On the nine grounds 29–34 of the 36 rollouts of `ppovr` reach the end of their path under eq. 6,
+#   against 25–28 for `ppor` and 24 for LOS. Let go on past the reference point, `ppovr-s0` and `ppovr-s1`
+#   reach the end of all 36.
+# - The gain is where the ground holds the body back. With the friction across the body doubled, 31 of
+#   their 36 rollouts reach the end, at 0.087 m/s on average; `ppor` managed 14 of 36 at 0.072 m/s (the
+#   reference point moves at 0.10 m/s).
+# - On the MJCF's ground their mean maximum errors over the four test paths are 0.080–0.144 m in x and
+#   0.071–0.120 m in y. That is better than `ppor` (0.165–0.219 and 0.127–0.161) but not as good as PPO
+#   trained on that ground alone (0.071–0.120 and 0.048–0.063).
+# - `ppov`, the same state on the MJCF's ground alone, has the best training reward of any PPO layout
+#   here: −24.7 (SD 3.8 over seeds), against −28.6 for `ppo-s0..s2` and the paper's −18.1. Every seed
+#   reaches the end of all four test paths (`ppo-s0..s2`: 1–3 of 4). Its maximum errors are not smaller,
+#   though: 0.099–0.157 m in x and 0.063–0.085 m in y. On the other grounds it does little better than the
+#   paper's state (12–18 of 36 against 6–10), and it loses the reference point in all 36 rollouts with the
+#   friction across doubled. Our reading: on one ground the speed follows from the gait's coefficients,
+#   which the state already holds, so it tells the policy little; it carries news only where the ground
+#   varies.
+# - No run with this state is under the paper's maxima on the MJCF's ground, on any test path
+#   (`ppov-s2` is under them on 2 of the 32 rollouts on other grounds).
+#
+# So a measure of how the body moves is what let PPO adapt to the ground, the ability the paper's
+# introduction claims for learning over LOS. It does not close the accuracy gap to the paper's numbers:
+# that gap stays a matter of the interface (the pass rule and where the errors are measured from, below).
 
 # %% [markdown]
 # ## What differs from the paper, and why
@@ -439,13 +493,15 @@ fig = rf.plot(("ppor-s0", "ppor-s1", "ppor-s2", "los"))
 #   x error is this margin (its mean is printed under the error table) plus its swing with every undulation cycle.
 #   The paper does not say where its errors are measured from; ours are from the moving reference point.
 #   The policies that keep a smaller margin pay for it: all but one of the PPO test rollouts that fail are
-#   ended by this rule, a few millimetres to 7 cm from the reference point (the table of how the rollouts
-#   end). Letting them go on brings two of thirteen under the paper's maxima (the whole-path diagnosis
+#   ended by this rule, a few millimetres to 12 cm from the reference point (the table of how the rollouts
+#   end). Letting them go on brings two of fifteen under the paper's maxima (the whole-path diagnosis
 #   above), so the rule does not hide better tracking.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
-#   (minibatches of 64, 10 epochs) is unchanged. `python -m locolab bench rl` times it, and beside it the
+#   (minibatches of 64, 10 epochs) is unchanged. The policy's two calls (an action per step, the log-probabilities
+#   and values per minibatch) run as the same torch operations without stable-baselines3's wrappers
+#   (`locolab.lean_policy`), with the same numbers bit for bit (tests compare outputs and gradients). `python -m locolab bench rl` times it, and beside it the
 #   physics alone: the bare mj_step of 10⁶ steps in two threads, a floor no PPO implementation can beat.
 #   Where that floor is above 15 minutes the target cannot be met whatever the code: on one of our machines
 #   it was 17 min (its bare mj_step 3.6 times slower than on the machine that trained these runs), and PPO
