@@ -80,7 +80,8 @@ def test_hyperparameter_files_hold_the_papers_settings():
 
 
 @pytest.mark.parametrize("task, algo, steps", [("ppo-s0", "ppo", 4096), ("ppo4-s0", "ppo", 4096),
-                                               ("ppo4n-s0", "ppo", 4096), ("ppor-s0", "ppo", 4096), ("ppovr-s0", "ppo", 4096),
+                                               ("ppo4n-s0", "ppo", 4096), ("ppor-s0", "ppo", 4096),
+                                               ("ppovr-s0", "ppo", 4096),
                                                ("sac-s0", "sac", 2000)])
 def test_slice_matches_committed_run(tmp_path, task, algo, steps):
     """The first `steps` of the committed 10^6-step run, regenerated: the same logged values."""

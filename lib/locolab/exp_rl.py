@@ -22,7 +22,8 @@ from . import registry
 from .registry import BenchResult, Experiment
 
 PPO_SEEDS = (0, 1, 2)
-VARIANT_SEEDS = {"ppo4": PPO_SEEDS, "ppo4n": (0, 1, 2, 3), "ppon": (0, 1, 2), "ppor": (0, 1, 2), "ppovr": (0, 1, 2), "ppov": (0, 1, 2)}
+VARIANT_SEEDS = {"ppo4": PPO_SEEDS, "ppo4n": (0, 1, 2, 3), "ppon": (0, 1, 2), "ppor": (0, 1, 2),
+                 "ppovr": (0, 1, 2), "ppov": (0, 1, 2)}
 OFF_POLICY = ("sac", "td3", "ddpg")
 QUICK_STEPS = {"ppo": 4096, "sac": 1000, "td3": 1000, "ddpg": 1000}
 

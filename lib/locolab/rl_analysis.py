@@ -581,9 +581,9 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
 def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", *VARIANTS)) -> pd.DataFrame:
     """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
     observations, ppon: 2 x 1024 with normalised observations, ppor: 2 x 1024 on random grounds, ppovr: so
-    with the measured velocity in the state, ppov: that state on the MJCF's ground), one row per run: the mean and last logged
-    training reward, the mean over the four test trajectories of the maximum |e_x| and |e_y| (m), how many
-    of those rollouts reached the end, and the training hours per 10^6 steps."""
+    with the measured velocity in the state, ppov: that state on the MJCF's ground), one row per run: the
+    mean and last logged training reward, the mean over the four test trajectories of the maximum |e_x| and
+    |e_y| (m), how many of those rollouts reached the end, and the training hours per 10^6 steps."""
     rows = []
     for task in available_tasks(data_dir):
         if task.split("-")[0] not in prefixes:

@@ -232,9 +232,13 @@ class SnakeTrackingEnv(gym.Env):
             ux, uy = vx, vy
         return sx / self._mtot, sy / self._mtot
 
+    def s_ref(self) -> float:
+        """Arc length (m) of the reference point along the path at the current step."""
+        return min(LEAD_M + self.k * self.dt * V_REF_M_S, self.path.total)
+
     def errors(self):
         """(e_d, e_x, e_y, e_theta, theta, vartheta, s_ref, ref_xy) at the current state."""
-        s_ref = min(LEAD_M + self.k * self.dt * V_REF_M_S, self.path.total)
+        s_ref = self.s_ref()
         rx, ry = self.path.point(s_ref)
         i = self.path.piece(s_ref)
         c, si = self.path.cos[i], self.path.sin[i]
@@ -255,7 +259,7 @@ class SnakeTrackingEnv(gym.Env):
             return 0.0, 0.0
         t = (len(h) - 1) * self.dt
         dx, dy = (h[-1][0] - h[0][0]) / t, (h[-1][1] - h[0][1]) / t
-        i = self.path.piece(min(LEAD_M + self.k * self.dt * V_REF_M_S, self.path.total))
+        i = self.path.piece(self.s_ref())
         c, si = self.path.cos[i], self.path.sin[i]
         return c * dx + si * dy, -si * dx + c * dy
 
