@@ -26,6 +26,7 @@ truncated (no penalty) when the reference reaches the end of the trajectory.
 from __future__ import annotations
 
 import math
+from collections import deque
 from pathlib import Path
 
 import gymnasium as gym
@@ -193,7 +194,7 @@ class SnakeTrackingEnv(gym.Env):
         self.params = sp.PARAMS0.copy()
         self.k = 0
         self.path = Polyline(self.fixed or [(0.0, 1.0)])
-        self._com_hist: list[tuple[float, float]] = []   # speed_obs: the last SPEED_WINDOW_STEPS + 1 positions
+        self._com_hist = deque(maxlen=SPEED_WINDOW_STEPS + 1)   # speed_obs: the last positions, (x, y) m
         self._renderer = None
 
     # -- geometry -------------------------------------------------------------------------------
@@ -236,13 +237,14 @@ class SnakeTrackingEnv(gym.Env):
         """Arc length (m) of the reference point along the path at the current step."""
         return min(LEAD_M + self.k * self.dt * V_REF_M_S, self.path.total)
 
-    def errors(self):
-        """(e_d, e_x, e_y, e_theta, theta, vartheta, s_ref, ref_xy) at the current state."""
+    def errors(self, com: tuple[float, float] | None = None):
+        """(e_d, e_x, e_y, e_theta, theta, vartheta, s_ref, ref_xy) at the current state; `com`: com_xy(),
+        when the caller has it already."""
         s_ref = self.s_ref()
         rx, ry = self.path.point(s_ref)
         i = self.path.piece(s_ref)
         c, si = self.path.cos[i], self.path.sin[i]
-        hx, hy = self.com_xy()
+        hx, hy = self.com_xy() if com is None else com
         dx, dy = rx - hx, ry - hy
         ex, ey = c * dx + si * dy, -si * dx + c * dy
         x0, y0 = self.path.start_xy[i]
@@ -284,12 +286,15 @@ class SnakeTrackingEnv(gym.Env):
             self.set_friction(*np.exp(self.np_random.uniform(lo, hi, size=2)))
         mujoco.mj_resetData(self.model, self.data)
         mujoco.mj_forward(self.model, self.data)
-        self.path = Polyline(spec, origin=self.com_xy())
+        com = self.com_xy()
+        self.path = Polyline(spec, origin=com)
         self.params = sp.PARAMS0.copy()
         self.k = 0
         self._ctrl[:] = sp.joint_angles(self.params, 0)[::-1]
-        self._com_hist = [self.com_xy()] if self.speed_obs else []
-        err = self.errors()
+        self._com_hist.clear()
+        if self.speed_obs:
+            self._com_hist.append(com)
+        err = self.errors(com)
         return self._obs(err), self._info(err)
 
     def step(self, action):
@@ -297,11 +302,10 @@ class SnakeTrackingEnv(gym.Env):
         self._ctrl[:] = sp.joint_angles(self.params, self.k)[::-1]   # ctrl[0] = joint behind the head = i=8
         mujoco.mj_step(self.model, self.data, self.frame_skip)
         self.k += 1
+        com = self.com_xy()
         if self.speed_obs:
-            self._com_hist.append(self.com_xy())
-            if len(self._com_hist) > SPEED_WINDOW_STEPS + 1:
-                del self._com_hist[0]
-        err = self.errors()
+            self._com_hist.append(com)
+        err = self.errors(com)
         ed, ex, ey, eth = err[0], err[1], err[2], err[3]
         kind = failure_kind(ed, ex, ey)
         terminated = kind == "lost" or (kind == "passed" and self.end_on_pass)
@@ -338,7 +342,7 @@ class SnakeTrackingEnv(gym.Env):
         self.path = Polyline(state["pieces"], origin=state["origin"])
         self.np_random.bit_generator.state = state["rng"]
         self.set_friction(*state.get("friction", (1.0, 1.0)))
-        self._com_hist = [tuple(p) for p in state.get("com_hist", [])]
+        self._com_hist = deque((tuple(p) for p in state.get("com_hist", [])), maxlen=SPEED_WINDOW_STEPS + 1)
 
     def render(self):
         from . import render
