@@ -104,3 +104,11 @@ def test_joint_swing_compares_measured_with_eq5():
     assert abs(r.commanded_sd_rad - 0.4 / np.sqrt(2)) < 0.01
     assert 0.8 < r.ratio < 1.0
     assert r.ratio == pytest.approx(r.measured_sd_rad / r.commanded_sd_rad)
+
+
+def test_every_committed_ppo_run_is_a_controller_once():
+    """CONTROLLERS comes from experiment rl's task list: a new PPO variant cannot be left out."""
+    from locolab import exp_rl
+    ppo = {t["id"] for t in exp_rl.tasks(False) if t["algo"] == "ppo"}
+    assert set(fr.CONTROLLERS) == ppo | {"los"} and len(fr.CONTROLLERS) == len(ppo) + 1
+    assert fr.CONTROLLERS[:4] == ("ppo-s0", "ppo-s1", "ppo-s2", "los")      # grouped by fr.ORDER

@@ -4,10 +4,10 @@ The paper's closing section names "environments with variable friction coefficie
 its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
 environments" while a learned policy adapts. Here the committed PPO policies (every layout trained on one
 ground; the paper's settings trained on random grounds, ppor; with the measured velocity in the state,
-on random grounds, ppovr, or on the MJCF's ground, ppov) and the LOS baseline are run on the four test
-trajectories with the ground friction changed: the sliding coefficient along each segment (0.1 in the
-MJCF) and across it (1.0) are each multiplied by 0.5, 1 or 2, nine grounds in all (the anisotropy ratio
-across/along goes from 2.5 to 40; it is 10 where they trained).
+on random grounds, ppovr, or on the MJCF's ground, ppov; every PPO run of experiment rl's task list) and
+the LOS baseline are run on the four test trajectories with the ground friction changed: the sliding
+coefficient along each segment (0.1 in the MJCF) and across it (1.0) are each multiplied by 0.5, 1 or 2,
+nine grounds in all (the anisotropy ratio across/along goes from 2.5 to 40; it is 10 where they trained).
 Same evaluation as the error table: deterministic actions, eq. 6's failure rule ends a rollout. Each
 rollout is run a second time going on past the reference point (end_on_pass=False, as in
 rl_analysis.whole_path_errors; e_d >= 0.5 m still ends it): a robot faster than the reference passes it,
@@ -26,13 +26,21 @@ from .errors import DataMissing
 from .registry import Experiment
 
 NAME = "rl-friction"
-# PPO with the paper's settings, three seeds; LOS; PPO trained on random grounds (rl_training.VARIANTS "ppor"),
-# and so with the measured velocity in its state ("ppovr"), and that state on the MJCF's ground ("ppov");
-# the other layouts, each trained on the MJCF's ground (ppo4, ppo4n, ppon)
-CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "los", "ppor-s0", "ppor-s1", "ppor-s2",
-               "ppovr-s0", "ppovr-s1", "ppovr-s2", "ppov-s0", "ppov-s1", "ppov-s2",
-               "ppo4-s0", "ppo4-s1", "ppo4-s2", "ppo4n-s0", "ppo4n-s1", "ppo4n-s2", "ppo4n-s3",
-               "ppon-s0", "ppon-s1", "ppon-s2")
+# Every committed PPO run of experiment "rl" (exp_rl.tasks) and LOS, grouped in this order of run prefixes:
+# the paper's settings, LOS, trained on random grounds ("ppor"), so with the measured velocity in the state
+# ("ppovr"), that state on the MJCF's ground ("ppov"), the other layouts on the MJCF's ground (ppo4, ppo4n,
+# ppon) and the numpy update (ppof); a PPO run of another prefix comes last, so none is left out.
+ORDER = ("ppo", "los", "ppor", "ppovr", "ppov", "ppo4", "ppo4n", "ppon", "ppof")
+
+
+def _controllers() -> tuple[str, ...]:
+    from .exp_rl import tasks as rl_tasks
+    ppo = [t["id"] for t in rl_tasks(False) if t["algo"] == "ppo"]
+    rank = {p: i for i, p in enumerate(ORDER)}
+    return tuple(sorted(ppo + ["los"], key=lambda c: rank.get(c.split("-")[0], len(ORDER))))   # stable
+
+
+CONTROLLERS = _controllers()
 SCALES = (0.5, 1.0, 2.0)
 GROUNDS = tuple((a, c) for a in SCALES for c in SCALES)   # (along, across) friction factors
 COLUMNS = ["controller", "trajectory", "scale_along", "scale_across", "mu_along", "mu_across", "steps",

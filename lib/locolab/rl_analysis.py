@@ -421,6 +421,9 @@ def _training_rate(algo: str, warm: int, n: int, hp_overrides: dict | None = Non
     return n / dt
 
 
+BENCH_REPEATS = 3
+
+
 def bench() -> list:
     from .registry import BenchResult
     from .rl_training import STEP_THREADS
@@ -430,17 +433,32 @@ def bench() -> list:
     out = [BenchResult("env_step", ratio, "<= 1.3x bare mj_step", ratio <= 1.3,
                        f"{ratio:.2f}x bare mj_step ({best[0] * 1e6:.0f} us vs {best[1] * 1e6:.0f} us per 64 ms step)",
                        {"env_step_us": best[0] * 1e6, "bare_us": best[1] * 1e6})]
-    rates = {algo: _training_rate(algo, warm, n)
-             for algo, warm, n in (("ppo", 2048, 16384), ("sac", 1000, 2000), ("td3", 1000, 2000), ("ddpg", 1000, 2000))}
+    # SB3's torch update and the numpy one, timed in turn three times each, the best of each: this shared
+    # machine's speed drifts by tens of percent within minutes, and a 16k-step run lasts about 15 s
+    best_rates: dict[str, float] = {"ppo": 0.0, "ppof": 0.0}
+    for _ in range(BENCH_REPEATS):
+        best_rates["ppo"] = max(best_rates["ppo"], _training_rate("ppo", 2048, 16384))
+        best_rates["ppof"] = max(best_rates["ppof"], _training_rate("ppo", 2048, 16384, VARIANTS["ppof"][1]))
+    rates = {"ppo": best_rates["ppo"],
+             **{algo: _training_rate(algo, warm, n)
+                for algo, warm, n in (("sac", 1000, 2000), ("td3", 1000, 2000), ("ddpg", 1000, 2000))}}
     ppo_min = 1e6 / rates["ppo"] / 60.0
     floor_min = 1e6 * floor_s / 60.0
     out.append(BenchResult("ppo_1e6_minutes", ppo_min, "<= 15 min for 1e6 PPO steps", ppo_min <= 15.0,
-                           f"{ppo_min:.1f} min per 1e6 PPO steps ({rates['ppo']:.0f} steps/s)",
+                           f"{ppo_min:.1f} min per 1e6 PPO steps with SB3's torch update ({rates['ppo']:.0f} "
+                           f"steps/s, best of {BENCH_REPEATS})",
                            {**{f"{a}_steps_per_s": r for a, r in rates.items()},
                             "physics_floor_min": floor_min, "ppo_over_floor": ppo_min / floor_min}))
     out.append(BenchResult("ppo_physics_floor_minutes", floor_min, "reported (the physics alone, 1e6 steps)", True,
                            f"{floor_min:.1f} min for the bare mj_step of 1e6 steps in {STEP_THREADS} threads "
                            f"(PPO takes {ppo_min / floor_min:.2f}x that)"))
+    rf = best_rates["ppof"]
+    out.append(BenchResult("ppof_1e6_minutes", 1e6 / rf / 60.0, "<= 15 min for 1e6 PPO steps (numpy update)",
+                           1e6 / rf / 60.0 <= 15.0,
+                           f"{1e6 / rf / 60.0:.1f} min per 1e6 PPO steps with the numpy update, the paper's layout "
+                           f"({rf:.0f} steps/s, best of {BENCH_REPEATS}; {rf / rates['ppo']:.2f}x SB3's torch update; "
+                           f"{1e6 / rf / 60.0 / floor_min:.2f}x the physics floor)",
+                           {"ppof_steps_per_s": rf, "ppof_over_ppo": rf / rates["ppo"]}))
     r4 = _training_rate("ppo", 2048, 16384, VARIANTS["ppo4"][1])
     out.append(BenchResult("ppo4_1e6_minutes", 1e6 / r4 / 60.0, "reported (beyond the paper: 4 envs x 512)", True,
                            f"{1e6 / r4 / 60.0:.1f} min per 1e6 PPO steps with 4 x 512 ({r4:.0f} steps/s; "
@@ -581,7 +599,8 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
 def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", *VARIANTS)) -> pd.DataFrame:
     """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
     observations, ppon: 2 x 1024 with normalised observations, ppor: 2 x 1024 on random grounds, ppovr: so
-    with the measured velocity in the state, ppov: that state on the MJCF's ground), one row per run: the
+    with the measured velocity in the state, ppov: that state on the MJCF's ground, ppof: the numpy
+    update), one row per run: the
     mean and last logged training reward, the mean over the four test trajectories of the maximum |e_x| and
     |e_y| (m), how many of those rollouts reached the end, and the training hours per 10^6 steps."""
     rows = []

@@ -56,14 +56,18 @@ class StepLR:
         return self.initial if steps < self.switch_at - 1e-6 else self.final
 
 
-def fingerprint(algo: str) -> str:
-    """sha256 of what decides a run's result: environment, serpenoid, robot model, hyperparameters.
-    A checkpoint written under another fingerprint is not resumed."""
+def fingerprint(algo: str, hp: dict | None = None) -> str:
+    """sha256 of what decides a run's result: environment, serpenoid, robot model, hyperparameters (and
+    the numpy update, for a run that uses it). A checkpoint written under another fingerprint is not
+    resumed."""
     import hashlib
     h = hashlib.sha256()
     here = Path(__file__).parent
-    for f in (here / "snake_tracking.py", here / "serpenoid.py", paths.MJCF / "planar_snake.xml",
-              HYPERPARAMS / f"{algo}.yml"):
+    files = [here / "snake_tracking.py", here / "serpenoid.py", paths.MJCF / "planar_snake.xml",
+             HYPERPARAMS / f"{algo}.yml"]
+    if (hp or {}).get("update") == "numpy":
+        files.append(here / "numpy_ppo.py")
+    for f in files:
         h.update(f.read_bytes())
     return h.hexdigest()
 
@@ -81,7 +85,10 @@ VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environmen
             # values), so that the policy can see how fast the ground lets it move
             "ppovr": ("ppo", {"env_kwargs": {"friction_range": [0.5, 2.0], "speed_obs": True}}),
             # the paper's settings with that state, on the MJCF's ground alone
-            "ppov": ("ppo", {"env_kwargs": {"speed_obs": True}})}
+            "ppov": ("ppo", {"env_kwargs": {"speed_obs": True}}),
+            # the paper's settings with PPO's update and rollout-step policy call in numpy (locolab.numpy_ppo):
+            # the same algorithm, about 6x faster per update; other rounding, so runs of their own
+            "ppof": ("ppo", {"update": "numpy"})}
 
 
 def algo_of(name: str) -> str:
@@ -231,7 +238,7 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     import torch
     from stable_baselines3.common.noise import NormalActionNoise
     skip = {"algo", "total_timesteps", "n_envs", "lr", "net_arch", "activation", "log_every", "action_noise_sigma",
-            "obs_norm", "env_kwargs"}
+            "obs_norm", "env_kwargs", "update"}
     kwargs = {k: v for k, v in hp.items() if k not in skip}
     lr = hp["lr"]
     kwargs["learning_rate"] = StepLR(lr["initial"], lr["final"], lr["switch_at"], hp["total_timesteps"])
@@ -248,7 +255,23 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     model = _algo_class(hp["algo"])("MlpPolicy", venv, seed=seed, device="cpu", verbose=0,
                                    tensorboard_log=str(tb_dir) if tb_dir else None, **kwargs)
     _speed_settings(model)
+    _install_update(model, hp)
     return model
+
+
+def _install_update(model, hp: dict) -> None:
+    """`update: numpy` (PPO only): PPO's update and rollout-step policy call in numpy (locolab.numpy_ppo);
+    `update: torch` or none: SB3's own."""
+    update = hp.get("update", "torch")
+    if update == "torch":
+        return
+    if update != "numpy":
+        raise UsageError(f"update must be 'torch' or 'numpy', not {update!r}")
+    from . import numpy_ppo
+    try:
+        numpy_ppo.install(model)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
 
 
 def _rng_state(model) -> dict:
@@ -304,6 +327,7 @@ def load_checkpoint(hp: dict, ckpt: Path, monitor_dir: Path, tb_dir: Path | None
     model = _algo_class(hp["algo"]).load(ckpt / "model.zip", env=venv, device="cpu", force_reset=False,
                                           tensorboard_log=str(tb_dir) if tb_dir else None)
     _speed_settings(model)
+    _install_update(model, hp)
     if (ckpt / "replay_buffer.pkl").exists():
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
     for mon, e in zip(venv.envs, state["envs"]):
@@ -397,7 +421,7 @@ def train(algo: str, seed: int, *, task_id: str, data_dir: Path, models_dir: Pat
     work = Path(scratch) / task_id
     ckpt, monitor_dir = work / "ckpt", work / "monitor"
     tb_dir = work / "tb" if tensorboard else None
-    fp = fingerprint(algo)
+    fp = fingerprint(algo, hp)
     if resume and (ckpt / "state.pkl").exists():
         model, venv, extra = load_checkpoint(hp, ckpt, monitor_dir, tb_dir)
         if extra.setdefault("fingerprint", fp) != fp:

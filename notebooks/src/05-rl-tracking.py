@@ -224,6 +224,47 @@ print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
 # the bench's ratio, taken in one run, compares the speeds.
 
 # %% [markdown]
+# ## Beyond the paper: PPO's update in numpy — the same algorithm, faster
+# Where does a PPO step's time go? The physics is a floor (`bench rl` measures it: the bare mj_step of 10⁶
+# steps in two threads). Above it, stable-baselines3 spends most of the rest in torch's per-operation
+# overhead, not in arithmetic: the networks are tiny (two layers of 64 units, minibatches of 64), so each
+# of the few hundred torch operations of a minibatch (forward, loss, autograd's backward, gradient
+# clipping, Adam) costs microseconds of bookkeeping for nanoseconds of work. `locolab.numpy_ppo` writes the
+# same algorithm out in numpy: SB3's clipped surrogate, value and entropy terms with their gradients by
+# hand, minibatches drawn by the same permutation, the gradient-norm clip and torch's Adam rule, on flat
+# float32 arrays that the torch modules share (so saving, loading, evaluation and the checkpoints are
+# SB3's own). Tests check every gradient against autograd (to 2·10⁻⁵ of its largest entry, with the
+# entropy term on and std ≠ 1), a whole update against SB3's, and an exact resume. Its rounding differs
+# from torch's, so a run with it is a new run, not a copy: `ppof-s0..s2` are the paper's settings and
+# seeds with this update (`rl_training.VARIANTS`).
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(ra.seed_spread(prefix="ppof").round(3).to_string(index=False))
+cmp_f = ra.variant_comparison(prefixes=("ppo", "ppof"))
+print(cmp_f.drop(columns="hours_per_1e6_steps").round(3).to_string(index=False))
+print(cmp_f.groupby("layout", sort=False)[["mean_reward", "mean_max_err_x_m", "mean_max_err_y_m",
+                                          "rollouts_completed"]].mean().round(3).to_string())
+
+# %%
+print(cmp_f.assign(minutes_per_1e6_steps=cmp_f.hours_per_1e6_steps * 60)[["run", "minutes_per_1e6_steps"]]
+      .round(1).to_string(index=False))
+
+# %% [markdown]
+# The numpy update learns as SB3's does: the three seeds' mean training rewards (−22.2, −32.0, −23.5;
+# −25.9, SD 5.3 over seeds) and those of `ppo-s0..s2` (−28.6, SD 2.9) differ by less than the spread over
+# seeds, and so do their test paths completed (8 of 12 against 6 of 12) and their maximum errors. None is
+# under the paper's maxima on all four test paths either. What changes is the time: the three runs took
+# 9.5–11.6 min per 10⁶ steps on the machine that trained them, inside the 15-minute target.
+# `python -m locolab bench rl` times both updates in turn on the same machine (best of three each, since a
+# shared machine's speed drifts within minutes): the numpy update 1.5–1.65 times as fast as SB3's torch
+# update, at under twice the physics floor, against about three times for SB3's. The torch update is under
+# 15 minutes only when the machine is at its fastest (14.3 min in one bench run, 16.0 in another); the numpy
+# one was at 9.6–9.7 min in both. The committed runs of Fig 3, Table 2 and the error table stay SB3's:
+# the paper used the Stable-Baselines library, and these runs are a second implementation of its PPO, not
+# a replacement.
+
+# %% [markdown]
 # ## Beyond the paper: PPO with the original PPO code's observation filter
 # The paper takes its hyperparameters from the original PPO study. That study's code (OpenAI baselines'
 # ppo1) also standardised every observation by its running mean and SD and clipped it to ±5, a step
@@ -503,6 +544,8 @@ fig = rf.plot(("ppovr-s0", "ppovr-s1", "ppovr-s2", "los", "ppov-s0", "ppov-s1", 
 #   and values per minibatch) run as the same torch operations without stable-baselines3's wrappers
 #   (`locolab.lean_policy`), with the same numbers bit for bit (tests compare outputs and gradients). `python -m locolab bench rl` times it, and beside it the
 #   physics alone: the bare mj_step of 10⁶ steps in two threads, a floor no PPO implementation can beat.
+#   Above the floor SB3's time goes mostly into torch's per-operation overhead on these tiny networks; the
+#   same algorithm in numpy (`locolab.numpy_ppo`, the `ppof` runs above) takes under twice the floor.
 #   Where that floor is above 15 minutes the target cannot be met whatever the code: on one of our machines
 #   it was 17 min (its bare mj_step 3.6 times slower than on the machine that trained these runs), and PPO
 #   took 3.7 times the floor there (the policy calls and the update are the rest).
