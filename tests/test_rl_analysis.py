@@ -134,7 +134,7 @@ def test_variant_comparison_is_the_logged_runs():
     # one row per committed PPO run of every layout (the tasks of exp_rl)
     ppo_tasks = [t["id"] for t in exp_rl.tasks(False) if t["algo"] == "ppo"]
     from locolab.rl_training import VARIANTS
-    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n", "ppon", "ppor", "ppovr", "ppov", "ppof"} == {"ppo", *VARIANTS}
+    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n", "ppon", "ppor", "ppovr", "ppov", "ppof", "ppofl"} == {"ppo", *VARIANTS}
     assert sorted(c.index) == sorted(ppo_tasks)
     done = ra.completion_table()
     for run, r in c.iterrows():
@@ -243,3 +243,13 @@ def test_under_paper_is_the_error_table_against_the_paper():
         assert t.loc[run, "of_4"] == int(t.loc[run, list(ra.TEST_TRAJECTORIES)].sum())
     # ppo4n-s1 is under the paper's maximum errors on 0 deg (0.076 / 0.033 against 0.093 / 0.040)
     assert bool(t.loc["ppo4n-s1", "0"])
+
+
+def test_run_curves_draw_each_run_as_logged():
+    _need(DATA / "ppof-s0-curve.parquet")
+    fig = ra.plot_run_curves(("ppo-s0", "ppof-s0"))
+    lines = fig.axes[0].get_lines()
+    assert [ln.get_label() for ln in lines] == ["ppo-s0", "ppof-s0", "paper: PPO median"]
+    c = ra.load_curve("ppof-s0")
+    np.testing.assert_array_equal(lines[1].get_ydata(), c["ep_rew_mean"].to_numpy())
+    assert lines[2].get_ydata()[0] == paper.RL["table2"]["PPO"]["median"]

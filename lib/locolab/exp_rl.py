@@ -6,8 +6,8 @@ and, beyond the paper, PPO with four environments x 512 steps per rollout (ppo4-
 observations standardised by their running statistics (ppo4n-s0..s3), and the paper's layout with them
 (ppon-s0..s2), and the paper's settings on a ground of random friction per episode (ppor-s0..s2), and
 so with the measured velocity of the body in the state (ppovr-s0..s2), and that state on the MJCF's
-ground (ppov-s0..s2), and the paper's settings with PPO's update in numpy (ppof-s0..s2, locolab.numpy_ppo)
-(rl_training.VARIANTS).
+ground (ppov-s0..s2), and the paper's settings with PPO's update in numpy (ppof-s0..s2, locolab.numpy_ppo),
+trained three times as long too (ppofl-s0, 3 x 10^6 steps) (rl_training.VARIANTS).
 A task resumes from its latest checkpoint in .scratch/work/rl/<id>/ckpt/ when there is one (set
 LOCOLAB_RL_FRESH=1 to start over); LOCOLAB_RL_WALL_BUDGET_S=<seconds> stops a run at the first 50k-step
 checkpoint after that much wall time, so a long off-policy run spreads over several sessions:
@@ -24,7 +24,8 @@ from .registry import BenchResult, Experiment
 
 PPO_SEEDS = (0, 1, 2)
 VARIANT_SEEDS = {"ppo4": PPO_SEEDS, "ppo4n": (0, 1, 2, 3), "ppon": (0, 1, 2), "ppor": (0, 1, 2),
-                 "ppovr": (0, 1, 2), "ppov": (0, 1, 2), "ppof": (0, 1, 2)}
+                 "ppovr": (0, 1, 2), "ppov": (0, 1, 2), "ppof": (0, 1, 2),
+                 "ppofl": (0,)}
 OFF_POLICY = ("sac", "td3", "ddpg")
 QUICK_STEPS = {"ppo": 4096, "sac": 1000, "td3": 1000, "ddpg": 1000}
 
@@ -37,14 +38,14 @@ def tasks(quick: bool) -> list[dict]:
     for v, (algo, hp) in VARIANTS.items():
         out += [{"id": f"{v}-s{s}", "algo": algo, "seed": s, "hp": hp} for s in VARIANT_SEEDS.get(v, PPO_SEEDS)]
     for t in out:
-        t["steps"] = QUICK_STEPS[t["algo"]] if quick else 1_000_000
+        t["steps"] = QUICK_STEPS[t["algo"]] if quick else int(t.get("hp", {}).get("total_timesteps", 1_000_000))
     return out
 
 
 def run(task: dict, out) -> dict:
     from . import rl_training
     budget = os.environ.get("LOCOLAB_RL_WALL_BUDGET_S")
-    quick = task["steps"] < 1_000_000
+    quick = task["steps"] < 1_000_000       # QUICK_STEPS
     return rl_training.train(
         task["algo"], task["seed"], task_id=task["id"], data_dir=out.data, models_dir=out.models,
         scratch=out.scratch, total_timesteps=task["steps"] if quick else None,

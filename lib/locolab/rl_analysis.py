@@ -508,6 +508,23 @@ def plot_curves(data_dir: Path = DATA):
     return fig
 
 
+def plot_run_curves(runs: tuple[str, ...], data_dir: Path = DATA, paper_median: bool = True):
+    """The logged mean episodic training reward of the named runs against training steps, each as far as
+    it went; with paper_median, the median of the paper's logged PPO rewards (Table 2) as a line."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for task in runs:
+        c = load_curve(task, data_dir)
+        ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, label=task)
+    if paper_median:
+        ax.axhline(paper.RL["table2"]["PPO"]["median"], color="k", ls="--", lw=0.8, label="paper: PPO median")
+    ax.set_xlabel("training step")
+    ax.set_ylabel("mean episodic reward (last 100 episodes)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
+
+
 def plot_snapshots(controller: str = "ppo-s0", traj: str = "0", every: int = 10, data_dir: Path = DATA):
     """Fig 4: the robot's body every `every` control steps (drawn from the logged qpos), with the path."""
     import matplotlib.pyplot as plt
@@ -599,10 +616,10 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
 def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", *VARIANTS)) -> pd.DataFrame:
     """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
     observations, ppon: 2 x 1024 with normalised observations, ppor: 2 x 1024 on random grounds, ppovr: so
-    with the measured velocity in the state, ppov: that state on the MJCF's ground, ppof: the numpy
-    update), one row per run: the
-    mean and last logged training reward, the mean over the four test trajectories of the maximum |e_x| and
-    |e_y| (m), how many of those rollouts reached the end, and the training hours per 10^6 steps."""
+    with the measured velocity in the state, ppov: that state on the MJCF's ground, ppof: the numpy update,
+    ppofl: that trained for 3 x 10^6 steps), one row per run: the mean and last logged training reward, the
+    mean over the four test trajectories of the maximum |e_x| and |e_y| (m), how many of those rollouts
+    reached the end, and the training hours per 10^6 steps."""
     rows = []
     for task in available_tasks(data_dir):
         if task.split("-")[0] not in prefixes:

@@ -88,7 +88,11 @@ VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environmen
             "ppov": ("ppo", {"env_kwargs": {"speed_obs": True}}),
             # the paper's settings with PPO's update and rollout-step policy call in numpy (locolab.numpy_ppo):
             # the same algorithm, about 6x faster per update; other rounding, so runs of their own
-            "ppof": ("ppo", {"update": "numpy"})}
+            "ppof": ("ppo", {"update": "numpy"}),
+            # ... trained three times as long (3 x 10^6 steps, the learning rate still dropping at three
+            # quarters of the run): is the gap to the paper's errors a matter of training budget?
+            "ppofl": ("ppo", {"update": "numpy", "total_timesteps": 3_000_000,
+                              "lr": {"initial": 3.0e-4, "final": 3.0e-5, "switch_at": 2_250_000}})}
 
 
 def algo_of(name: str) -> str:
@@ -415,8 +419,10 @@ def train(algo: str, seed: int, *, task_id: str, data_dir: Path, models_dir: Pat
     hp = load_hparams(algo)
     hp.update(hp_overrides or {})
     if total_timesteps is not None:
+        # the schedule scaled to the shorter (or longer) run: the switch at the same fraction of it
+        scale = total_timesteps / hp["total_timesteps"]
         hp["total_timesteps"] = int(total_timesteps)
-        hp["lr"] = dict(hp["lr"], switch_at=int(round(hp["lr"]["switch_at"] * total_timesteps / 1_000_000)))
+        hp["lr"] = dict(hp["lr"], switch_at=int(round(hp["lr"]["switch_at"] * scale)))
     total = hp["total_timesteps"]
     work = Path(scratch) / task_id
     ckpt, monitor_dir = work / "ckpt", work / "monitor"
