@@ -266,12 +266,13 @@ print(cmp_f.assign(minutes_per_1e6_steps=cmp_f.hours_per_1e6_steps * 60)[["run",
 
 # %% [markdown]
 # ### Does training longer close the gap to the paper's errors?
-# With the numpy update 3 × 10⁶ steps take about half an hour here. `ppofl-s0` is `ppof-s0` (the paper's
-# settings, seed 0) trained three times as long, its learning rate dropping to 3·10⁻⁵ at three quarters of
-# the run, as the paper's schedule does at 0.75 × 10⁶ of 10⁶. One seed: a probe, not a spread.
+# With the numpy update 3 × 10⁶ steps take about half an hour here. `ppofl-s0..s1` are `ppof-s0..s1` (the
+# paper's settings, seeds 0 and 1) trained three times as long, the learning rate dropping to 3·10⁻⁵ at
+# three quarters of the run, as the paper's schedule does at 0.75 × 10⁶ of 10⁶. Two seeds: a probe, not a
+# spread.
 
 # %%
-fig = ra.plot_run_curves(("ppof-s0", "ppof-s1", "ppof-s2", "ppofl-s0"))
+fig = ra.plot_run_curves(("ppof-s0", "ppof-s1", "ppof-s2", "ppofl-s0", "ppofl-s1"))
 figures.save(fig, "rl-ppofl-curves");
 
 # %%
@@ -279,22 +280,25 @@ figures.save(fig, "rl-ppofl-curves");
 long_ = ra.variant_comparison(prefixes=("ppof", "ppofl"))
 print(long_.drop(columns="hours_per_1e6_steps").round(3).to_string(index=False))
 paper_err = err[err.controller == "ppo"].set_index("trajectory")[["paper_max_err_x_m", "paper_max_err_y_m"]]
-e_long = err[err.controller.isin(["ppof-s0", "ppofl-s0"])].drop(columns=["paper_max_err_x_m", "paper_max_err_y_m"])
+e_long = err[err.controller.isin(["ppof-s0", "ppof-s1", "ppofl-s0", "ppofl-s1"])].drop(
+    columns=["paper_max_err_x_m", "paper_max_err_y_m"])
 print(e_long.join(paper_err, on="trajectory").round(3).to_string(index=False))
-print(done[done.controller.isin(["ppof-s0", "ppofl-s0"])].round(2).to_string(index=False))
-print(ra.whole_path_errors(["ppofl-s0"]).round(3).to_string(index=False))
+print(done[done.controller.isin(["ppof-s0", "ppof-s1", "ppofl-s0", "ppofl-s1"])].round(2).to_string(index=False))
+print(ra.whole_path_errors(["ppofl-s0", "ppofl-s1"]).round(3).to_string(index=False))
 
 # %% [markdown]
-# Longer training helps the training reward, not the paper's test. `ppofl-s0` keeps improving after 10⁶
-# steps: the median of its logged rewards is −10.0 over the first 10⁶ steps, −7.0 over the second, −5.5
-# after the learning rate drops (the paper's median over its 10⁶ steps: −3.1), and its mean over the whole
-# run is −12.1. On the test paths it tracks closer — its maximum x errors are 0.057–0.116 m against
-# 0.092–0.125 m for `ppof-s0` — and so close that eq. 6's pass rule ends three of its four rollouts, 6 to
-# 20 mm from the reference point (`end_e_d_m`). Let go on past the point (last table), it reaches the end
-# of every path, under the paper's maximum x error on 0° and −22.5° and under its y error on the combined
-# path, but never under both on one path (y: 0.052–0.078 m against the paper's 0.040–0.056 m). So a
-# larger training budget narrows the x gap more than the y gap, which is mostly the lateral swing of the
-# centre of mass with every undulation. One seed, so a pointer, not a result.
+# Longer training raises the training reward, not the test. Both runs keep improving after 10⁶ steps: the
+# medians of their logged rewards over the first 10⁶ steps, the second and after the learning rate drops
+# are −10.0, −7.0, −5.5 (`ppofl-s0`) and −19.7, −16.6, −7.5 (`ppofl-s1`); the paper's median over its 10⁶
+# steps is −3.1. On the test paths the gain is not reliable. `ppofl-s0` tracks closer in x than `ppof-s0`
+# (0.057–0.116 m against 0.092–0.125 m); `ppofl-s1` does worse than `ppof-s1` on the +22.5° and combined
+# paths (0.176 and 0.419 m in x against 0.159 and 0.063 m; on the combined path it ends 0.39 m from the
+# reference point). Both track so close on 0° and −22.5° that eq. 6's pass rule ends those rollouts 4–20 mm
+# from the reference point (`end_e_d_m`). Let go on past it (last table), `ppofl-s1` is under the paper's
+# maxima on 0° in both x and y (0.090 / 0.037 m against 0.093 / 0.040 m), `ppofl-s0` under its x maximum
+# on 0° and −22.5° and its y maximum on the combined path; neither is under both on more than one path. So
+# a larger training budget is not what separates our PPO from the paper's numbers: it raises the reward and
+# can tighten the tracking near the training angles, and it can also make the combined path worse.
 
 # %% [markdown]
 # ## Beyond the paper: PPO with the original PPO code's observation filter
