@@ -38,22 +38,28 @@ def _run(layers: list, x: torch.Tensor) -> torch.Tensor:
     return x
 
 
-def install(policy) -> bool:
-    """Replace `policy`'s forward and evaluate_actions (on this instance) by their plain-op equivalents.
-    Returns False and changes nothing for a policy of another shape (not an MLP actor-critic with a shared
-    features extractor and a diagonal Gaussian over a Box observation)."""
+def mlp_gaussian(policy) -> bool:
+    """Whether `policy` is an MLP actor-critic (Linear layers with Tanh or ReLU) with a shared features
+    extractor and a diagonal Gaussian over a Box observation: the shape this module (and numpy_ppo)
+    handles."""
     from gymnasium import spaces
     from stable_baselines3.common.distributions import DiagGaussianDistribution
     from stable_baselines3.common.policies import ActorCriticPolicy
-    from stable_baselines3.common.torch_layers import FlattenExtractor, MlpExtractor
-    if not (isinstance(policy, ActorCriticPolicy) and type(policy.mlp_extractor) is MlpExtractor
+    from stable_baselines3.common.torch_layers import MlpExtractor
+    return (isinstance(policy, ActorCriticPolicy) and type(policy.mlp_extractor) is MlpExtractor
             and policy.share_features_extractor and isinstance(policy.observation_space, spaces.Box)
             and type(policy.action_dist) is DiagGaussianDistribution and type(policy.action_net) is nn.Linear
-            and type(policy.value_net) is nn.Linear):
+            and type(policy.value_net) is nn.Linear and _layers(policy.mlp_extractor.policy_net) is not None
+            and _layers(policy.mlp_extractor.value_net) is not None)
+
+
+def install(policy) -> bool:
+    """Replace `policy`'s forward and evaluate_actions (on this instance) by their plain-op equivalents.
+    Returns False and changes nothing for a policy of another shape (mlp_gaussian)."""
+    from stable_baselines3.common.torch_layers import FlattenExtractor
+    if not mlp_gaussian(policy):
         return False
     pi, vf = _layers(policy.mlp_extractor.policy_net), _layers(policy.mlp_extractor.value_net)
-    if pi is None or vf is None:
-        return False
     flat = type(policy.features_extractor) is FlattenExtractor
     shape = policy.action_space.shape
 

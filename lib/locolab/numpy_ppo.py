@@ -226,26 +226,18 @@ class NumpyPPO:
 
 def supported(model) -> str | None:
     """None if `model` can use the numpy update, else why not."""
-    from gymnasium import spaces
     from stable_baselines3 import PPO
-    from stable_baselines3.common.distributions import DiagGaussianDistribution
-    from stable_baselines3.common.torch_layers import FlattenExtractor, MlpExtractor
+    from stable_baselines3.common.torch_layers import FlattenExtractor
     from torch import nn
+    from .lean_policy import mlp_gaussian
     pol = getattr(model, "policy", None)
     if not isinstance(model, PPO):
         return "not a PPO model"
-    if not (type(pol.mlp_extractor) is MlpExtractor and type(pol.features_extractor) is FlattenExtractor
-            and pol.share_features_extractor and isinstance(pol.observation_space, spaces.Box)
-            and type(pol.action_dist) is DiagGaussianDistribution and not model.use_sde):
+    if not (mlp_gaussian(pol) and type(pol.features_extractor) is FlattenExtractor and not model.use_sde):
         return "policy is not a flat-observation MLP actor-critic with a diagonal Gaussian"
     if pol.observation_space.dtype != np.float32:
         return f"observations of dtype {pol.observation_space.dtype} (float32 only: no preprocessing here)"
-    acts = set()
-    for net in (pol.mlp_extractor.policy_net, pol.mlp_extractor.value_net):
-        kinds = {type(m) for m in net}
-        if not kinds <= {nn.Linear, nn.Tanh, nn.ReLU}:
-            return "hidden layers other than Linear + Tanh or ReLU"
-        acts |= kinds - {nn.Linear}
+    acts = {type(m) for net in (pol.mlp_extractor.policy_net, pol.mlp_extractor.value_net) for m in net} - {nn.Linear}
     if len(acts) > 1:
         return "both Tanh and ReLU hidden layers"
     if model.clip_range_vf is not None:

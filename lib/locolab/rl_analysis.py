@@ -453,11 +453,12 @@ def bench() -> list:
                            f"{floor_min:.1f} min for the bare mj_step of 1e6 steps in {STEP_THREADS} threads "
                            f"(PPO takes {ppo_min / floor_min:.2f}x that)"))
     rf = best_rates["ppof"]
-    out.append(BenchResult("ppof_1e6_minutes", 1e6 / rf / 60.0, "<= 15 min for 1e6 PPO steps (numpy update)",
-                           1e6 / rf / 60.0 <= 15.0,
-                           f"{1e6 / rf / 60.0:.1f} min per 1e6 PPO steps with the numpy update, the paper's layout "
+    ppof_min = 1e6 / rf / 60.0
+    out.append(BenchResult("ppof_1e6_minutes", ppof_min, "<= 15 min for 1e6 PPO steps (numpy update)",
+                           ppof_min <= 15.0,
+                           f"{ppof_min:.1f} min per 1e6 PPO steps with the numpy update, the paper's layout "
                            f"({rf:.0f} steps/s, best of {BENCH_REPEATS}; {rf / rates['ppo']:.2f}x SB3's torch update; "
-                           f"{1e6 / rf / 60.0 / floor_min:.2f}x the physics floor)",
+                           f"{ppof_min / floor_min:.2f}x the physics floor)",
                            {"ppof_steps_per_s": rf, "ppof_over_ppo": rf / rates["ppo"]}))
     r4 = _training_rate("ppo", 2048, 16384, VARIANTS["ppo4"][1])
     out.append(BenchResult("ppo4_1e6_minutes", 1e6 / r4 / 60.0, "reported (beyond the paper: 4 envs x 512)", True,
