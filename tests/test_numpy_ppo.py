@@ -145,10 +145,109 @@ def test_rollout_step_call_matches_sb3s_policy(tmp_path):
         venv.close()
 
 
+def test_rollout_advantage_norm_standardises_once_over_the_rollout(tmp_path, monkeypatch):
+    """adv_norm="rollout" (ppo1): train() hands every minibatch the advantages standardised over the whole
+    rollout, and gradients() leaves them as they are: the gradient is that of the loss without SB3's
+    per-minibatch normalisation."""
+    model, venv = _model(tmp_path)
+    try:
+        ref = _copy(model.policy)
+        npp = numpy_ppo.install(model, "rollout")
+        _fill_buffer(model)
+        b = model.rollout_buffer
+        raw = b.advantages.reshape(-1).copy()
+        seen = []
+        real = npp.gradients
+        monkeypatch.setattr(npp, "gradients", lambda o, a, lp, adv, ret, c: seen.append(adv.copy()) or real(o, a, lp, adv, ret, c))
+        from stable_baselines3.common.logger import configure
+        model.set_logger(configure(None, []))
+        model._current_progress_remaining = 1.0
+        np.random.seed(3)
+        model.train()
+        assert len(seen) == 10 * 32 and all(len(x) == 64 for x in seen)
+        epoch = np.concatenate(seen[:32])
+        assert epoch.mean() == pytest.approx(0.0, abs=1e-5) and epoch.std() == pytest.approx(1.0, rel=1e-4)
+        assert np.allclose(np.sort(epoch), np.sort((raw - raw.mean()) / raw.std()), atol=1e-5)
+        # one minibatch's gradient: the loss with the advantages as given (no renormalisation)
+        monkeypatch.setattr(npp, "gradients", real)
+        o = b.observations.reshape(-1, b.observations.shape[-1])[:64]
+        a = b.actions.reshape(-1, b.actions.shape[-1])[:64]
+        lp, ret = b.log_probs.reshape(-1)[:64].astype(np.float32), b.returns.reshape(-1)[:64]
+        adv = np.linspace(-2.0, 3.0, 64).astype(np.float32)       # mean 0.5: normalising would change it
+        npp.gradients(o, a, lp, adv, ret, 0.2)
+        for p, q in zip(ref.parameters(), model.policy.parameters()):
+            p.data.copy_(q.data)
+        values, log_prob, _ = ref.evaluate_actions(torch.as_tensor(o), torch.as_tensor(a))
+        ratio = torch.exp(log_prob - torch.as_tensor(lp))
+        at = torch.as_tensor(adv)
+        loss = (-torch.min(at * ratio, at * torch.clamp(ratio, 0.8, 1.2)).mean()
+                + model.vf_coef * F.mse_loss(torch.as_tensor(ret), values.flatten()))
+        ref.zero_grad()
+        loss.backward()
+        for p, q in zip(ref.parameters(), model.policy.parameters()):
+            g, ref_g = npp.grad[_offset(npp, q)], p.grad.numpy().ravel()
+            assert np.abs(g - ref_g).max() <= 2e-5 * np.abs(ref_g).max() and np.abs(ref_g).max() > 0
+    finally:
+        venv.close()
+
+
+def test_no_gradient_clipping_when_max_grad_norm_is_none(tmp_path):
+    """max_grad_norm None (ppo1): Adam gets the gradient as it is; with SB3's 0.5 it is scaled down."""
+    moves = {}
+    for norm in (None, 0.5):
+        model, venv = _model(tmp_path / str(norm), update="numpy", max_grad_norm=norm)
+        try:
+            npp = model.train.__self__                 # the installed NumpyPPO
+            npp.grad[...] = np.float32(3.0)            # norm ~ 3 sqrt(n), far above 0.5
+            before = npp.flat.copy()
+            npp.m[...] = 0.0
+            npp.v[...] = 0.0
+            npp.t = 0
+            npp.step(1e-3)
+            moves[norm] = (npp.flat - before, npp.m.copy())
+        finally:
+            venv.close()
+    assert np.allclose(moves[None][1], 0.1 * 3.0)                    # first moment of the unclipped gradient
+    assert np.all(moves[0.5][1] < 0.01) and np.all(moves[0.5][1] > 0)  # of the clipped one
+
+
+def test_obs_filter_is_applied_as_sb3s_policy_applies_it(tmp_path):
+    """With the running observation filter, the numpy rollout-step call gives SB3's policy's actions,
+    values and log-probabilities (statistics far from 0 / 1, some observations beyond the +-5 clip)."""
+    model, venv = _model(tmp_path, obs_norm=True)
+    try:
+        fe = model.policy.features_extractor
+        rng = np.random.default_rng(4)
+        fe.update(rng.normal(3.0, 2.0, (500, 23)))
+        ref = _copy(model.policy)
+        npp = numpy_ppo.install(model)
+        obs = torch.as_tensor(rng.normal(3.0, 8.0, (4, 23)).astype(np.float32))
+        assert (np.abs(npp.features(obs.numpy())) == 5.0).any()
+        for det in (True, False):
+            torch.manual_seed(5)
+            a1, v1, l1 = model.policy(obs, deterministic=det)
+            torch.manual_seed(5)
+            with torch.no_grad():
+                a2, v2, l2 = ref(obs, deterministic=det)
+            for x, y in ((a1, a2), (v1, v2), (l1, l2)):
+                assert np.allclose(x.numpy(), y.numpy(), rtol=1e-5, atol=1e-5)
+        with torch.no_grad():
+            assert np.array_equal(npp.features(obs.numpy()), fe(obs).numpy())    # the same operations
+        fe.update(rng.normal(-1.0, 0.5, (100, 23)))            # updated in place: the numpy side sees it
+        with torch.no_grad():
+            assert np.array_equal(npp.features(obs.numpy()), fe(obs).numpy())
+    finally:
+        venv.close()
+
+
 def test_unsupported_settings_are_refused(tmp_path):
     from locolab.errors import UsageError
-    with pytest.raises(UsageError, match="not a flat-observation"):
-        _model(tmp_path, update="numpy", obs_norm=True)
+    with pytest.raises(UsageError, match="need update: numpy"):
+        _model(tmp_path, adv_norm="rollout")
+    with pytest.raises(UsageError, match="need update: numpy"):
+        _model(tmp_path / "c", max_grad_norm=None)
+    with pytest.raises(UsageError, match="adv_norm must be"):
+        _model(tmp_path / "d", update="numpy", adv_norm="episode")
     with pytest.raises(UsageError, match="update must be"):
         _model(tmp_path / "b", update="jax")
     for kw, why in (({"target_kl": 0.05}, "target_kl"), ({"clip_range_vf": 0.2}, "clip_range_vf")):

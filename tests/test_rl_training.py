@@ -37,11 +37,13 @@ def _same_outputs(tmp_path, a, b):
                                                    ("ppo", 4096, 2048, rt.VARIANTS["ppo4n"][1]),
                                                    ("ppo", 4096, 2048, rt.VARIANTS["ppor"][1]),
                                                    ("ppo", 4096, 2048, rt.VARIANTS["ppovr"][1]),
-                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppof"][1])])
+                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppof"][1]),
+                                                   ("ppo", 4096, 2048, rt.VARIANTS["ppo1"][1])])
 def test_interrupted_run_resumes_to_the_same_result(tmp_path, algo, total, every, hp):
     """ppo4n: the running observation statistics are in the checkpoint too; ppor: each environment's
     current ground friction; ppovr: also the positions behind the measured velocity; ppof: the numpy
-    update's Adam moments and step count (views that SB3's save writes)."""
+    update's Adam moments and step count (views that SB3's save writes); ppo1: the numpy update reading the
+    filter's statistics from the loaded model."""
     kw = dict(total_timesteps=total, checkpoint_every=every, hp_overrides=hp)
     a = _run(tmp_path, algo, "a", **kw)
     killed = _run(tmp_path, algo, "b", kill_after_checkpoint=every, **kw)
@@ -83,7 +85,7 @@ def test_hyperparameter_files_hold_the_papers_settings():
 
 @pytest.mark.parametrize("task, algo, steps", [("ppo-s0", "ppo", 4096), ("ppo4-s0", "ppo", 4096),
                                                ("ppo4n-s0", "ppo", 4096), ("ppor-s0", "ppo", 4096),
-                                               ("ppovr-s0", "ppo", 4096), ("ppof-s0", "ppo", 4096),
+                                               ("ppovr-s0", "ppo", 4096), ("ppof-s0", "ppo", 4096), ("ppo1-s0", "ppo", 4096),
                                                ("sac-s0", "sac", 2000)])
 def test_slice_matches_committed_run(tmp_path, task, algo, steps):
     """The first `steps` of the committed 10^6-step run, regenerated: the same logged values."""

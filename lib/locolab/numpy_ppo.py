@@ -6,6 +6,11 @@ by hand instead of autograd. Measured inside PPO's loop on this machine: one upd
 minibatches of 64) 0.14 s instead of 0.88 s, one rollout-step call 0.12 ms instead of 0.33 ms; the whole
 run about 1.6x faster (`python -m locolab bench rl`).
 
+Two settings of the original PPO code (OpenAI baselines ppo1, the `ppo1` runs) that SB3 lacks are here too:
+advantages standardised over the whole rollout instead of each minibatch (install(adv_norm="rollout")) and
+no gradient clipping (max_grad_norm None); and the running observation filter (locolab.obs_norm) is applied
+to the observations before both networks.
+
 Not bit-identical to SB3's torch update (other rounding: numpy's float32 matrix products, another order
 of sums), so a run trained with it is a run of its own; tests/test_numpy_ppo.py checks the loss and every
 gradient against torch autograd and one update against SB3's. Deterministic on one machine, like torch
@@ -24,6 +29,7 @@ import numpy as np
 
 _LOG_SQRT_2PI = math.log(math.sqrt(2 * math.pi))
 _ENTROPY_CONST = 0.5 + 0.5 * math.log(2 * math.pi)
+ADV_NORMS = ("minibatch", "rollout")
 
 
 class _Net:
@@ -60,11 +66,18 @@ class NumpyPPO:
     """The policy's numbers as flat float32 arrays (parameters, gradients, Adam's two moments), shared with
     the torch modules; forward() for the rollout steps, train() for PPO's update."""
 
-    def __init__(self, model):
+    def __init__(self, model, adv_norm: str = "minibatch"):
         import torch
         from torch import nn
+        from .obs_norm import RunningObsNorm
+        if adv_norm not in ADV_NORMS:
+            raise ValueError(f"adv_norm must be one of {ADV_NORMS}, not {adv_norm!r}")
         pol = model.policy
         self.model, self.pol = model, pol
+        self.adv_norm = adv_norm
+        ext = pol.features_extractor
+        # the filter's running mean and variance (float64 buffers, updated in place once per rollout)
+        self.obs_stats = (ext.mean.numpy(), ext.var.numpy()) if isinstance(ext, RunningObsNorm) else None
         self.opt = pol.optimizer
         params = list(pol.parameters())
         sizes = [p.numel() for p in params]
@@ -111,6 +124,16 @@ class NumpyPPO:
         self.beta1, self.beta2 = g["betas"]
         self.eps = g["eps"]
 
+    def features(self, x: np.ndarray) -> np.ndarray:
+        """The networks' input: the observations, or with the running filter RunningObsNorm.forward's
+        clip((obs - mean) / sqrt(var + 1e-8), -5, 5) in float64, then float32 (the same operations)."""
+        if self.obs_stats is None:
+            return x.astype(np.float32, copy=False)
+        from .obs_norm import CLIP, EPS
+        mean, var = self.obs_stats
+        z = (x.astype(np.float64) - mean) / np.sqrt(var + EPS)
+        return np.clip(z, -CLIP, CLIP).astype(np.float32)
+
     def sync_step(self) -> None:
         for p in self._params:
             self.opt.state[p]["step"].fill_(float(self.t))
@@ -118,7 +141,7 @@ class NumpyPPO:
     # -- the rollout-step call (SB3 ActorCriticPolicy.forward) -----------------------------------------
     def forward(self, obs, deterministic: bool = False):
         import torch
-        x = obs.numpy().reshape(len(obs), -1).astype(np.float32, copy=False)
+        x = self.features(obs.numpy().reshape(len(obs), -1))
         mean = self.pi.forward(x)[-1]
         values = self.vf.forward(x)[-1]
         std = np.exp(self.log_std)
@@ -143,7 +166,7 @@ class NumpyPPO:
         std = np.exp(self.log_std)
         z = (actions - mean) / std
         log_prob = (-0.5 * z * z - self.log_std - _LOG_SQRT_2PI).sum(axis=1)
-        if mdl.normalize_advantage and n > 1:
+        if mdl.normalize_advantage and self.adv_norm == "minibatch" and n > 1:
             adv = (adv - adv.mean()) / (adv.std(ddof=1) + 1e-8)
         log_ratio = log_prob - old_log_prob
         ratio = np.exp(log_ratio)
@@ -165,12 +188,14 @@ class NumpyPPO:
                 "loss": float(policy_loss + mdl.ent_coef * entropy_loss + mdl.vf_coef * value_loss)}
 
     def step(self, lr: float) -> None:
-        """th.nn.utils.clip_grad_norm_ (one norm over every gradient), then torch.optim.Adam's update."""
+        """th.nn.utils.clip_grad_norm_ (one norm over every gradient; none when max_grad_norm is None),
+        then torch.optim.Adam's update."""
         mdl = self.model
-        total = float(np.sqrt(np.dot(self.grad, self.grad)))
-        coef = min(mdl.max_grad_norm / (total + 1e-6), 1.0)
-        if coef < 1.0:
-            self.grad *= np.float32(coef)
+        if mdl.max_grad_norm is not None:
+            total = float(np.sqrt(np.dot(self.grad, self.grad)))
+            coef = min(mdl.max_grad_norm / (total + 1e-6), 1.0)
+            if coef < 1.0:
+                self.grad *= np.float32(coef)
         self.t += 1           # torch.optim.Adam, no weight decay, no amsgrad
         self.m += (self.grad - self.m) * np.float32(1 - self.beta1)
         self.v *= np.float32(self.beta2)
@@ -192,9 +217,12 @@ class NumpyPPO:
                 buf.__dict__[name] = buf.swap_and_flatten(buf.__dict__[name])
             buf.generator_ready = True
         total = buf.buffer_size * buf.n_envs
-        obs = buf.observations.reshape(total, -1)
+        obs = self.features(buf.observations.reshape(total, -1))
         cols = {k: buf.__dict__[k].reshape(total, -1) if k == "actions" else buf.__dict__[k].reshape(total)
                 for k in ("actions", "log_probs", "advantages", "returns")}
+        if mdl.normalize_advantage and self.adv_norm == "rollout":     # ppo1: over the whole rollout, once
+            a = cols["advantages"]
+            cols["advantages"] = (a - a.mean()) / (a.std() + 1e-8)
         logs: dict[str, list] = {k: [] for k in ("pg", "vf", "ent", "clip")}
         for epoch in range(mdl.n_epochs):
             kls = []
@@ -233,7 +261,9 @@ def supported(model) -> str | None:
     pol = getattr(model, "policy", None)
     if not isinstance(model, PPO):
         return "not a PPO model"
-    if not (mlp_gaussian(pol) and type(pol.features_extractor) is FlattenExtractor and not model.use_sde):
+    from .obs_norm import RunningObsNorm
+    if not (mlp_gaussian(pol) and type(pol.features_extractor) in (FlattenExtractor, RunningObsNorm)
+            and not model.use_sde):
         return "policy is not a flat-observation MLP actor-critic with a diagonal Gaussian"
     if pol.observation_space.dtype != np.float32:
         return f"observations of dtype {pol.observation_space.dtype} (float32 only: no preprocessing here)"
@@ -250,12 +280,13 @@ def supported(model) -> str | None:
     return None
 
 
-def install(model) -> NumpyPPO:
-    """Make `model` (an SB3 PPO) collect and train with numpy; raises ValueError if it cannot."""
+def install(model, adv_norm: str = "minibatch") -> NumpyPPO:
+    """Make `model` (an SB3 PPO) collect and train with numpy; raises ValueError if it cannot.
+    adv_norm: standardise the advantages per "minibatch" (SB3) or over the whole "rollout" (ppo1)."""
     why = supported(model)
     if why:
         raise ValueError(f"numpy PPO update: {why}")
-    npp = NumpyPPO(model)
+    npp = NumpyPPO(model, adv_norm)
     model.policy.forward = types.MethodType(lambda self, obs, deterministic=False: npp.forward(obs, deterministic),
                                             model.policy)
     model.train = npp.train

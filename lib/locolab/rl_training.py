@@ -92,7 +92,13 @@ VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environmen
             # ... trained three times as long (3 x 10^6 steps, the learning rate still dropping at three
             # quarters of the run): is the gap to the paper's errors a matter of training budget?
             "ppofl": ("ppo", {"update": "numpy", "total_timesteps": 3_000_000,
-                              "lr": {"initial": 3.0e-4, "final": 3.0e-5, "switch_at": 2_250_000}})}
+                              "lr": {"initial": 3.0e-4, "final": 3.0e-5, "switch_at": 2_250_000}}),
+            # the paper takes its hyperparameters from the original PPO study; where that study's own code
+            # (OpenAI baselines ppo1, run_mujoco.py) differs from SB3's PPO, as it did: advantages standardised
+            # over the whole 2048-step rollout (SB3: each minibatch of 64), no gradient clipping (SB3: norm 0.5),
+            # the running observation filter, the value loss at weight 1 (SB3: 0.5); the numpy update
+            "ppo1": ("ppo", {"update": "numpy", "obs_norm": True, "adv_norm": "rollout", "max_grad_norm": None,
+                             "vf_coef": 1.0})}
 
 
 def algo_of(name: str) -> str:
@@ -242,7 +248,7 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
     import torch
     from stable_baselines3.common.noise import NormalActionNoise
     skip = {"algo", "total_timesteps", "n_envs", "lr", "net_arch", "activation", "log_every", "action_noise_sigma",
-            "obs_norm", "env_kwargs", "update"}
+            "obs_norm", "env_kwargs", "update", "adv_norm"}
     kwargs = {k: v for k, v in hp.items() if k not in skip}
     lr = hp["lr"]
     kwargs["learning_rate"] = StepLR(lr["initial"], lr["final"], lr["switch_at"], hp["total_timesteps"])
@@ -264,16 +270,19 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
 
 
 def _install_update(model, hp: dict) -> None:
-    """`update: numpy` (PPO only): PPO's update and rollout-step policy call in numpy (locolab.numpy_ppo);
+    """`update: numpy` (PPO only): PPO's update and rollout-step policy call in numpy (locolab.numpy_ppo),
+    with `adv_norm` (minibatch or rollout) and `max_grad_norm: null` (no clipping) available;
     `update: torch` or none: SB3's own."""
     update = hp.get("update", "torch")
-    if update == "torch":
-        return
-    if update != "numpy":
+    if update not in ("torch", "numpy"):
         raise UsageError(f"update must be 'torch' or 'numpy', not {update!r}")
+    if update == "torch":
+        if "adv_norm" in hp or ("max_grad_norm" in hp and hp["max_grad_norm"] is None):
+            raise UsageError("adv_norm and max_grad_norm: null need update: numpy (SB3's own update has neither)")
+        return
     from . import numpy_ppo
     try:
-        numpy_ppo.install(model)
+        numpy_ppo.install(model, hp.get("adv_norm", "minibatch"))
     except ValueError as e:
         raise UsageError(str(e)) from None
 

@@ -376,6 +376,47 @@ print(done[done.controller.isin(pairs)].round(2).to_string(index=False))
 # maximum errors on the test paths, and the target stays unmet with the filter on either layout.
 
 # %% [markdown]
+# ## Beyond the paper: the original PPO code's settings, where stable-baselines3's differ
+# "All hyperparameters used during training were selected as described in the original PPO study." The
+# numbers match stable-baselines3's defaults, but that study's own code (OpenAI baselines' ppo1,
+# `run_mujoco.py` and `pposgd_simple.py`) differs from SB3's PPO in four ways: it standardises the
+# advantages once over the whole 2048-step rollout (SB3: each minibatch of 64 on its own), it does not clip
+# the gradient (SB3: global norm 0.5), it has the running observation filter (above), and its value loss has
+# weight 1 (SB3: 0.5). `ppo1-s0..s2` are `ppo-s0..s2` (the paper's layout and seeds) with those four, through
+# the numpy update (`locolab.numpy_ppo`, which SB3's own update could not do; tests check the rollout-wide
+# advantages, the unclipped step and the filter against SB3's policy). Every other setting stays: in
+# particular the paper's learning rate drop at 0.75 × 10⁶ steps replaces ppo1's linear annealing.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_friction as rf
+print(ra.seed_spread(prefix="ppo1").round(3).to_string(index=False))
+cmp_1 = ra.variant_comparison(prefixes=("ppo", "ppof", "ppon", "ppo1"))
+print(cmp_1.drop(columns="hours_per_1e6_steps").round(3).to_string(index=False))
+print(cmp_1.groupby("layout", sort=False)[["mean_reward", "mean_max_err_x_m", "mean_max_err_y_m",
+                                          "rollouts_completed"]].mean().round(3).to_string())
+e1 = err[err.controller.isin(["ppo1-s0", "ppo1-s1", "ppo1-s2"])].drop(
+    columns=["paper_max_err_x_m", "paper_max_err_y_m"])
+print(e1.join(paper_err, on="trajectory").round(3).to_string(index=False))
+print(done[done.controller.isin(["ppo1-s0", "ppo1-s1", "ppo1-s2"])].round(2).to_string(index=False))
+print(rf.summary().set_index("controller").loc[["ppo-s0", "ppo-s1", "ppo-s2", "ppof-s0", "ppof-s1", "ppof-s2",
+                                                "ppo1-s0", "ppo1-s1", "ppo1-s2", "los"]].round(3).to_string())
+
+# %% [markdown]
+# The original code's settings learn no better and track worse on the MJCF's ground. Over three seeds the
+# mean training reward is −25.7 (SD 3.8), against −25.9 (SD 5.3) for `ppof` and −28.6 (SD 2.9) for `ppo`;
+# none of the twelve test rollouts is under the paper's maxima, and their maximum errors are the largest
+# of these layouts (means over the four paths 0.122–0.169 m in x and 0.068–0.091 m in y, against
+# 0.094–0.105 and 0.047–0.066 m for `ppof`). The y errors grow as they did with the filter alone (`ppon`).
+# Three rollouts of `ppo1-s2` are ended by passing the reference point (5–90 mm from it); the other nine
+# reach the end. What the settings change is how the policies carry over to other grounds (the last
+# table, from experiment `rl-friction` below): 13, 26 and 15 of 36 rollouts reach the end, against 6–10
+# for `ppo` and 9–11 for `ppof`, and `ppo1-s1`'s 26 is the level of LOS (24) and of the policies trained on
+# random grounds (`ppor`, 25–28) without ever seeing another ground. The training took 9.7–11.4 min per
+# 10⁶ steps here. So reading the paper's "original PPO study" literally does not close the gap to its
+# errors either; like the random grounds, it trades accuracy on the training ground for robustness.
+
+# %% [markdown]
 # ## Does eq. 6's pass rule hide better tracking?
 # All but one of the PPO test rollouts that failed (the table of how the rollouts end, above) failed the
 # same way: the robot got ahead of *and* left of the reference point, a few millimetres to 12 cm from it
@@ -585,6 +626,10 @@ fig = rf.plot(("ppovr-s0", "ppovr-s1", "ppovr-s2", "los", "ppov-s0", "ppov-s1", 
 #   Where that floor is above 15 minutes the target cannot be met whatever the code: on one of our machines
 #   it was 17 min (its bare mj_step 3.6 times slower than on the machine that trained these runs), and PPO
 #   took 3.7 times the floor there (the policy calls and the update are the rest).
+# - **"The original PPO study's" hyperparameters** are read as stable-baselines3's PPO defaults, which have the
+#   study's numbers. The study's own code also standardised the advantages over the whole rollout, did not
+#   clip the gradient, filtered the observations and weighted the value loss 1; `ppo1-s0..s2` (above) run
+#   with those, and track no closer.
 # - **Off-policy runs** (SAC, TD3, DDPG) are much slower per step (one gradient step per environment
 #   step); a run not yet `complete` in the table of steps above has Table 2 statistics over the steps it
 #   reached only (n), which are not comparable with the paper's 10⁶-step statistics yet.
