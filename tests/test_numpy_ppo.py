@@ -158,7 +158,10 @@ def test_rollout_advantage_norm_standardises_once_over_the_rollout(tmp_path, mon
         raw = b.advantages.reshape(-1).copy()
         seen = []
         real = npp.gradients
-        monkeypatch.setattr(npp, "gradients", lambda o, a, lp, adv, ret, c: seen.append(adv.copy()) or real(o, a, lp, adv, ret, c))
+        def spy(o, a, lp, adv, ret, c):
+            seen.append(adv.copy())
+            return real(o, a, lp, adv, ret, c)
+        monkeypatch.setattr(npp, "gradients", spy)
         from stable_baselines3.common.logger import configure
         model.set_logger(configure(None, []))
         model._current_progress_remaining = 1.0

@@ -134,7 +134,8 @@ def test_variant_comparison_is_the_logged_runs():
     # one row per committed PPO run of every layout (the tasks of exp_rl)
     ppo_tasks = [t["id"] for t in exp_rl.tasks(False) if t["algo"] == "ppo"]
     from locolab.rl_training import VARIANTS
-    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n", "ppon", "ppor", "ppovr", "ppov", "ppof", "ppofl", "ppo1"} == {"ppo", *VARIANTS}
+    assert set(c["layout"]) == {"ppo", "ppo4", "ppo4n", "ppon", "ppor", "ppovr", "ppov", "ppof", "ppofl", "ppo1",
+                                "ppo1u"} == {"ppo", *VARIANTS}
     assert sorted(c.index) == sorted(ppo_tasks)
     done = ra.completion_table()
     for run, r in c.iterrows():

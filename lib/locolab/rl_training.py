@@ -98,7 +98,9 @@ VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environmen
             # over the whole 2048-step rollout (SB3: each minibatch of 64), no gradient clipping (SB3: norm 0.5),
             # the running observation filter, the value loss at weight 1 (SB3: 0.5); the numpy update
             "ppo1": ("ppo", {"update": "numpy", "obs_norm": True, "adv_norm": "rollout", "max_grad_norm": None,
-                             "vf_coef": 1.0})}
+                             "vf_coef": 1.0}),
+            # ... without the filter: the original code's update alone, against ppof (SB3's update in numpy)
+            "ppo1u": ("ppo", {"update": "numpy", "adv_norm": "rollout", "max_grad_norm": None, "vf_coef": 1.0})}
 
 
 def algo_of(name: str) -> str:
@@ -277,8 +279,9 @@ def _install_update(model, hp: dict) -> None:
     if update not in ("torch", "numpy"):
         raise UsageError(f"update must be 'torch' or 'numpy', not {update!r}")
     if update == "torch":
-        if "adv_norm" in hp or ("max_grad_norm" in hp and hp["max_grad_norm"] is None):
-            raise UsageError("adv_norm and max_grad_norm: null need update: numpy (SB3's own update has neither)")
+        if hp.get("adv_norm", "minibatch") != "minibatch" or ("max_grad_norm" in hp and hp["max_grad_norm"] is None):
+            raise UsageError("adv_norm: rollout and max_grad_norm: null need update: numpy (SB3's own update has "
+                             "neither)")
         return
     from . import numpy_ppo
     try:
