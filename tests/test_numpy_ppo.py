@@ -202,16 +202,15 @@ def test_no_gradient_clipping_when_max_grad_norm_is_none(tmp_path):
         try:
             npp = model.train.__self__                 # the installed NumpyPPO
             npp.grad[...] = np.float32(3.0)            # norm ~ 3 sqrt(n), far above 0.5
-            before = npp.flat.copy()
             npp.m[...] = 0.0
             npp.v[...] = 0.0
             npp.t = 0
             npp.step(1e-3)
-            moves[norm] = (npp.flat - before, npp.m.copy())
+            moves[norm] = npp.m.copy()                 # Adam's first moment: 0.1 x the gradient it got
         finally:
             venv.close()
-    assert np.allclose(moves[None][1], 0.1 * 3.0)                    # first moment of the unclipped gradient
-    assert np.all(moves[0.5][1] < 0.01) and np.all(moves[0.5][1] > 0)  # of the clipped one
+    assert np.allclose(moves[None], 0.1 * 3.0)                       # the gradient as it was
+    assert np.all(moves[0.5] < 0.01) and np.all(moves[0.5] > 0)      # scaled down to norm 0.5
 
 
 def test_obs_filter_is_applied_as_sb3s_policy_applies_it(tmp_path):

@@ -29,7 +29,8 @@ NAME = "rl-friction"
 # Every committed PPO run of experiment "rl" (exp_rl.tasks) and LOS, grouped in this order of run prefixes:
 # the paper's settings, LOS, trained on random grounds ("ppor"), so with the measured velocity in the state
 # ("ppovr"), that state on the MJCF's ground ("ppov"), the other layouts on the MJCF's ground (ppo4, ppo4n,
-# ppon), the numpy update (ppof, ppofl) and the original PPO code's settings (ppo1, ppo1u); a PPO run of another prefix comes last, so none is left out.
+# ppon), the numpy update (ppof, ppofl) and the original PPO code's settings (ppo1, ppo1u); a PPO run of
+# another prefix comes last, so none is left out.
 ORDER = ("ppo", "los", "ppor", "ppovr", "ppov", "ppo4", "ppo4n", "ppon", "ppof", "ppofl", "ppo1", "ppo1u")
 
 

@@ -6,7 +6,7 @@ by hand instead of autograd. Measured inside PPO's loop on this machine: one upd
 minibatches of 64) 0.14 s instead of 0.88 s, one rollout-step call 0.12 ms instead of 0.33 ms; the whole
 run about 1.6x faster (`python -m locolab bench rl`).
 
-Two settings of the original PPO code (OpenAI baselines ppo1, the `ppo1` runs) that SB3 lacks are here too:
+Two settings of the original PPO code (OpenAI baselines ppo1; the `ppo1` and `ppo1u` runs) that SB3 lacks:
 advantages standardised over the whole rollout instead of each minibatch (install(adv_norm="rollout")) and
 no gradient clipping (max_grad_norm None); and the running observation filter (locolab.obs_norm) is applied
 to the observations before both networks.

@@ -93,10 +93,10 @@ VARIANTS = {"ppo4": ("ppo", {"n_envs": 4, "n_steps": 512}),    # four environmen
             # quarters of the run): is the gap to the paper's errors a matter of training budget?
             "ppofl": ("ppo", {"update": "numpy", "total_timesteps": 3_000_000,
                               "lr": {"initial": 3.0e-4, "final": 3.0e-5, "switch_at": 2_250_000}}),
-            # the paper takes its hyperparameters from the original PPO study; where that study's own code
-            # (OpenAI baselines ppo1, run_mujoco.py) differs from SB3's PPO, as it did: advantages standardised
-            # over the whole 2048-step rollout (SB3: each minibatch of 64), no gradient clipping (SB3: norm 0.5),
-            # the running observation filter, the value loss at weight 1 (SB3: 0.5); the numpy update
+            # the paper takes its hyperparameters from the original PPO study; that study's own code (OpenAI
+            # baselines ppo1, run_mujoco.py) differs from SB3's PPO in four ways, all taken here: advantages
+            # standardised over the whole 2048-step rollout (SB3: each minibatch of 64), no gradient clipping
+            # (SB3: norm 0.5), the running observation filter, the value loss at weight 1 (SB3: 0.5); numpy update
             "ppo1": ("ppo", {"update": "numpy", "obs_norm": True, "adv_norm": "rollout", "max_grad_norm": None,
                              "vf_coef": 1.0}),
             # ... without the filter: the original code's update alone, against ppof (SB3's update in numpy)

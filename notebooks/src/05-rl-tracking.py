@@ -343,8 +343,9 @@ print(ra.under_paper(runs).to_string())
 # reach the end of all four test trajectories; `ppo4n-s3` fails on 0° at step 300 of 305 (eq. 6). Against
 # the target (the table just above): `ppo4n-s1` stays under the paper's maximum errors, x and y, on 0° and
 # on +22.5° (x 0.098 against 0.099 there, a millimetre), `ppo4n-s2` on 0°, `ppo4n-s0` and `ppo4n-s3` on
-# none. No run of any layout does on −22.5° or on the combined path: where a run's x error is below the
-# paper's there, its y error is above or its rollout failed. So the filter brings PPO to the paper's level
+# none. No run of any layout does on the combined path, and on −22.5° only `ppo1u-s1` (the original PPO
+# code's update, below): where a run's x error is below the paper's there, its y error is above or its
+# rollout failed. So the filter brings PPO to the paper's level
 # on some trajectories, not all. The reported PPO (Table 2, the `ppo` rows of the error table) stays
 # `ppo-s0`, with the paper's settings as stable-baselines3 reads them, chosen before training. The
 # filtered runs came after it, so they are a second experiment, not a better pick of the first.
@@ -445,10 +446,10 @@ print(whole[whole.cause == "passed"].round(3).to_string(index=False))
 print(ra.under_paper(runs, whole_path=whole).to_string())
 
 # %% [markdown]
-# Going on past the reference point does not rescue them: of the fifteen rollouts that passed it, two end
-# under the paper's maxima over the whole path (`ppo-s2` and `ppon-s1`, both on −22.5°; `ppon-s1` had
-# passed at step 304 of 305); each of those two runs gets one trajectory under instead of none, and no
-# run gets all four (`ppovr-s2`, let go on past it on the combined path, loses it later). The largest
+# Going on past the reference point does not rescue them: of the 28 rollouts that passed it, four end
+# under the paper's maxima over the whole path (`ppo-s2`, `ppon-s1` and `ppo1u-s2` on −22.5°, `ppofl-s1` on
+# 0°; `ppon-s1` had passed at step 304 of 305); each of those four runs gets one trajectory under instead of
+# none, and no run gets all four (`ppovr-s2`, let go on past it on the combined path, loses it later). The largest
 # errors come before the pass or after it, on the turns of the combined path (`ppon-s0` there: 0.254 /
 # 0.213 m). The pass rule ends these rollouts; it does not hide a tracker that
 # meets the paper's numbers.
@@ -625,7 +626,7 @@ fig = rf.plot(("ppovr-s0", "ppovr-s1", "ppovr-s2", "los", "ppov-s0", "ppov-s1", 
 #   The paper does not say where its errors are measured from; ours are from the moving reference point.
 #   The policies that keep a smaller margin pay for it: all but one of the PPO test rollouts that fail are
 #   ended by this rule, a few millimetres to 12 cm from the reference point (the table of how the rollouts
-#   end). Letting them go on brings two of fifteen under the paper's maxima (the whole-path diagnosis
+#   end). Letting them go on brings four of 28 under the paper's maxima (the whole-path diagnosis
 #   above), so the rule does not hide better tracking.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
