@@ -150,6 +150,31 @@ def test_variant_comparison_is_the_logged_runs():
     assert sorted(logs.read_table(DATA / "ppo-s1-episodes.parquet")["env"].unique()) == [0, 1]
 
 
+def test_layout_summary_aggregates_every_run_of_each_layout():
+    _need(DATA / "ppo4-s0-curve.parquet")
+    from locolab import exp_rl_friction
+    from locolab.rl_training import VARIANTS
+    assert set(ra.LAYOUTS) == {"ppo", *VARIANTS}          # a new layout must say what it changes
+    t = ra.layout_summary().set_index("layout")
+    runs = ra.variant_comparison()
+    under = ra.under_paper(list(runs["run"]))["of_4"]
+    fric = exp_rl_friction.summary().set_index("controller")["reached_end"]
+    assert list(t.index) == [k for k in ra.LAYOUTS if k in set(runs["layout"])]
+    assert t["runs"].sum() == len(runs)
+    for layout, r in t.iterrows():
+        g = runs[runs["layout"] == layout]
+        ids = list(g["run"])
+        assert r["runs"] == len(ids) and r["test_rollouts"] == 4 * len(ids)
+        assert r["mean_reward"] == pytest.approx(g["mean_reward"].mean())
+        assert r["sd_reward"] == pytest.approx(g["mean_reward"].std(ddof=1))
+        assert r["mean_max_err_x_m"] == pytest.approx(g["mean_max_err_x_m"].mean())
+        assert r["test_completed"] == g["rollouts_completed"].sum()
+        assert r["paths_under_paper"] == under.loc[ids].sum() and r["best_run_paths_under"] == under.loc[ids].max()
+        assert r["min_per_1e6_lo"] <= r["min_per_1e6_hi"]
+        assert r["grounds_reached_end"] == fric.loc[ids].sum()
+    assert t.loc["ppo1u", "paths_under_paper"] >= 1 and t.loc["ppo", "paths_under_paper"] == 0
+
+
 def test_physics_floor_threads_each_replay_the_whole_control_sequence():
     """Every thread of the physics-floor bench steps its own data through all the controls and resets:
     its final state is that of a plain serial replay."""

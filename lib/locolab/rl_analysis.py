@@ -614,11 +614,22 @@ def render_final_pose(controller: str = "ppo-s0", traj: str = "0", data_dir: Pat
     return render.still(env.model, env.data, camera=cam)
 
 
+# What each PPO layout (task-id prefix, rl_training.VARIANTS) changes from the paper's settings
+LAYOUTS = {"ppo": "the paper's settings, SB3's PPO (the reported runs)",
+           "ppo4": "4 environments x 512 steps",
+           "ppo4n": "4 x 512, observation filter",
+           "ppon": "observation filter",
+           "ppor": "random grounds",
+           "ppovr": "random grounds, body velocity in the state",
+           "ppov": "body velocity in the state",
+           "ppof": "PPO's update in numpy",
+           "ppofl": "numpy update, 3 x 10^6 steps",
+           "ppo1": "original PPO code's settings",
+           "ppo1u": "original PPO code's update, no filter"}
+
+
 def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", *VARIANTS)) -> pd.DataFrame:
-    """PPO runs of each variant (ppo: 2 envs x 1024, ppo4: 4 x 512, ppo4n: 4 x 512 with normalised
-    observations, ppon: 2 x 1024 with normalised observations, ppor: 2 x 1024 on random grounds, ppovr: so
-    with the measured velocity in the state, ppov: that state on the MJCF's ground, ppof: the numpy update,
-    ppofl: that trained for 3 x 10^6 steps), one row per run: the mean and last logged training reward, the
+    """PPO runs of each layout (LAYOUTS), one row per run: the mean and last logged training reward, the
     mean over the four test trajectories of the maximum |e_x| and |e_y| (m), how many of those rollouts
     reached the end, and the training hours per 10^6 steps."""
     rows = []
@@ -636,6 +647,39 @@ def variant_comparison(data_dir: Path = DATA, prefixes=("ppo", *VARIANTS)) -> pd
                      "rollouts_completed": int(sum(ok)), "hours_per_1e6_steps": r["wall_s"] / 3600 * 1e6 / r["steps"]})
     if not rows:
         raise DataMissing(f"no PPO runs in {data_dir}: run `python -m locolab regenerate rl`")
+    return pd.DataFrame(rows)
+
+
+def layout_summary(data_dir: Path = DATA, friction_root: Path | None = None) -> pd.DataFrame:
+    """Every PPO layout at a glance, one row per layout (LAYOUTS, in that order): its runs (seeds), the mean
+    and SD over seeds of the mean logged training reward, the mean over runs of the mean maximum |e_x| and
+    |e_y| on the four test paths (m), test rollouts that reached the end and test paths under the paper's
+    maxima (under_paper), of 4 per run, the most paths any one run has under them, the training minutes per
+    10^6 steps (min and max over runs) and, from experiment rl-friction, the rollouts on the nine grounds
+    that reached the end, of 36 per run (NaN where rl-friction has no data for a run)."""
+    from . import exp_rl_friction
+    runs = variant_comparison(data_dir)
+    under = under_paper(list(runs["run"]), data_dir)["of_4"]
+    try:
+        fric = exp_rl_friction.summary(friction_root).set_index("controller")["reached_end"]
+    except DataMissing:
+        fric = pd.Series(dtype=float)
+    rows = []
+    for layout in [k for k in LAYOUTS if k in set(runs["layout"])]:
+        g = runs[runs["layout"] == layout]
+        ids = list(g["run"])
+        has_fric = all(i in fric.index for i in ids)
+        rows.append({"layout": layout, "what": LAYOUTS[layout], "runs": len(g),
+                     "mean_reward": float(g["mean_reward"].mean()),
+                     "sd_reward": float(g["mean_reward"].std(ddof=1)) if len(g) > 1 else float("nan"),
+                     "mean_max_err_x_m": float(g["mean_max_err_x_m"].mean()),
+                     "mean_max_err_y_m": float(g["mean_max_err_y_m"].mean()),
+                     "test_completed": int(g["rollouts_completed"].sum()), "test_rollouts": 4 * len(g),
+                     "paths_under_paper": int(under.loc[ids].sum()), "best_run_paths_under": int(under.loc[ids].max()),
+                     "min_per_1e6_lo": float(g["hours_per_1e6_steps"].min() * 60),
+                     "min_per_1e6_hi": float(g["hours_per_1e6_steps"].max() * 60),
+                     "grounds_reached_end": int(fric.loc[ids].sum()) if has_fric else float("nan"),
+                     "grounds_rollouts": 36 * len(g)})
     return pd.DataFrame(rows)
 
 

@@ -191,6 +191,22 @@ print(done.assign(algorithm=done.controller.str.split("-").str[0]).groupby(["alg
 print(ra.seed_spread().round(3).to_string(index=False))
 
 # %% [markdown]
+# ## Beyond the paper: every PPO layout we trained, at a glance
+# The sections below each change one thing in how PPO is trained (the `what` column) and train it again on
+# the same seeds. This is their summary, one row per layout (`ra.layout_summary`): the mean logged training
+# reward (mean and SD over its runs; `ppofl`'s covers its 3 × 10⁶ steps, the others' 10⁶), the mean over its
+# runs of the mean maximum |e_x| and |e_y| on the four test paths, the test rollouts that reach the end,
+# the test paths under the paper's maxima (the target: both errors below, on a rollout that reaches the
+# end) summed over its runs and for its best run, the training minutes per 10⁶ steps (on whichever
+# machine trained it), and the rollouts on the nine grounds of experiment `rl-friction` that reach the end.
+# No layout has a run under the paper's maxima on more than two of the four paths.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+with pd.option_context("display.width", 250):
+    print(ra.layout_summary().round(3).to_string(index=False))
+
+# %% [markdown]
 # ## Beyond the paper: PPO with four environments — faster, but does it learn as well?
 # Four environments × 512 steps keep the paper's 2048-step rollouts (and the update: minibatches of 64,
 # 10 epochs) but need half the policy calls per step of two × 1024, so PPO trains faster
