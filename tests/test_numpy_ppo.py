@@ -95,13 +95,17 @@ def _lp_now(policy, o, a):
         return policy.evaluate_actions(torch.as_tensor(o), torch.as_tensor(a))[1].numpy()
 
 
-def test_one_update_matches_sb3s(tmp_path):
+@pytest.mark.parametrize("obs_norm", [False, True])
+def test_one_update_matches_sb3s(tmp_path, obs_norm):
     """PPO.train on the same buffer, same permutations, entropy term on: 10 epochs x 32 minibatches of Adam
     steps move every parameter as SB3's do, to 2 % of the largest move in that tensor, and the logged
-    losses agree."""
-    torch_model, v1 = _model(tmp_path / "a", ent_coef=0.01)
-    np_model, v2 = _model(tmp_path / "b", ent_coef=0.01)
+    losses agree. obs_norm: with the running observation filter (statistics far from 0 / 1), which the
+    numpy update applies to the buffer's observations as SB3's policy does."""
+    torch_model, v1 = _model(tmp_path / "a", ent_coef=0.01, obs_norm=obs_norm)
+    np_model, v2 = _model(tmp_path / "b", ent_coef=0.01, obs_norm=obs_norm)
     try:
+        if obs_norm:
+            torch_model.policy.features_extractor.update(np.random.default_rng(6).normal(0.5, 0.3, (300, 23)))
         np_model.policy.load_state_dict(torch_model.policy.state_dict())
         before = [p.detach().numpy().copy() for p in torch_model.policy.parameters()]
         numpy_ppo.install(np_model)
@@ -133,16 +137,22 @@ def test_rollout_step_call_matches_sb3s_policy(tmp_path):
         ref = _copy(model.policy)
         numpy_ppo.install(model)
         obs = torch.as_tensor(np.random.default_rng(1).normal(0, 1, (2, 23)).astype(np.float32))
-        for det in (True, False):
-            torch.manual_seed(5)
-            a1, v1, l1 = model.policy(obs, deterministic=det)
-            torch.manual_seed(5)
-            with torch.no_grad():
-                a2, v2, l2 = ref(obs, deterministic=det)
-            for x, y in ((a1, a2), (v1, v2), (l1, l2)):
-                assert x.shape == y.shape and np.allclose(x.numpy(), y.numpy(), rtol=1e-5, atol=1e-5)
+        _same_calls(model.policy, ref, obs)
     finally:
         venv.close()
+
+
+def _same_calls(policy, ref, obs):
+    """The installed rollout-step call and SB3's policy `ref` give the same actions (deterministic and
+    sampled from the same torch seed), values and log-probabilities."""
+    for det in (True, False):
+        torch.manual_seed(5)
+        a1, v1, l1 = policy(obs, deterministic=det)
+        torch.manual_seed(5)
+        with torch.no_grad():
+            a2, v2, l2 = ref(obs, deterministic=det)
+        for x, y in ((a1, a2), (v1, v2), (l1, l2)):
+            assert x.shape == y.shape and np.allclose(x.numpy(), y.numpy(), rtol=1e-5, atol=1e-5)
 
 
 def test_rollout_advantage_norm_standardises_once_over_the_rollout(tmp_path, monkeypatch):
@@ -225,14 +235,7 @@ def test_obs_filter_is_applied_as_sb3s_policy_applies_it(tmp_path):
         npp = numpy_ppo.install(model)
         obs = torch.as_tensor(rng.normal(3.0, 8.0, (4, 23)).astype(np.float32))
         assert (np.abs(npp.features(obs.numpy())) == 5.0).any()
-        for det in (True, False):
-            torch.manual_seed(5)
-            a1, v1, l1 = model.policy(obs, deterministic=det)
-            torch.manual_seed(5)
-            with torch.no_grad():
-                a2, v2, l2 = ref(obs, deterministic=det)
-            for x, y in ((a1, a2), (v1, v2), (l1, l2)):
-                assert np.allclose(x.numpy(), y.numpy(), rtol=1e-5, atol=1e-5)
+        _same_calls(model.policy, ref, obs)
         with torch.no_grad():
             assert np.array_equal(npp.features(obs.numpy()), fe(obs).numpy())    # the same operations
         fe.update(rng.normal(-1.0, 0.5, (100, 23)))            # updated in place: the numpy side sees it

@@ -158,7 +158,7 @@ def test_layout_summary_aggregates_every_run_of_each_layout():
     t = ra.layout_summary().set_index("layout")
     runs = ra.variant_comparison()
     under = ra.under_paper(list(runs["run"]))["of_4"]
-    fric = exp_rl_friction.summary().set_index("controller")["reached_end"]
+    fric = exp_rl_friction.summary().set_index("controller")
     assert list(t.index) == [k for k in ra.LAYOUTS if k in set(runs["layout"])]
     assert t["runs"].sum() == len(runs)
     for layout, r in t.iterrows():
@@ -166,12 +166,13 @@ def test_layout_summary_aggregates_every_run_of_each_layout():
         ids = list(g["run"])
         assert r["runs"] == len(ids) and r["test_rollouts"] == 4 * len(ids)
         assert r["mean_reward"] == pytest.approx(g["mean_reward"].mean())
-        assert r["sd_reward"] == pytest.approx(g["mean_reward"].std(ddof=1))
+        assert r["sd_reward"] == pytest.approx(g["mean_reward"].std(ddof=1), nan_ok=True)
         assert r["mean_max_err_x_m"] == pytest.approx(g["mean_max_err_x_m"].mean())
         assert r["test_completed"] == g["rollouts_completed"].sum()
         assert r["paths_under_paper"] == under.loc[ids].sum() and r["best_run_paths_under"] == under.loc[ids].max()
         assert r["min_per_1e6_lo"] <= r["min_per_1e6_hi"]
-        assert r["grounds_reached_end"] == fric.loc[ids].sum()
+        assert r["grounds_reached_end"] == fric.loc[ids, "reached_end"].sum()
+        assert r["grounds_rollouts"] == 36 * len(ids) == fric.loc[ids, "rollouts"].sum()
     assert t.loc["ppo1u", "paths_under_paper"] >= 1 and t.loc["ppo", "paths_under_paper"] == 0
 
 

@@ -656,14 +656,14 @@ def layout_summary(data_dir: Path = DATA, friction_root: Path | None = None) -> 
     |e_y| on the four test paths (m), test rollouts that reached the end and test paths under the paper's
     maxima (under_paper), of 4 per run, the most paths any one run has under them, the training minutes per
     10^6 steps (min and max over runs) and, from experiment rl-friction, the rollouts on the nine grounds
-    that reached the end, of 36 per run (NaN where rl-friction has no data for a run)."""
+    that reached the end and their number (NaN where rl-friction has no data for a run of the layout)."""
     from . import exp_rl_friction
     runs = variant_comparison(data_dir)
     under = under_paper(list(runs["run"]), data_dir)["of_4"]
     try:
-        fric = exp_rl_friction.summary(friction_root).set_index("controller")["reached_end"]
+        fric = exp_rl_friction.summary(friction_root).set_index("controller")[["reached_end", "rollouts"]]
     except DataMissing:
-        fric = pd.Series(dtype=float)
+        fric = pd.DataFrame(columns=["reached_end", "rollouts"])
     rows = []
     for layout in [k for k in LAYOUTS if k in set(runs["layout"])]:
         g = runs[runs["layout"] == layout]
@@ -678,8 +678,8 @@ def layout_summary(data_dir: Path = DATA, friction_root: Path | None = None) -> 
                      "paths_under_paper": int(under.loc[ids].sum()), "best_run_paths_under": int(under.loc[ids].max()),
                      "min_per_1e6_lo": float(g["hours_per_1e6_steps"].min() * 60),
                      "min_per_1e6_hi": float(g["hours_per_1e6_steps"].max() * 60),
-                     "grounds_reached_end": int(fric.loc[ids].sum()) if has_fric else float("nan"),
-                     "grounds_rollouts": 36 * len(g)})
+                     "grounds_reached_end": int(fric.loc[ids, "reached_end"].sum()) if has_fric else float("nan"),
+                     "grounds_rollouts": int(fric.loc[ids, "rollouts"].sum()) if has_fric else float("nan")})
     return pd.DataFrame(rows)
 
 
