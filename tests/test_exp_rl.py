@@ -13,7 +13,7 @@ def test_tasks_one_per_algorithm_and_seed():
                    "ppo4n-s0", "ppo4n-s1", "ppo4n-s2", "ppo4n-s3", "ppon-s0", "ppon-s1", "ppon-s2",
                    "ppor-s0", "ppor-s1", "ppor-s2", "ppovr-s0", "ppovr-s1", "ppovr-s2",
                    "ppov-s0", "ppov-s1", "ppov-s2", "ppof-s0", "ppof-s1", "ppof-s2", "ppofl-s0", "ppofl-s1",
-                   "ppo1-s0", "ppo1-s1", "ppo1-s2", "ppo1u-s0", "ppo1u-s1", "ppo1u-s2"]
+                   "ppo1-s0", "ppo1-s1", "ppo1-s2", *(f"ppo1u-s{k}" for k in range(6))]
     ppo4 = [t for t in tasks if t["id"].startswith("ppo4")]
     assert all(t["algo"] == "ppo" and t["hp"]["n_envs"] * t["hp"]["n_steps"] == 2048 for t in ppo4)
     assert [t["id"] for t in ppo4 if t["hp"].get("obs_norm")] == ["ppo4n-s0", "ppo4n-s1", "ppo4n-s2", "ppo4n-s3"]
@@ -36,7 +36,7 @@ def test_tasks_one_per_algorithm_and_seed():
     assert [t["hp"] for t in tasks if t["id"].startswith("ppo1-")] == [
         {"update": "numpy", "obs_norm": True, "adv_norm": "rollout", "max_grad_norm": None, "vf_coef": 1.0}] * 3
     assert [t["hp"] for t in tasks if t["id"].startswith("ppo1u")] == [
-        {"update": "numpy", "adv_norm": "rollout", "max_grad_norm": None, "vf_coef": 1.0}] * 3
+        {"update": "numpy", "adv_norm": "rollout", "max_grad_norm": None, "vf_coef": 1.0}] * 6
     assert all(isinstance(t["seed"], int) and t["steps"] == 1_000_000 for t in tasks if t not in longs)
     assert all(t["steps"] < 10_000 for t in exp.tasks(True))
     assert {"rl-rewards", "rl-errors"} <= set(registry.TABLES) and "rl" in registry.BENCHES

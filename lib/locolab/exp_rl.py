@@ -9,7 +9,7 @@ so with the measured velocity of the body in the state (ppovr-s0..s2), and that 
 ground (ppov-s0..s2), and the paper's settings with PPO's update in numpy (ppof-s0..s2, locolab.numpy_ppo),
 trained three times as long too (ppofl-s0..s1, 3 x 10^6 steps), and with the original PPO code's settings
 where SB3's differ (ppo1-s0..s2: advantages standardised over the rollout, no gradient clipping, the
-observation filter, value loss weight 1), and that update without the filter (ppo1u-s0..s2)
+observation filter, value loss weight 1), and that update without the filter (ppo1u-s0..s5)
 (rl_training.VARIANTS).
 A task resumes from its latest checkpoint in .scratch/work/rl/<id>/ckpt/ when there is one (set
 LOCOLAB_RL_FRESH=1 to start over); LOCOLAB_RL_WALL_BUDGET_S=<seconds> stops a run at the first 50k-step
@@ -28,7 +28,7 @@ from .registry import BenchResult, Experiment
 PPO_SEEDS = (0, 1, 2)
 VARIANT_SEEDS = {"ppo4": PPO_SEEDS, "ppo4n": (0, 1, 2, 3), "ppon": (0, 1, 2), "ppor": (0, 1, 2),
                  "ppovr": (0, 1, 2), "ppov": (0, 1, 2), "ppof": (0, 1, 2),
-                 "ppofl": (0, 1), "ppo1": (0, 1, 2), "ppo1u": (0, 1, 2)}
+                 "ppofl": (0, 1), "ppo1": (0, 1, 2), "ppo1u": (0, 1, 2, 3, 4, 5)}
 OFF_POLICY = ("sac", "td3", "ddpg")
 QUICK_STEPS = {"ppo": 4096, "sac": 1000, "td3": 1000, "ddpg": 1000}
 

@@ -403,8 +403,9 @@ print(done[done.controller.isin(pairs)].round(2).to_string(index=False))
 # the numpy update (`locolab.numpy_ppo`, which SB3's own update could not do; tests check the rollout-wide
 # advantages, the unclipped step and the filter against SB3's policy). Every other setting stays: in
 # particular the paper's learning rate drop at 0.75 × 10⁶ steps replaces ppo1's linear annealing.
-# `ppo1u-s0..s2` have the first, second and fourth of these but not the filter: the original code's update
-# alone, to be set against `ppof` (SB3's update, in the same numpy code).
+# `ppo1u-s0..s5` have the first, second and fourth of these but not the filter: the original code's update
+# alone, to be set against `ppof` (SB3's update, in the same numpy code); six seeds, the three of the other
+# layouts and three more.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -415,12 +416,13 @@ cmp_1 = ra.variant_comparison(prefixes=("ppo", "ppof", "ppon", "ppo1", "ppo1u"))
 print(cmp_1.drop(columns="hours_per_1e6_steps").round(3).to_string(index=False))
 print(cmp_1.groupby("layout", sort=False)[["mean_reward", "mean_max_err_x_m", "mean_max_err_y_m",
                                           "rollouts_completed"]].mean().round(3).to_string())
-orig = [f"{p}-s{s}" for p in ("ppo1", "ppo1u") for s in range(3)]
+orig = [t for t in ra.available_tasks() if t.split("-")[0] in ("ppo1", "ppo1u")]
 e1 = err[err.controller.isin(orig)].drop(columns=["paper_max_err_x_m", "paper_max_err_y_m"])
 print(e1.join(paper_err, on="trajectory").round(3).to_string(index=False))
 print(done[done.controller.isin(orig)].round(2).to_string(index=False))
 print(ra.under_paper(orig).to_string())
-print(ra.whole_path_errors(["ppo1-s2", "ppo1u-s2"]).round(3).to_string(index=False))
+whole_1 = ra.whole_path_errors(orig)
+print(whole_1[whole_1.cause == "passed"].round(3).to_string(index=False))
 print(rf.summary().set_index("controller").loc[["ppo-s0", "ppo-s1", "ppo-s2", "ppof-s0", "ppof-s1", "ppof-s2",
                                                 *orig, "los"]].round(3).to_string())
 
@@ -431,19 +433,20 @@ print(rf.summary().set_index("controller").loc[["ppo-s0", "ppo-s1", "ppo-s2", "p
 #   of the twelve test rollouts is under the paper's maxima, and their maximum errors are the largest of
 #   these layouts (means over the four paths 0.122–0.169 m in x, 0.068–0.091 m in y, against 0.094–0.105
 #   and 0.047–0.066 m for `ppof`). The y errors grow as they did with the filter alone (`ppon`).
-# - **Without it** (`ppo1u`, the original update alone) the y errors are back at `ppof`'s (0.054–0.066 m),
-#   the x errors are not smaller (0.102–0.137 m), the mean training reward is −29.8 (SD 1.5), and 11 of the
-#   12 test rollouts reach the end (`ppof` 8). `ppo1u-s1` is under the paper's maxima on −22.5° (0.073 /
-#   0.050 m against 0.076 / 0.056 m), the first run of any layout to be there; `ppo1u-s2` is too on
-#   −22.5° when let go on past the reference point (eq. 6's rule ended that rollout at step 242 of 305 for
-#   passing it; let go on, 0.072 / 0.043 m). On
-#   0°, +22.5° and the combined path every seed is above the paper's x maximum (0.093–0.214 m).
+# - **Without it** (`ppo1u`, the original update alone, six seeds) the y errors are near `ppof`'s (means
+#   0.054–0.070 m), the x errors are not smaller (0.087–0.137 m), the mean training reward is −29.3 (SD 1.3),
+#   and 23 of the 24 test rollouts reach the end (`ppof` 8 of 12). `ppo1u-s1` is under the paper's maxima
+#   on −22.5° (0.073 / 0.050 m against 0.076 / 0.056 m), the first run of any layout to be there;
+#   `ppo1u-s2` is too on −22.5° when let go on past the reference point (eq. 6's rule ended that rollout at
+#   step 242 of 305 for passing it; let go on, 0.072 / 0.043 m). No seed is under both maxima on 0°, +22.5°
+#   or the combined path. Where x is under, y is above: `ppo1u-s3` is under the paper's x maxima on 0°,
+#   +22.5° and −22.5° (0.081, 0.083, 0.074 m) and above its y maxima on all four paths (0.062–0.080 m).
 # - **On other grounds** (the last table, from experiment `rl-friction` below) both carry over better than
-#   SB3's update: 13, 26 and 15 of 36 rollouts reach the end with the filter, 16, 10 and 11 without it,
+#   SB3's update: 13, 26 and 15 of 36 rollouts reach the end with the filter, 10–16 without it (six seeds),
 #   against 6–10 for `ppo` and 9–11 for `ppof`. `ppo1-s1`'s 26 is the level of LOS (24) and of the
 #   policies trained on random grounds (`ppor`, 25–28), without ever seeing another ground.
 #
-# The six runs took 9.3–11.4 min per 10⁶ steps here. So reading the paper's "original PPO study" literally
+# The nine runs took 9.3–11.4 min per 10⁶ steps here. So reading the paper's "original PPO study" literally
 # changes where the errors fall, not whether they are under the paper's: one path of four at best.
 
 # %% [markdown]
@@ -659,7 +662,7 @@ fig = rf.plot(("ppovr-s0", "ppovr-s1", "ppovr-s2", "los", "ppov-s0", "ppov-s1", 
 # - **"The original PPO study's" hyperparameters** are read as stable-baselines3's PPO defaults, which have the
 #   study's numbers. The study's own code also standardised the advantages over the whole rollout, did not
 #   clip the gradient, filtered the observations and weighted the value loss 1; `ppo1-s0..s2` (above) run
-#   with those and `ppo1u-s0..s2` with all but the filter: one test path of four under the paper's at best.
+#   with those and `ppo1u-s0..s5` with all but the filter: one test path of four under the paper's at best.
 # - **Off-policy runs** (SAC, TD3, DDPG) are much slower per step (one gradient step per environment
 #   step); a run not yet `complete` in the table of steps above has Table 2 statistics over the steps it
 #   reached only (n), which are not comparable with the paper's 10⁶-step statistics yet.
