@@ -69,7 +69,7 @@ class NumpyPPO:
     def __init__(self, model, adv_norm: str = "minibatch"):
         import torch
         from torch import nn
-        from .obs_norm import RunningObsNorm
+        from .obs_norm import CLIP, EPS, RunningObsNorm
         if adv_norm not in ADV_NORMS:
             raise ValueError(f"adv_norm must be one of {ADV_NORMS}, not {adv_norm!r}")
         pol = model.policy
@@ -78,6 +78,7 @@ class NumpyPPO:
         ext = pol.features_extractor
         # the filter's running mean and variance (float64 buffers, updated in place once per rollout)
         self.obs_stats = (ext.mean.numpy(), ext.var.numpy()) if isinstance(ext, RunningObsNorm) else None
+        self._clip, self._eps = CLIP, EPS
         self.opt = pol.optimizer
         params = list(pol.parameters())
         sizes = [p.numel() for p in params]
@@ -129,10 +130,9 @@ class NumpyPPO:
         clip((obs - mean) / sqrt(var + 1e-8), -5, 5) in float64, then float32 (the same operations)."""
         if self.obs_stats is None:
             return x.astype(np.float32, copy=False)
-        from .obs_norm import CLIP, EPS
         mean, var = self.obs_stats
-        z = (x.astype(np.float64) - mean) / np.sqrt(var + EPS)
-        return np.clip(z, -CLIP, CLIP).astype(np.float32)
+        z = (x.astype(np.float64) - mean) / np.sqrt(var + self._eps)
+        return np.clip(z, -self._clip, self._clip).astype(np.float32)
 
     def sync_step(self) -> None:
         for p in self._params:
@@ -258,10 +258,10 @@ def supported(model) -> str | None:
     from stable_baselines3.common.torch_layers import FlattenExtractor
     from torch import nn
     from .lean_policy import mlp_gaussian
+    from .obs_norm import RunningObsNorm
     pol = getattr(model, "policy", None)
     if not isinstance(model, PPO):
         return "not a PPO model"
-    from .obs_norm import RunningObsNorm
     if not (mlp_gaussian(pol) and type(pol.features_extractor) in (FlattenExtractor, RunningObsNorm)
             and not model.use_sde):
         return "policy is not a flat-observation MLP actor-critic with a diagonal Gaussian"
