@@ -62,3 +62,12 @@ def test_list_shows_every_experiment(capsys):
 
 def test_verify_passes_on_committed_data(capsys):
     assert cli.main(["verify"]) == 0
+
+
+def test_verify_one_experiment_counts_its_files_and_refuses_unknown_names(capsys):
+    from locolab import manifest
+    assert cli.main(["verify", "elm"]) == 0
+    n = sum(manifest._belongs(f, "elm") for f in manifest.tracked_files())
+    assert 0 < n < len(manifest.tracked_files())
+    assert f"{n} tracked file(s) of elm, 0 problem(s)" in capsys.readouterr().out
+    assert "unknown experiment 'nosuch' (known: elm" in _one_line_error(capsys, ["verify", "nosuch"])

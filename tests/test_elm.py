@@ -75,6 +75,17 @@ def test_rls_non_finite_stops_with_a_message():
         r.update(np.ones(5), np.zeros(2))
 
 
+@pytest.mark.parametrize("kernel", [RLS, PanelRLS])
+def test_unchecked_update_with_a_nan_target_stops_before_w(kernel):
+    # the controller's hot path skips the input checks (check=False); a NaN target must still not reach W
+    r = kernel(5, 2)
+    r.update(np.ones(5), np.array([0.5, -0.5]), check=False)
+    W = r.W.copy()
+    with pytest.raises(RLSDiverged, match="a priori error .* non-finite at output 1"):
+        r.update(np.ones(5), np.array([0.0, np.nan]), check=False)
+    np.testing.assert_array_equal(r.W, W)
+
+
 # ------------------------------------------------------------------------------------------ controller
 def test_bad_sizes_are_clear_errors():
     rng = np.random.default_rng(0)
@@ -533,3 +544,23 @@ def test_leg_stalls_are_the_run_windows_where_the_hip_stops():
         assert r.knee_minus_rest_rad == pytest.approx(w["enc_RH_knee"].mean() - knee_spring_rest_rad())
     # a stricter threshold finds a subset of the windows
     assert set(leg_stalls("trot-H50-B5-T10-s4", frac=0.05)["run_s"]) < set(st["run_s"])
+
+
+@pytest.mark.parametrize("task_id", ["trot-H50-B5-T10-s0", "trot-H50-B5-T10-s4"])   # a full and a compact log
+def test_a_run_log_with_bad_encoders_is_refused(tmp_path, task_id):
+    from locolab.exp_elm import load_run
+    src = DATA / "runs" / f"{task_id}.parquet"
+    _need(src)
+    log, meta = load_run(task_id)
+    enc = [c for c in log.columns if c.startswith("enc_")]
+    assert len(enc) == (8 if meta["task"]["full"] else 2)
+    (tmp_path / "runs").mkdir()
+    bad = tmp_path / "runs" / f"{task_id}.parquet"
+    logs.write_table(log.drop(columns=[enc[0]]), bad, metadata=meta)
+    with pytest.raises(errors.LogError, match=f"{task_id}.parquet.*enc_\\*.*found {len(enc) - 1}"):
+        load_run(task_id, tmp_path)
+    col = log[enc[-1]].to_numpy().copy()
+    col[7] = np.nan
+    logs.write_table(log.assign(**{enc[-1]: col}), bad, metadata=meta)
+    with pytest.raises(errors.LogError, match=f"{enc[-1]}.*non-finite"):
+        load_run(task_id, tmp_path)

@@ -50,3 +50,27 @@ def test_unknown_names():
         kl.reference_path("wall", "flop")
     with pytest.raises(ValueError, match="unknown approach"):
         kl.reference_path("beam", "jump")
+
+
+def _trial(n=20):
+    df = pd.DataFrame(np.zeros((n, len(kl.TRIAL_COLS) - 1)), columns=kl.TRIAL_COLS[1:])
+    df.insert(0, "time_s", np.arange(n) / 20.0)
+    return df
+
+
+@pytest.mark.parametrize("mutate,field,words", [
+    (lambda d: d, None, None),
+    (lambda d: d.assign(acc_16_x=0.0), "acc", "unexpected ['acc_16_x']"),
+    (lambda d: d.drop(columns=["acc_04_y"]), "acc", "missing ['acc_04_y']"),
+    (lambda d: d.drop(columns=["fb_15"]), "fb", "expected 16 joints"),
+])
+def test_trial_module_counts(tmp_path, mutate, field, words):
+    p = kl.trial_path("beam", "flop", 1, tmp_path)
+    logs.write_table(mutate(_trial()), p)
+    if field is None:
+        assert kl.load_trial("beam", "flop", 1, tmp_path).shape == (20, len(kl.TRIAL_COLS))
+        return
+    with pytest.raises(LogError) as e:
+        kl.load_trial("beam", "flop", 1, tmp_path)
+    msg = str(e.value)
+    assert str(p) in msg and f"'{field}'" in msg and words in msg

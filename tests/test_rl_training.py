@@ -163,6 +163,17 @@ def test_corrupted_zip_is_a_clear_error(small_model, tmp_path):
         rt.load_model(junk)
 
 
+def test_unknown_algorithm_is_a_clear_error(small_model, tmp_path):
+    named = tmp_path / "mypolicy.zip"
+    named.write_bytes(small_model.read_bytes())
+    with pytest.warns(UserWarning), pytest.raises(LogError, match="mypolicy.zip.*unknown algorithm 'mypolicy'"):
+        rt.load_model(named)
+    with pytest.warns(UserWarning), pytest.raises(LogError, match="unknown algorithm 'xyz'.*ppo, sac"):
+        rt.load_model(named, algo="xyz")
+    with pytest.warns(UserWarning):
+        assert rt.load_model(named, algo="PPO").observation_space.shape == (23,)
+
+
 def test_wrong_observation_size_is_a_clear_error(tmp_path):
     import gymnasium as gym
     from stable_baselines3 import PPO

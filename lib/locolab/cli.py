@@ -73,10 +73,16 @@ def cmd_table(name, all_, fmt) -> int:
 
 
 def cmd_verify(experiment) -> int:
+    files = manifest.tracked_files()
+    if experiment is not None:
+        registry.load_plugins()
+        if experiment not in registry.EXPERIMENTS:
+            raise UsageError(f"unknown experiment {experiment!r} (known: {', '.join(sorted(registry.EXPERIMENTS))})")
+        files = [f for f in files if manifest._belongs(f, experiment)]
     problems = manifest.verify(experiment=experiment)
     for p in problems:
         print(p)
-    print(f"{len(manifest.tracked_files())} tracked file(s), {len(problems)} problem(s)")
+    print(f"{len(files)} tracked file(s){' of ' + experiment if experiment else ''}, {len(problems)} problem(s)")
     return 1 if problems else 0
 
 

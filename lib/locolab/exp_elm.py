@@ -191,7 +191,23 @@ def load_run(task_id: str, data_dir=None) -> tuple[pd.DataFrame, dict]:
     p = data_dir / "runs" / f"{task_id}.parquet"
     if not p.exists():
         raise DataMissing(f"{p} is missing: run `python -m locolab regenerate elm --only {task_id}`")
-    return logs.read_table(p, ["time_s", "phase"], increasing="time_s", finite=False), logs.read_metadata(p)
+    df = logs.read_table(p, ["time_s", "phase"], increasing="time_s", finite=False)
+    meta = logs.read_metadata(p)
+    check_run_encoders(df, p, full=bool(meta.get("task", {}).get("full", False)))
+    return df, meta
+
+
+def check_run_encoders(df: pd.DataFrame, path, full: bool) -> None:
+    """A run log's encoder columns: all 8 (a full log) or the right hind leg's two (a compact one), each
+    finite; otherwise LogError naming the file and the field. (mse is NaN outside training by design.)"""
+    from .errors import LogError
+    from .quadruped import ENCODERS
+    want = [f"enc_{e}" for e in ENCODERS] if full else ["enc_RH_hip", "enc_RH_knee"]
+    found = [c for c in df.columns if c.startswith("enc_")]
+    if sorted(found) != sorted(want):
+        raise LogError(path, "enc_*", f"expected the {len(want)} encoder columns of a {'full' if full else 'compact'} "
+                                      f"run log {want}, found {len(found)}: {found}")
+    logs.check_frame(df[want], path, finite=True)
 
 
 def load_poses(task_id: str, data_dir=None) -> pd.DataFrame:

@@ -65,6 +65,17 @@ def check_joint_count(df: pd.DataFrame, path, prefix: str) -> None:
         raise LogError(path, prefix, f"expected {N_JOINTS} joints {want[0]}..{want[-1]}, found {len(found)} ({what})")
 
 
+def check_accelerometers(df: pd.DataFrame, path) -> None:
+    """Exactly the columns acc_00_x .. acc_15_z, one x, y, z triple per module, no more, no fewer."""
+    found = sorted(c for c in df.columns if c.startswith("acc_"))
+    if found != sorted(ACC_COLS):
+        extra = sorted(set(found) - set(ACC_COLS))
+        missing = [c for c in ACC_COLS if c not in found]
+        what = f"missing {missing}" if missing else f"unexpected {extra}"
+        raise LogError(path, "acc", f"expected {N_JOINTS} modules {ACC_COLS[0]}..{ACC_COLS[-1]} "
+                                    f"({len(ACC_COLS)} columns), found {len(found)} ({what})")
+
+
 def read_reference(path: Path) -> pd.DataFrame:
     path = Path(path)
     if not path.exists():
@@ -88,6 +99,7 @@ def load_trial(obstacle: str, approach: str, trial: int, root: Path | None = Non
     df = logs.read_table(path, finite=False)
     check_joint_count(df, path, "cmd")
     check_joint_count(df, path, "fb")
+    check_accelerometers(df, path)
     logs.check_frame(df, path, TRIAL_COLS, finite=True, increasing="time_s")
     return df
 

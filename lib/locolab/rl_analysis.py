@@ -489,6 +489,14 @@ def body_xy(qpos: np.ndarray, half_m: float = 0.05) -> np.ndarray:
     return np.array(pts)
 
 
+def _reward_axes(ax, ncol: int = 1) -> None:
+    """Labels, legend and grid of a training-reward plot."""
+    ax.set_xlabel("training step")
+    ax.set_ylabel("mean episodic reward (last 100 episodes)")
+    ax.legend(fontsize=8, ncol=ncol)
+    ax.grid(alpha=0.3)
+
+
 def plot_curves(data_dir: Path = DATA):
     """Fig 3: the logged mean episodic training reward of every run against training steps."""
     import matplotlib.pyplot as plt
@@ -501,11 +509,8 @@ def plot_curves(data_dir: Path = DATA):
         seed0 = task.endswith("-s0")
         ax.plot(c["step"], c["ep_rew_mean"], color=COLORS[algo], lw=1.2 if seed0 else 0.7,
                 alpha=1.0 if seed0 else 0.5, label=algo if seed0 else f"{algo} ({task[-2:]})")
-    ax.set_xlabel("training step")
-    ax.set_ylabel("mean episodic reward (last 100 episodes)")
     ax.set_xlim(0, 1_000_000)
-    ax.legend(fontsize=8, ncol=2)
-    ax.grid(alpha=0.3)
+    _reward_axes(ax, ncol=2)
     return fig
 
 
@@ -519,10 +524,7 @@ def plot_run_curves(runs: tuple[str, ...], data_dir: Path = DATA, paper_median: 
         ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, label=task)
     if paper_median:
         ax.axhline(paper.RL["table2"]["PPO"]["median"], color="k", ls="--", lw=0.8, label="paper: PPO median")
-    ax.set_xlabel("training step")
-    ax.set_ylabel("mean episodic reward (last 100 episodes)")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    _reward_axes(ax)
     return fig
 
 

@@ -559,6 +559,9 @@ def load_model(path: Path, algo: str | None = None):
         raise LogError(path, None, "not a stable-baselines3 model (no 'data' or 'policy.pth' entry)")
     if algo is None:
         algo = algo_of(path.stem)
+    if algo.lower() not in ALGOS:
+        raise LogError(path, "algorithm", f"unknown algorithm {algo!r} (from the file name unless given; "
+                                          f"known: {', '.join(ALGOS)}; pass algo=)")
     cls = _algo_class(algo.upper())
     try:
         model = cls.load(path, device="cpu")

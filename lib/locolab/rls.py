@@ -38,6 +38,16 @@ class RLSDiverged(LocolabError, FloatingPointError):
     """An RLS update produced a non-finite or non-positive quantity; learning is stopped."""
 
 
+def _guarded_error(e: np.ndarray, updates: int) -> np.ndarray:
+    """The a priori error e = y - W x, or RLSDiverged when it is non-finite (a NaN target, or W gone
+    non-finite), before it can reach W."""
+    if not np.all(np.isfinite(e)):
+        raise RLSDiverged(
+            f"RLS update {updates}: the a priori error y - W x is non-finite at output "
+            f"{int(np.argmax(~np.isfinite(e)))}; learning stopped instead of producing NaN gaits")
+    return e
+
+
 def _check_vector(name: str, v: np.ndarray, n: int) -> np.ndarray:
     v = np.asarray(v, dtype=np.float64)
     if v.shape != (n,):
@@ -79,7 +89,7 @@ class RLS:
         n = self.n_in
         px = blas.dspmv(n, 1.0, self.ap, x)                      # P x, O(N^2/2) reads
         denom = _guarded_denominator(x, px, self.updates)
-        e = y - self.W @ x
+        e = _guarded_error(y - self.W @ x, self.updates)
         self.ap = blas.dspr(n, -1.0 / denom, px, self.ap, overwrite_ap=1)   # P -= Px x'P / denom
         self.W += np.outer(e, px / denom)                         # W += e L'
         self.updates += 1
@@ -165,7 +175,7 @@ class PanelRLS:
                 px[:j0] += blas.dgemv(1.0, RT, x[j0:j1], trans=1)
                 px[j0:j1] += blas.dgemv(1.0, RT, x[:j0])
         denom = _guarded_denominator(x, px, self.updates)
-        e = y - self.W @ x
+        e = _guarded_error(y - self.W @ x, self.updates)
         self.W += np.outer(e, px / denom)
         self._c, self._k = 1.0 / denom, px
         self.updates += 1

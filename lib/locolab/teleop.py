@@ -47,7 +47,23 @@ def main(argv: list[str]) -> int:
         print("locolab teleop: no display (DISPLAY is not set): the interactive viewer needs one; "
               "the scripted operator needs none (python -m locolab regenerate recording)", file=sys.stderr)
         return 2
+    if not display_opens():
+        where = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+        print(f"locolab teleop: cannot open the display {where!r} (GLFW could not initialise): the interactive "
+              "viewer needs a working one; the scripted operator needs none (python -m locolab regenerate recording)",
+              file=sys.stderr)
+        return 2
     return run(args.obstacle, Path(args.out), args.max_s)
+
+
+def display_opens() -> bool:
+    """Whether GLFW, which MuJoCo's viewer uses, can initialise on this display (its own error is silenced)."""
+    import glfw
+    previous, glfw.ERROR_REPORTING = glfw.ERROR_REPORTING, "ignore"
+    try:
+        return bool(glfw.init())
+    finally:
+        glfw.ERROR_REPORTING = previous
 
 
 def run(obstacle: str, out: Path, max_s: float) -> int:
