@@ -283,6 +283,26 @@ def test_map_counts_a_run_shared_by_two_experiments_once():
     assert mse_by_kind(_summary_rows(rows))["count"].to_dict() == {"erratic": 1, "stable": 3}
 
 
+def test_equal_n_table_compares_memoryless_with_buffered_at_the_same_n():
+    from scipy.stats import fisher_exact
+    from locolab.elm_figures import equal_n_pooled, equal_n_table
+
+    def run(e, H, B, k, ok):
+        return dict(id=f"{e}-H{H}-B{B}-T10-s{k}", experiment=e, gait="trot", H=H, B=B, N=(B + 1) * H + 1,
+                    train_s=10.0, seed=k, kind="stable" if ok else "erratic", stable=ok)
+    rows = [run("equalN", 300, 0, k, k == 0) for k in range(4)]          # N = 301: 1/4 memoryless
+    rows += [run("map", 50, 5, k, True) for k in range(4)]               # 4/4 and 3/4 buffered
+    rows += [run("map", 100, 2, k, k < 3) for k in range(4)]
+    rows += [run("map", 25, 5, k, True) for k in range(3)]               # N = 151: no memoryless run, left out
+    t = equal_n_table(_summary_rows(rows))
+    assert t[["N", "H", "B", "stable"]].values.tolist() == [[301, 300, 0, "1/4"], [301, 100, 2, "3/4"], [301, 50, 5, "4/4"]]
+    p = fisher_exact([[1, 3], [7, 1]])[1]
+    assert (t["fisher_p_B0_vs_buffered"] == round(p, 4)).all() and p < 0.1
+    pooled = equal_n_pooled(_summary_rows(rows))      # one N here, so pooling gives the same test
+    assert pooled[["kind", "configurations", "stable"]].values.tolist() == [["B=0", 1, "1/4"], ["B>0", 2, "7/8"]]
+    assert (pooled["fisher_p"] == round(p, 4)).all()
+
+
 def test_heldout_seeds_were_never_used_for_tuning():
     from locolab.exp_elm import SWEEPS
     held = set(SWEEPS["heldout"]["seeds"])

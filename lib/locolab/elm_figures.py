@@ -83,7 +83,7 @@ def fig5(runs=FIG5_RUNS):
     return fig
 
 
-MAP_EXPERIMENTS = ("map", "minB", "minH", "minT", "trot")
+MAP_EXPERIMENTS = ("map", "equalN", "minB", "minH", "minT", "trot")
 
 
 def unique_runs(s: pd.DataFrame) -> pd.DataFrame:
@@ -220,6 +220,46 @@ def n_bins_table(summary: pd.DataFrame | None = None, bins=(0, 60, 120, 250, 200
     out = t["text"].unstack("kind").fillna("-")
     order = [str(b) for b in pd.cut(pd.Series([(a + b) / 2 for a, b in zip(bins[:-1], bins[1:])]), list(bins))]
     return out.reindex([o for o in order if o in out.index])
+
+
+def equal_n_table(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Every N of `map_runs` held by both a memoryless (B = 0) and a buffered (B > 0) configuration: one row
+    per configuration (stable / seeds, 95 % Wilson interval), and per N Fisher's exact test (two-sided) of
+    memoryless against the buffered configurations pooled. If N alone decided, p would be large."""
+    from scipy.stats import fisher_exact
+    g = map_frame(summary)
+    rows = []
+    for n, cell in g.groupby("N"):
+        mem, buf = cell[cell["B"] == 0], cell[cell["B"] > 0]
+        if mem.empty or buf.empty:
+            continue
+        k0, n0 = int(mem["stable"].sum()), int(mem["seeds"].sum())
+        k1, n1 = int(buf["stable"].sum()), int(buf["seeds"].sum())
+        p = float(fisher_exact([[k0, n0 - k0], [k1, n1 - k1]])[1])
+        for r in cell.sort_values("B").itertuples():
+            lo, hi = wilson_interval(int(r.stable), int(r.seeds))
+            rows.append({"N": int(n), "H": int(r.H), "B": int(r.B), "stable": f"{int(r.stable)}/{int(r.seeds)}",
+                         "fraction": round(r.fraction, 2), "ci95": f"{lo:.2f}-{hi:.2f}",
+                         "fisher_p_B0_vs_buffered": round(p, 4)})
+    return pd.DataFrame(rows)
+
+
+def equal_n_pooled(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """`equal_n_table`'s configurations pooled over its N: memoryless and buffered stable / seeds, and
+    Fisher's exact test (two-sided) of the two. Each N that counts holds both kinds."""
+    from scipy.stats import fisher_exact
+    t = equal_n_table(summary)
+    if t.empty:
+        return pd.DataFrame(columns=["kind", "configurations", "stable", "fraction", "fisher_p"])
+    k_n = t["stable"].str.split("/", expand=True).astype(int)
+    t = t.assign(k=k_n[0], n=k_n[1], kind=np.where(t["B"] == 0, "B=0", "B>0"))
+    g = t.groupby("kind").agg(configurations=("H", "size"), k=("k", "sum"), n=("n", "sum"))
+    table = [[g.loc[c, "k"], g.loc[c, "n"] - g.loc[c, "k"]] for c in ("B=0", "B>0")]
+    p = float(fisher_exact(table)[1])
+    return pd.DataFrame({"kind": ["B=0", "B>0"], "configurations": g["configurations"].to_numpy(),
+                         "stable": [f"{g.loc[c, 'k']}/{g.loc[c, 'n']}" for c in ("B=0", "B>0")],
+                         "fraction": [round(g.loc[c, "k"] / g.loc[c, "n"], 2) for c in ("B=0", "B>0")],
+                         "fisher_p": round(p, 4)})
 
 
 def _rates(s: pd.DataFrame, by: str, order=None) -> pd.DataFrame:

@@ -32,7 +32,11 @@ SWEEPS = {
     "minB": dict(gait="trot", grid=[(12, b, 10.0) for b in (0, 4, 8, 12, 16, 20, 24)], seeds=range(5)),
     "minH": dict(gait="trot", grid=[(h, 0, 10.0) for h in (16, 32, 64, 96, 128, 160, 192, 256)], seeds=range(5)),
     "minT": dict(gait="trot", grid=[(250, 0, t) for t in (0.59, 1.18, 2.36, 4.72, 10.0)], seeds=range(5)),
-    "map": dict(gait="trot", grid=[(h, b, 10.0) for h in (12, 25, 50, 100) for b in (0, 2, 5, 10)], seeds=range(3)),
+    "map": dict(gait="trot", grid=[(h, b, 10.0) for h in (12, 25, 50, 100) for b in (0, 2, 5, 10)], seeds=range(10)),
+    # beyond the paper: memoryless controllers (B = 0) with exactly the N of the map's buffered cells
+    # (N = 151: H 25 B 5, H 50 B 2; 276: H 25 B 10; 301: H 50 B 5, H 100 B 2; 551: H 50 B 10; 601: H 100 B 5;
+    # 1101: H 100 B 10), so that "N alone decides" is tested at equal N (elm_figures.equal_n_table)
+    "equalN": dict(gait="trot", grid=[(h, 0, 10.0) for h in (150, 275, 300, 550, 600, 1100)], seeds=range(10)),
     # beyond the paper: how often the trot controller works, on 30 seeds never used in any tuning (the robot's
     # gains were chosen on seeds 100-119), with the paper's 10 s stages and with 20 s stages
     "heldout": dict(gait="trot", grid=[(50, 5, 10.0), (50, 5, 20.0)], seeds=range(300, 330)),
@@ -304,6 +308,11 @@ def elm_table_frame(summary: pd.DataFrame) -> pd.DataFrame:
     n, k = count(s)
     rows.append(dict(experiment="map", gait="trot", H="12-100", B="0-10", train_s_per_stage="10", seeds=n,
                      stable_seeds=k, paper_value="N = (B+1)H+1 alone decides"))
+    s = summary[summary["experiment"] == "equalN"]
+    n, k = count(s)
+    hs = sorted({H for H, _, _ in SWEEPS["equalN"]["grid"]})
+    rows.append(dict(experiment="equalN", gait="trot", H=f"{hs[0]}-{hs[-1]}", B="0", train_s_per_stage="10",
+                     seeds=n, stable_seeds=k, paper_value="N = (B+1)H+1 alone decides"))
     return pd.DataFrame(rows, columns=["experiment", "gait", "H", "B", "train_s_per_stage", "seeds",
                                        "stable_seeds", "paper_value"])
 

@@ -126,7 +126,8 @@ print(elm_figures.sensitivity_rates(summary).to_string(index=False))
 # Yet every variant changes the outcome of many seeds (`same_as_paper`), and the failed seeds differ from
 # variant to variant: *which* seed fails is fragile, *how many* fail is not. So the failure rate is not
 # an artefact of how we read the schedule, the noise or the period; it belongs to this body with a
-# controller of this size (in the stability map below, controllers with more RLS inputs N fail less).
+# controller of this size (in the stability map below, more RLS inputs N help up to N ≈ 150; above it
+# about one run in six still fails, up to N = 1101).
 
 # %% [markdown]
 # ### Do the failures come from the robot falling over?
@@ -165,14 +166,15 @@ for rest, g in fp.groupby("spring_rest_rad", sort=False):
 
 # %% [markdown]
 # With the MJCF's springs (rest at −0.25 rad; every run but the `knee-pretension` variant's, below), about
-# two thirds of them stop with the knee at the angle its spring holds it to, with the cable slack.
+# half of them stop with the knee at the angle its spring holds it to, with the cable slack.
 # That is a property of the Oncilla's knee, which a cable can only flex and a spring extends: any command
 # above the spring's rest angle moves nothing. There a small change of the learned outputs changes nothing
 # the encoders can see, so the loop through the knee has no gain left to push the robot back into its
 # cycle. The teacher never goes there (its knee command stays at or below −0.30 rad), so nothing in training
-# tells the readout what to do in that range. The dead zone is not the only way to freeze: the other third
-# stop with the knee flexed, more than half of them the small controllers (H ≤ 32) of the minimal-H,
-# minimal-B and map sweeps. But it is the commonest, and the paper's real robot has the same kind of knee.
+# tells the readout what to do in that range. The dead zone is not the only way to freeze: the others
+# stop with the knee flexed, nearly half of them the small controllers (H ≤ 32) of the minimal-H,
+# minimal-B and map sweeps. But it is the commonest single pose, and the paper's real robot has the same
+# kind of knee.
 #
 # Is the dead zone what makes controllers fail? Two more variants of the sensitivity sweep (table above,
 # seeds 500-539) take it away in the two ways it suggests. `teacher-knee-0.22` moves the teacher's stance
@@ -242,8 +244,8 @@ fig = elm_figures.fig_map(summary)
 figures.save(fig, "elm_map");
 
 # %% [markdown]
-# Every trot run with 10 s stages of the map, minB, minH, minT and trot experiments (not the held-out
-# seeds), per (H, B); a run two experiments share is counted once:
+# Every trot run with 10 s stages of the map (10 seeds per cell), equalN (below), minB, minH, minT and
+# trot experiments (not the held-out seeds), per (H, B); a run two experiments share is counted once:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -256,6 +258,31 @@ print(elm_figures.map_frame(summary).round(2).to_string(index=False))
 # %%
 # NBVAL_CHECK_OUTPUT
 print(elm_figures.n_bins_table(summary).to_string())
+
+# %% [markdown]
+# ### At equal N
+# A band mixes different N, so a band table can show a difference that is only N's. The sharper test
+# holds N fixed: the `equalN` sweep runs memoryless controllers (B = 0, H = N − 1) at exactly the N of
+# six of the map's buffered cells, 10 seeds each, and Fisher's exact test compares memoryless with the
+# buffered configurations of the same N (two-sided; a large p means no detectable difference):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(elm_figures.equal_n_table(summary).to_string(index=False))
+
+# %% [markdown]
+# The same configurations pooled over those six N:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(elm_figures.equal_n_pooled(summary).to_string(index=False))
+
+# %% [markdown]
+# At equal N, a buffer does not make the controller detectably more reliable: no N separates the two
+# kinds (every p above is large), and pooled, the buffered controllers' edge is within what 60 and 85 runs
+# can show. So our data agree with the paper's claim that N decides, and they add what one controller
+# per configuration could not show: N decides *how often* a controller works, not whether it does. Above
+# N ≈ 150 the stable fraction stops rising (the two top bands above); even at N = 1101 a seed in ten fails.
 
 # %% [markdown]
 # Pick a cell of the logged map (H, B) to see its seeds:
@@ -321,11 +348,12 @@ render.show_clip(clip)
 #   often (erratic and fixed-point runs: a median MSE over the last training period several times that of
 #   stable ones, table above), but the ranges overlap, and *no return* runs end training with the MSE of
 #   stable ones, so the MSE alone does not predict a single run.
-# * **Does N alone decide?** Stability rises with N, as the paper says, but not with N alone: at equal N,
-#   controllers with a buffer do better than memoryless ones (the band table above: from N = 120 up,
-#   buffered runs are stable more often than memoryless ones in the same band of N), so the buffer's memory is
-#   worth more than its share of N. A run shared by two experiments (the trot seeds are the map's
-#   H = 50, B = 5 cell) is counted once.
+# * **Does N alone decide?** Stability rises with N, as the paper says, up to N ≈ 150, and then stays at
+#   about four seeds in five (0.6 to 1.0 per cell). An earlier version of this notebook read the band table (3 seeds
+#   per map cell then) as "at equal N, buffered controllers do better than memoryless ones". With 10 seeds
+#   per cell and memoryless controllers at exactly the buffered cells' N (`equalN`), that difference is no
+#   longer detectable: at equal N the buffer's memory is worth about its share of N, as the paper's claim
+#   has it. A run shared by two experiments (the trot seeds are the map's H = 50, B = 5 cell) is counted once.
 # * **Real time.** Our RLS step (packed symmetric P, BLAS dspmv + dspr) takes about 1.4 ms at N = 2001 on
 #   one core of this shared machine; `python -m locolab bench elm` reports the largest N inside the
 #   8.2 ms period (the paper's ceiling was N = 651).
