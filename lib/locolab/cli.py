@@ -40,7 +40,7 @@ def cmd_list() -> int:
     entries = manifest.load()
     print(f"{'experiment':<12} {'files':>5}  {'status':<28} description")
     for name, exp in sorted(registry.EXPERIMENTS.items()):
-        files = [f for f in manifest.tracked_files() if manifest._belongs(f, name)]
+        files = manifest.tracked_files(experiment=name)
         listed = [f for f in entries if manifest._belongs(f, name)]
         if not files and not listed:
             status = "no data"
@@ -73,12 +73,11 @@ def cmd_table(name, all_, fmt) -> int:
 
 
 def cmd_verify(experiment) -> int:
-    files = manifest.tracked_files()
     if experiment is not None:
         registry.load_plugins()
         if experiment not in registry.EXPERIMENTS:
             raise UsageError(f"unknown experiment {experiment!r} (known: {', '.join(sorted(registry.EXPERIMENTS))})")
-        files = [f for f in files if manifest._belongs(f, experiment)]
+    files = manifest.tracked_files(experiment=experiment)
     problems = manifest.verify(experiment=experiment)
     for p in problems:
         print(p)

@@ -222,21 +222,31 @@ def n_bins_table(summary: pd.DataFrame | None = None, bins=(0, 60, 120, 250, 200
     return out.reindex([o for o in order if o in out.index])
 
 
+def _equal_n_cells(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The configurations of `map_frame` whose N is held by both a memoryless (B = 0) and a buffered (B > 0)
+    configuration, with kind "B=0" or "B>0"."""
+    g = map_frame(summary)
+    both = g.groupby("N")["B"].agg(lambda b: (b == 0).any() and (b > 0).any())
+    g = g[g["N"].isin(both.index[both])]
+    return g.assign(kind=np.where(g["B"] == 0, "B=0", "B>0")).sort_values(["N", "B"])
+
+
+def _fisher_b0_vs_buffered(cells: pd.DataFrame) -> float:
+    """Fisher's exact test (two-sided) of the memoryless runs of `cells` against the buffered ones."""
+    from scipy.stats import fisher_exact
+    t = cells.groupby("kind")[["stable", "seeds"]].sum()
+    return float(fisher_exact([[t.loc[c, "stable"], t.loc[c, "seeds"] - t.loc[c, "stable"]]
+                               for c in ("B=0", "B>0")])[1])
+
+
 def equal_n_table(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Every N of `map_runs` held by both a memoryless (B = 0) and a buffered (B > 0) configuration: one row
     per configuration (stable / seeds, 95 % Wilson interval), and per N Fisher's exact test (two-sided) of
     memoryless against the buffered configurations pooled. If N alone decided, p would be large."""
-    from scipy.stats import fisher_exact
-    g = map_frame(summary)
     rows = []
-    for n, cell in g.groupby("N"):
-        mem, buf = cell[cell["B"] == 0], cell[cell["B"] > 0]
-        if mem.empty or buf.empty:
-            continue
-        k0, n0 = int(mem["stable"].sum()), int(mem["seeds"].sum())
-        k1, n1 = int(buf["stable"].sum()), int(buf["seeds"].sum())
-        p = float(fisher_exact([[k0, n0 - k0], [k1, n1 - k1]])[1])
-        for r in cell.sort_values("B").itertuples():
+    for n, cell in _equal_n_cells(summary).groupby("N"):
+        p = _fisher_b0_vs_buffered(cell)
+        for r in cell.itertuples():
             lo, hi = wilson_interval(int(r.stable), int(r.seeds))
             rows.append({"N": int(n), "H": int(r.H), "B": int(r.B), "stable": f"{int(r.stable)}/{int(r.seeds)}",
                          "fraction": round(r.fraction, 2), "ci95": f"{lo:.2f}-{hi:.2f}",
@@ -247,19 +257,14 @@ def equal_n_table(summary: pd.DataFrame | None = None) -> pd.DataFrame:
 def equal_n_pooled(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """`equal_n_table`'s configurations pooled over its N: memoryless and buffered stable / seeds, and
     Fisher's exact test (two-sided) of the two. Each N that counts holds both kinds."""
-    from scipy.stats import fisher_exact
-    t = equal_n_table(summary)
-    if t.empty:
+    cells = _equal_n_cells(summary)
+    if cells.empty:
         return pd.DataFrame(columns=["kind", "configurations", "stable", "fraction", "fisher_p"])
-    k_n = t["stable"].str.split("/", expand=True).astype(int)
-    t = t.assign(k=k_n[0], n=k_n[1], kind=np.where(t["B"] == 0, "B=0", "B>0"))
-    g = t.groupby("kind").agg(configurations=("H", "size"), k=("k", "sum"), n=("n", "sum"))
-    table = [[g.loc[c, "k"], g.loc[c, "n"] - g.loc[c, "k"]] for c in ("B=0", "B>0")]
-    p = float(fisher_exact(table)[1])
-    return pd.DataFrame({"kind": ["B=0", "B>0"], "configurations": g["configurations"].to_numpy(),
-                         "stable": [f"{g.loc[c, 'k']}/{g.loc[c, 'n']}" for c in ("B=0", "B>0")],
-                         "fraction": [round(g.loc[c, "k"] / g.loc[c, "n"], 2) for c in ("B=0", "B>0")],
-                         "fisher_p": round(p, 4)})
+    g = cells.groupby("kind").agg(configurations=("H", "size"), k=("stable", "sum"), n=("seeds", "sum"))
+    p = _fisher_b0_vs_buffered(cells)
+    return pd.DataFrame({"kind": list(g.index), "configurations": g["configurations"].to_numpy(),
+                         "stable": [f"{int(r.k)}/{int(r.n)}" for r in g.itertuples()],
+                         "fraction": [round(r.k / r.n, 2) for r in g.itertuples()], "fisher_p": round(p, 4)})
 
 
 def _rates(s: pd.DataFrame, by: str, order=None) -> pd.DataFrame:

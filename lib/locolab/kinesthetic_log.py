@@ -54,26 +54,27 @@ def _check_names(obstacle, approach):
         raise ValueError(f"unknown approach {approach!r} (known: {', '.join(APPROACHES)})")
 
 
-def check_joint_count(df: pd.DataFrame, path, prefix: str) -> None:
-    """Exactly N_JOINTS columns named prefix_00 .. prefix_15, no more, no fewer."""
-    found = sorted(c for c in df.columns if c.startswith(prefix + "_") and c[len(prefix) + 1:].isdigit())
-    want = [f"{prefix}_{k:02d}" for k in range(N_JOINTS)]
-    if found != want:
+def _check_exact(df: pd.DataFrame, path, field: str, found: list, want: list, what: str) -> None:
+    """The columns `found` (of one kind) must be exactly `want`; else LogError naming the missing or extra ones."""
+    if sorted(found) != sorted(want):
         extra = sorted(set(found) - set(want))
         missing = [c for c in want if c not in found]
-        what = f"missing {missing}" if missing else f"unexpected {extra}"
-        raise LogError(path, prefix, f"expected {N_JOINTS} joints {want[0]}..{want[-1]}, found {len(found)} ({what})")
+        which = f"missing {missing}" if missing else f"unexpected {extra}"
+        raise LogError(path, field, f"expected {what}, found {len(found)} ({which})")
+
+
+def check_joint_count(df: pd.DataFrame, path, prefix: str) -> None:
+    """Exactly N_JOINTS columns named prefix_00 .. prefix_15, no more, no fewer."""
+    found = [c for c in df.columns if c.startswith(prefix + "_") and c[len(prefix) + 1:].isdigit()]
+    want = [f"{prefix}_{k:02d}" for k in range(N_JOINTS)]
+    _check_exact(df, path, prefix, found, want, f"{N_JOINTS} joints {want[0]}..{want[-1]}")
 
 
 def check_accelerometers(df: pd.DataFrame, path) -> None:
     """Exactly the columns acc_00_x .. acc_15_z, one x, y, z triple per module, no more, no fewer."""
-    found = sorted(c for c in df.columns if c.startswith("acc_"))
-    if found != sorted(ACC_COLS):
-        extra = sorted(set(found) - set(ACC_COLS))
-        missing = [c for c in ACC_COLS if c not in found]
-        what = f"missing {missing}" if missing else f"unexpected {extra}"
-        raise LogError(path, "acc", f"expected {N_JOINTS} modules {ACC_COLS[0]}..{ACC_COLS[-1]} "
-                                    f"({len(ACC_COLS)} columns), found {len(found)} ({what})")
+    found = [c for c in df.columns if c.startswith("acc_")]
+    _check_exact(df, path, "acc", found, ACC_COLS,
+                 f"{N_JOINTS} modules {ACC_COLS[0]}..{ACC_COLS[-1]} ({len(ACC_COLS)} columns)")
 
 
 def read_reference(path: Path) -> pd.DataFrame:

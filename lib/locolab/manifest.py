@@ -94,14 +94,15 @@ def forget(prefix: str, root: Path = paths.REPO) -> list[str]:
     return dropped
 
 
-def tracked_files(root: Path = paths.REPO) -> list[str]:
-    """Every file under data/ and models/ that must have a manifest entry (relative paths)."""
+def tracked_files(root: Path = paths.REPO, experiment: str | None = None) -> list[str]:
+    """Every file under data/ and models/ that must have a manifest entry (relative paths); with
+    `experiment`, only that experiment's (data/NAME/, models/NAME/)."""
     out = []
     for top in ("data", "models"):
         for p in sorted((root / top).rglob("*")):
             r = p.relative_to(root).as_posix()
             if p.is_file() and p.name not in UNTRACKED_NAMES and not r.startswith(UNTRACKED_PREFIXES) \
-                    and not p.name.endswith((".lock", ".tmp")):
+                    and not p.name.endswith((".lock", ".tmp")) and (not experiment or _belongs(r, experiment)):
                 out.append(r)
     return out
 
@@ -110,10 +111,8 @@ def verify(root: Path = paths.REPO, experiment: str | None = None) -> list[str]:
     """Problems found: files without an entry, entries without a file, size or sha256 mismatches."""
     entries = load(root / "data" / "MANIFEST.json")
     problems = []
-    files = tracked_files(root)
+    files = tracked_files(root, experiment)
     for r in files:
-        if experiment and not _belongs(r, experiment):
-            continue
         e = entries.get(r)
         if e is None:
             problems.append(f"{r}: no manifest entry")
