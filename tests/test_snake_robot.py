@@ -1,8 +1,11 @@
 """The snake model: published figures in the MJCF, committed files in sync with the generator,
 zero current limit makes the joints backdrivable while the encoders read."""
 import locolab  # noqa: F401
+from pathlib import Path
+
 import mujoco
 import numpy as np
+import pytest
 
 from locolab import paths, replay, snake_robot as sr, snake_worlds as sw
 
@@ -48,3 +51,35 @@ def test_servo_holds_and_zero_current_backdrives():
         s.step_tick(cmd, log=False)
     assert s.data.xpos[s.ids.bodies[0], 2] < z_up - 0.08
     assert abs(s.encoders()[4] - s.data.qpos[s.ids.qadr[4]]) < 1e-3
+
+
+def _rest_on_ledge(model, height_m):
+    """Drop the snake onto the ledge's top (clear of its edge) and let it settle for 2 s."""
+    import mujoco
+    d = mujoco.MjData(model)
+    ids = sw.Ids(model)
+    d.qpos[0:3] = [0.3, -0.5, height_m + 0.04]
+    d.qpos[3:7] = [np.cos(-np.pi / 4), 0, 0, np.sin(-np.pi / 4)]
+    for _ in range(400):
+        mujoco.mj_step(model, d)
+    return min(d.geom_xpos[g][2] for g in ids.geoms), sw.contacts(model, d, ids)
+
+
+@pytest.mark.parametrize("height_in", [3.0, 6.0, 9.0])
+def test_ledge_model_of_another_height_carries_the_snake_on_its_top(height_in):
+    """The recompiled world's top stops the snake at the new height; a box resized in place would not
+    (its compiled bounding volumes miss the raised top, and the snake sinks in with no contact)."""
+    h = height_in * sw.INCH_M
+    z, (floor, ledge) = _rest_on_ledge(sw.ledge_model(h), h)
+    assert ledge and not floor
+    assert abs(z - (h + sr.RADIUS_M)) < 2e-3
+
+
+def test_ledge_model_at_the_stock_height_is_the_committed_world():
+    assert sw.world_xml("ledge", sw.LEDGE_HEIGHT_M) == Path(sw._xml_path("snake_ledge")).read_text()
+
+
+@pytest.mark.parametrize("bad", [0.0, -0.1, float("nan"), 0.6])
+def test_ledge_model_refuses_heights_out_of_range(bad):
+    with pytest.raises(ValueError, match="ledge height"):
+        sw.ledge_model(bad)

@@ -51,13 +51,15 @@ def _frame(times, rows):
 
 
 def record(obstacle: str, approach: str, seed: int, *, params: dict | None = None, max_s: float = MAX_S,
-           min_s: float = MIN_S, keep_states: int = 0):
+           min_s: float = MIN_S, keep_states: int = 0, ledge_height_m: float | None = None):
     """Simultaneous mode. Returns (reference DataFrame, info); info['live_success'] is the outcome of the
-    slave during the recording, info['phases'] the operator's phase times."""
+    slave during the recording, info['phases'] the operator's phase times. ledge_height_m: record on a
+    ledge of this height (m) instead of the stock 6 in one (the operator watches for that height)."""
     rng = np.random.default_rng(seed)
-    intent = op.Intent(obstacle, approach, params, rng=np.random.default_rng(seed + 1))
+    h = sw.LEDGE_HEIGHT_M if ledge_height_m is None else ledge_height_m
+    intent = op.Intent(obstacle, approach, params, rng=np.random.default_rng(seed + 1), ledge_height_m=h)
     master = Master()
-    slave = replay.Slave(obstacle)
+    slave = replay.Slave(obstacle, model=sw.ledge_model(h) if ledge_height_m is not None else None)
     hands = op.Hands(master.model, master.ids, rng)
     tempo = op.Tempo(rng)
     dt = master.model.opt.timestep

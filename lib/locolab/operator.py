@@ -60,11 +60,11 @@ def observe(model, data, ids) -> Obs:
     return Obs(hi, lo, float(data.xpos[ids.bodies[0], 2]), float(z.min()))
 
 
-def is_over(obstacle: str, obs: "Obs") -> bool:
+def is_over(obstacle: str, obs: "Obs", ledge_height_m: float = sw.LEDGE_HEIGHT_M) -> bool:
     """What the operator waits for: beam - the tail is past the far face; ledge - every module is up."""
     if obstacle == "beam":
         return obs.tail_x > sw.beam_far_face_x() + 0.04
-    return obs.min_z > sw.LEDGE_HEIGHT_M + 0.01       # every module up (some may overhang the edge)
+    return obs.min_z > ledge_height_m + 0.01       # every module up (some may overhang the edge)
 
 
 # Each approach moves body sections over the obstacle with a travelling wave of lifted (pitch) and
@@ -166,10 +166,12 @@ class Intent:
     plus a reaction time and extra_s to make sure, or move_max_s); freeze (the operator stops: the shape
     is held); hold (until at least min_s); done."""
 
-    def __init__(self, obstacle: str, approach: str, params: dict | None = None, rng=None):
+    def __init__(self, obstacle: str, approach: str, params: dict | None = None, rng=None,
+                 ledge_height_m: float = sw.LEDGE_HEIGHT_M):
         if approach not in APPROACH_NAMES:
             raise ValueError(f"unknown approach {approach!r} (known: {', '.join(APPROACH_NAMES)})")
         self.obstacle, self.approach = obstacle, approach
+        self.ledge_height_m = ledge_height_m      # what the person sees as "up" on a ledge (m)
         self.p = approach_params(obstacle, approach)
         self.p.update(params or {})
         self.rng = rng or np.random.default_rng(0)
@@ -212,7 +214,7 @@ class Intent:
                 self.phase, self.t_phase = "move", 0.0
         elif self.phase == "move":
             th = self._move(self.t_phase)
-            if self.react is None and obs is not None and (is_over(self.obstacle, obs) or self.t_phase > p["move_max_s"]):
+            if self.react is None and obs is not None and (is_over(self.obstacle, obs, self.ledge_height_m) or self.t_phase > p["move_max_s"]):
                 self.react = float(self.rng.uniform(*REACTION_S))
             if self.react is not None:
                 # after seeing it over (and reacting), the person goes on a little to make sure

@@ -8,10 +8,11 @@ from . import kinesthetic_log as kl, logs, render, snake_worlds as sw
 CAM = {"beam": "track", "ledge": "track"}
 
 
-def _render_many(world: str, qposes, camera="oblique", width=480, height=360):
-    """One image per qpos (None entries: the model's default state), with one renderer; None if no GL."""
+def _render_many(world: str, qposes, camera="oblique", width=480, height=360, model=None):
+    """One image per qpos (None entries: the model's default state), with one renderer; None if no GL.
+    model: an MjModel of `world` to draw instead of the stock one (e.g. a ledge of another height)."""
     import mujoco
-    m = sw.load_model(world)
+    m = model if model is not None else sw.load_model(world)
     d = mujoco.MjData(m)
     cam = camera
     track = world == "master" or camera == "track"

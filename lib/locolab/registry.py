@@ -17,6 +17,7 @@ PLUGINS = (
     "locolab.exp_recording",
     "locolab.exp_reduction",
     "locolab.exp_reduced_trials",
+    "locolab.exp_ledge_heights",
     "locolab.exp_rl",
     "locolab.exp_rl_friction",
     "locolab.exp_elm",

@@ -27,13 +27,13 @@ START_GAP_M = 0.03
 NEAR_FACE_X_M = 0.0
 
 
-def obstacle_geom(obstacle: str) -> str:
+def obstacle_geom(obstacle: str, ledge_height_m: float = LEDGE_HEIGHT_M) -> str:
     if obstacle == "beam":
         h = BEAM_SIDE_M / 2
         return (f'<geom name="obstacle" type="box" material="wood" pos="{h:.5f} 0 {h:.5f}" '
                 f'size="{h:.5f} {BEAM_LENGTH_M / 2} {h:.5f}" friction="0.6 0.005 0.0001"/>')
     if obstacle == "ledge":
-        h = LEDGE_HEIGHT_M / 2
+        h = ledge_height_m / 2
         return (f'<geom name="obstacle" type="box" material="wood" pos="{LEDGE_DEPTH_M / 2} 0 {h:.5f}" '
                 f'size="{LEDGE_DEPTH_M / 2} {LEDGE_WIDTH_M / 2} {h:.5f}" friction="0.6 0.005 0.0001"/>')
     raise ValueError(f"unknown obstacle {obstacle!r} (known: {', '.join(OBSTACLES)})")
@@ -49,11 +49,11 @@ def start_head_pos(obstacle: str):
     return (NEAR_FACE_X_M - START_GAP_M - RADIUS_M, -half, RADIUS_M + 0.001)
 
 
-def world_xml(obstacle: str) -> str:
+def world_xml(obstacle: str, ledge_height_m: float = LEDGE_HEIGHT_M) -> str:
     return (header(f"snake_{obstacle}") + "\n<worldbody>\n"
             '<light pos="0 -1 3" dir="0 0.3 -1" directional="true"/>\n'
             '<geom name="floor" type="plane" size="4 4 0.1" material="grid" friction="0.6 0.005 0.0001"/>\n'
-            + obstacle_geom(obstacle) + "\n"
+            + obstacle_geom(obstacle, ledge_height_m) + "\n"
             '<camera name="side" pos="-0.35 -1.9 0.55" xyaxes="1 0 0 0 0.26 0.97"/>\n'
             '<camera name="oblique" pos="-1.5 -1.4 1.1" xyaxes="0.7 -0.71 0 0.35 0.35 0.87"/>\n'
             '<camera name="top" pos="-0.3 0 2.4" xyaxes="1 0 0 0 1 0"/>\n'
@@ -125,6 +125,19 @@ def contacts(model, data, ids: Ids) -> tuple[bool, bool]:
             elif other == ids.obstacle:
                 obst = True
     return floor, obst
+
+
+MAX_LEDGE_HEIGHT_M = 0.5
+
+
+def ledge_model(height_m: float):
+    """The ledge world compiled with a platform height_m (m) high (the stock one: LEDGE_HEIGHT_M).
+    Compiled afresh, not resized in place: MuJoCo's collision broad phase keeps the bounding volumes
+    compiled from the old size, and a raised top would miss its contacts."""
+    import mujoco
+    if not (np.isfinite(height_m) and 0.0 < height_m <= MAX_LEDGE_HEIGHT_M):
+        raise ValueError(f"ledge height {height_m!r} m: must lie in (0, {MAX_LEDGE_HEIGHT_M}] m")
+    return mujoco.MjModel.from_xml_string(world_xml("ledge", ledge_height_m=height_m))
 
 
 def beam_far_face_x() -> float:

@@ -89,6 +89,79 @@ print(rt.reference_speed_frame().round(2).to_string(index=False))
 # its servos may be faster than the 3 rad/s we use; it gives no success counts for fast replays.
 
 # %% [markdown]
+# ## Beyond the paper: ledges of other heights
+# The paper hopes (Sec. III) "to generalize these joint angle trajectories so that they can adapt to a
+# wider range of obstacles – ledges at different heights, for example", and leaves it there.
+# `python -m locolab regenerate ledge-heights` replays each ledge recording of notebook 01 (made on the
+# 6 in ledge) on ledges 3 to 9 in high (7.6 to 22.9 cm, in 0.5 in steps) with Table I's five trial seeds:
+# unchanged, and with every pitch joint's angle (the joints that lift) scaled by 0.8 to 1.25, the simplest
+# one-number adaptation. A second variant asks whether the operator's *intent* carries over where the
+# recording does not: on each height the scripted operator records the approach anew (the same intent
+# numbers, tuned on 6 in, and the same recording seeds; the person now waits until every module is above
+# *this* ledge), and the new recording is replayed five times there. At 6 in and scale 1 both variants are
+# Table I's ledge trials again, outcome for outcome (`tests/test_exp_ledge_heights.py`). Roll, which gets
+# onto no ledge here (notebook 01's wheel bound: even the 3 in ledge is three body radii high), is
+# replayed unscaled only and not re-recorded.
+
+# %%
+from locolab import exp_ledge_heights as lh
+lt = tables.build("ledge-heights")
+tables.save(lt, "ledge-heights");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print("successes/trials per ledge height (in); highest_4of5_in: the highest ledge climbed in >= 4 of 5")
+print(lt.to_string(index=False))
+
+# %%
+fig = lh.plot_heights()
+figures.save(fig, "03-ledge-heights");
+
+# %% [markdown]
+# Final poses of trial 1 of ledge pinch, the 6 in recording replayed unchanged:
+
+# %%
+fig = lh.final_poses("pinch", [4.0, 6.0, 7.0, 8.0])
+if fig is not None:
+    figures.save(fig, "03-ledge-heights-pinch");
+
+# %% [markdown]
+# The re-recordings: how many recordings the operator needed on each height (up to 3, as in notebook 01:
+# a person records again when the slave did not get up during the recording) and whether the last one got
+# the slave up live:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+rec = lh.recordings()
+print(rec.pivot(index="height_in", columns="approach", values="recordings").to_string())
+print("\nlive success of the last recording:")
+print(rec.pivot(index="height_in", columns="approach", values="live_success").to_string())
+
+# %% [markdown]
+# What the heights show (the table and the figure above; "climbs" means at least 4 of 5 trials):
+# - **A recording transfers over a band of heights, mostly below the one it was made on.** Unchanged,
+#   flop climbs every ledge from 3 to 6 in, head to tail 3 to 6.5 in, pinch 3 to 7.5 in. Tail to head,
+#   the least robust recording, climbs only at 6 and 6.5 in, so a lower ledge is not always easier for a
+#   motion tuned to a higher one. Nothing climbs 8.5 in or more, and roll climbs nothing.
+# - **One number of adaptation helps some motions and ruins others.** Scaling the lift moves the ceiling for
+#   two approaches: flop with its pitch angles × 1.1 climbs up to 7.5 in, and pinch × 0.9 climbs 8 in
+#   (5/5), the highest ledge any replay climbs. No scale helps across the board. Pinch × 1.25 fails even
+#   the 3 in ledge (0/5), and × 0.8 ruins flop and head to tail. So the lift is a per-approach, per-height
+#   parameter that has to be searched, as the paper's proposed optimization would; it is not a gain that
+#   follows the height.
+# - **Re-recording with the same intent does not raise the ceiling.** Recorded anew on each height, the
+#   operator's motions climb about the same band as the 6 in recording replayed unchanged: pinch up to
+#   7.5 in, head to tail and tail to head 6.5 in, flop 6 in. Flop dips at 5 to 5.5 in (2/5, 1/5): there
+#   the new recording gets the slave up live, but its replays mostly fail. From 8 in (7.5 in for flop and tail to head) no recording gets
+#   the slave up live, even after three tries. What limits the height is the intent, the shapes the
+#   search of notebook 01 tuned on the 6 in ledge, not the recording of it. A higher ledge needs a new
+#   intent: new shapes and timing, or the optimization the paper proposes.
+# - Outcomes at the edge of a band are sensitive. Rounding a reference to float32 (about 1e-8 rad) changes
+#   the outcome of some edge trials, so these replays restore each file to the exact 14-bit encoder
+#   stream it was recorded as (`lh.as_recorded`). That is also why, at 6 in, they reproduce Table I trial
+#   for trial. With 5 trials per cell, a count at a band's edge is a coarse estimate.
+
+# %% [markdown]
 # ## What we find
 # On the beam, where the motions are slow and quasi-static, the reductions replay as well as the originals
 # (beam flop 5/5 original, 4/5 reduced, 5/5 refined; the paper: 4/5, 5/5, 5/5). On the ledge our climbs are
@@ -99,6 +172,9 @@ print(rt.reference_speed_frame().round(2).to_string(index=False))
 # whose end pose is closer (Fig 5 above). Ledge pinch, which climbs since the stricter operator search
 # of notebook 01 (5/5), is the exception on the ledge: its reductions climb 5/5 and 5/5 as well. The
 # rolls, which never get over their obstacle in notebook 01, do not climb reduced either.
+# Beyond the paper, on ledges of other heights: the recordings climb a band of heights, mostly below
+# the 6 in they were made on, up to 7.5 in for pinch. One lift scale extends that band to 8 in for pinch,
+# but not for every approach. Recording again with the same intent does not raise the ceiling.
 #
 # ## What differs from the paper, and why
 # - Our recordings come from a simulated operator on a simulated master (notebook 01), so their "noise" is
