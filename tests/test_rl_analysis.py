@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from locolab import exp_rl, logs, los_guidance as los, paper, paths, rl_analysis as ra, snake_tracking as st
+from _close import assert_close
 from locolab.errors import DataMissing, LogError
 
 DATA = paths.DATA / "rl"
@@ -62,7 +63,8 @@ def test_evaluation_rollout_regenerates_committed_file(tmp_path, controller):
         act = ra.policy_controller(rl_training.load_model(_need(paths.MODELS / "rl" / f"{controller}.zip")))
     df = ra.rollout(act, st.TEST_TRAJECTORIES["0"])
     p = logs.write_table(df, tmp_path / committed.name, logs.read_metadata(committed))
-    assert _sha(p) == _sha(committed)
+    if _sha(p) != _sha(committed):          # another CPU's float kernels: the same rollout to ~1e-6
+        assert_close(logs.read_table(p, finite=False), logs.read_table(committed, finite=False))
 
 
 def test_rewards_table_is_the_statistics_of_the_logged_values():
@@ -238,14 +240,14 @@ def test_whole_path_errors_continue_the_committed_rollout():
     t = ra.whole_path_errors(["ppon-s0"]).set_index("trajectory")
     assert list(t["cause"]) == ["passed", "passed", "end", "passed"]
     # -22.5 deg reached the end: the committed maxima
-    assert tuple(t.loc["-22.5", ["max_err_x_m", "max_err_y_m"]]) == ra.max_errors(ra.load_eval("ppon-s0", "-22.5"))
+    assert tuple(t.loc["-22.5", ["max_err_x_m", "max_err_y_m"]]) == pytest.approx(
+        ra.max_errors(ra.load_eval("ppon-s0", "-22.5")), abs=1e-4)
     # 0 deg passed at step 114: the same rollout up to there, then on to the end of the path
     committed = ra.load_eval("ppon-s0", "0")
     act = ra.policy_controller(rl_training.load_model(paths.MODELS / "rl" / "ppon-s0.zip"))
     whole = ra.rollout(act, st.TEST_TRAJECTORIES["0"], end_on_pass=False)
     same = [c for c in ra.EVAL_COLUMNS if c not in ("reward", "terminated")]
-    pd.testing.assert_frame_equal(whole[same].iloc[:len(committed)].astype(np.float32),
-                                  committed[same].astype(np.float32))
+    assert_close(whole[same].iloc[:len(committed)].astype(np.float32), committed[same].astype(np.float32))
     assert len(whole) > len(committed) and not whole["terminated"].any()
     assert tuple(t.loc["0", ["max_err_x_m", "max_err_y_m"]]) == ra.max_errors(whole)
     assert t.loc["0", "steps_past"] == int(((whole.e_x_m < 0) & (whole.e_y_m < 0)).sum()) > 0

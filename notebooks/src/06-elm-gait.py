@@ -339,6 +339,13 @@ render.show_clip(clip)
 #   along +x alone would understate them (an earlier version of this notebook measured +x only and
 #   wrongly reported three walks as making little progress). Our stability rules
 #   (`locolab.gait_eval`) judge the joint cycle, as the paper does, not the speed or the heading.
+# * **A seed's outcome rests on the last bits of its floats.** Regenerated on a CPU whose numpy and BLAS
+#   kernels differ from those of the machine that wrote `data/elm/`, a run is the same to float32 through
+#   normalisation and both training phases, then drifts in the closed-loop run, and some runs change class
+#   (stable, erratic, no return) there (`tests/test_elm.py` compares only the training on such a CPU). So
+#   "seed 4 fails" is a statement about this machine's arithmetic as much as about the seed's W_hidden. What
+#   carries over between machines is the rate, about four or five controllers in five, not the list of
+#   seeds.
 # * **Minimal values.** The descending search finds a minimum for every seed at H = 12 (B = 8.8 +- 3,
 #   below the paper's 16) and at B = 0 (H = 179 +- 38, above the paper's 128 +- 32); the minimal training
 #   time at H = 250, B = 0 is found for 3 of 5 seeds only and is longer than the paper's 1.18 s per stage

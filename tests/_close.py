@@ -1,0 +1,17 @@
+"""Comparing a regenerated slice with the committed data across machines.
+
+On the machine that wrote the committed data a regenerated file is byte-identical (the same command
+writes the same file). Another CPU takes other SIMD code paths in numpy, torch and BLAS, which changes
+the last bits of a float: the RL logs then agree to about 1e-6 until the first policy update, and an ELM
+run agrees to float32 through its training, then drifts in its closed-loop run, where even its judged
+outcome can change (notebook 06 counts how often)."""
+import pandas as pd
+
+ATOL = 1e-4
+RTOL = 1e-4
+
+
+def assert_close(new: pd.DataFrame, committed: pd.DataFrame, atol: float = ATOL, rtol: float = RTOL):
+    """The same columns, rows and non-float values; floats within atol + rtol * |committed|."""
+    pd.testing.assert_frame_equal(new.reset_index(drop=True), committed.reset_index(drop=True),
+                                  check_exact=False, atol=atol, rtol=rtol)
