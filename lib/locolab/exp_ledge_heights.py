@@ -3,8 +3,8 @@
 The kinesthetic paper (Sec. III) hopes "to generalize these joint angle trajectories so that they can
 adapt to a wider range of obstacles - ledges at different heights, for example", and leaves it there.
 Here each of the five ledge reference recordings (recorded on the 6 in = 15.24 cm ledge) is replayed,
-unchanged and with its pitch joints (the lifting ones) scaled (a one-number adaptation), on ledges from HEIGHTS_IN[0] to
-HEIGHTS_IN[-1] inches, with the recording experiment's five trial seeds (so the same start-pose, friction
+unchanged and with its pitch joints (the lifting ones) scaled (a one-number adaptation), on ledges
+from HEIGHTS_IN[0] to HEIGHTS_IN[-1] inches, with the recording experiment's five trial seeds (so the same start-pose, friction
 and servo variation as Table I). At 6 in and a scale of 1 the replays are Table I's ledge trials again,
 outcome for outcome (a test checks it). Success as in Table I: the snake touches the ledge and not the
 floor over the last second.
@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import exp_recording, kinesthetic, kinesthetic_log as kl, logs, paths, registry, replay
+from . import exp_recording, kinesthetic_log as kl, logs, paths, registry, replay
 from . import snake_worlds as sw
 from .errors import DataMissing
 from .registry import Experiment
@@ -78,14 +78,7 @@ def scaled_reference(approach: str, pitch_scale: float, root=None) -> tuple[np.n
 def rerecord(approach: str, height_in: float) -> tuple[np.ndarray, np.ndarray, list]:
     """The operator records the approach again on a ledge height_in inches high, as the recording
     experiment does (up to MAX_ATTEMPTS recordings, the same seeds). Returns (t_s, theta_rad, attempts)."""
-    seed = exp_recording._seed(OBSTACLE, approach)
-    attempts = []
-    for n in range(exp_recording.MAX_ATTEMPTS):
-        rec_seed = seed if n == 0 else seed + 50 + n
-        ref, info = kinesthetic.record(OBSTACLE, approach, rec_seed, ledge_height_m=height_in * sw.INCH_M)
-        attempts.append({"seed": rec_seed, "live_success": bool(info["live_success"])})
-        if info["live_success"]:
-            break
+    ref, _, attempts = exp_recording.record_until_up(OBSTACLE, approach, ledge_height_m=height_in * sw.INCH_M)
     return ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy(), attempts
 
 

@@ -45,18 +45,27 @@ def _r(x, nd=5):
     return [round(float(v), nd) for v in np.ravel(x)]
 
 
+def record_until_up(obstacle: str, approach: str, **record_kw):
+    """Record as a person does: again (up to MAX_ATTEMPTS times, seeds _seed, +51, +52) while the slave
+    did not get over during the recording. Returns (reference, info, attempts) of the last recording;
+    record_kw go to kinesthetic.record."""
+    seed = _seed(obstacle, approach)
+    attempts = []
+    for n in range(MAX_ATTEMPTS):
+        rec_seed = seed if n == 0 else seed + 50 + n
+        ref, info = kinesthetic.record(obstacle, approach, rec_seed, **record_kw)
+        attempts.append({"seed": rec_seed, "live_success": bool(info["live_success"])})
+        if info["live_success"]:
+            break
+    return ref, info, attempts
+
+
 def run(task: dict, out) -> dict:
     o, a, seed = task["obstacle"], task["approach"], task["seed"]
     root = out.data.parent.parent
     # like a person, the operator records again (up to MAX_ATTEMPTS times) when the slave did not get
     # over the obstacle during the recording; the replay trials never enter this choice
-    attempts = []
-    for n in range(MAX_ATTEMPTS):
-        rec_seed = seed if n == 0 else seed + 50 + n
-        ref, info = kinesthetic.record(o, a, rec_seed, keep_states=SNAPSHOTS)
-        attempts.append({"seed": rec_seed, "live_success": bool(info["live_success"])})
-        if info["live_success"]:
-            break
+    ref, info, attempts = record_until_up(o, a, keep_states=SNAPSHOTS)
     snaps = [{"t_s": round(t, 2), "master_qpos": _r(qm), "slave_qpos": _r(qs)} for t, qm, qs in info["states"]]
     meta = {"obstacle": o, "approach": a, "seed": seed, "mode": info["mode"], "rate_hz": replay.RATE_HZ,
             "operator_params": op.approach_params(o, a), "phases": info["phases"],
