@@ -1,6 +1,7 @@
 """Both kinesthetic modes: the reference is the encoder stream, and the slave is commanded with it."""
 import locolab  # noqa: F401
 import numpy as np
+import pytest
 
 from locolab import kinesthetic, kinesthetic_log as kl, replay
 
@@ -21,3 +22,8 @@ def test_prerecorded_mode_replays_its_own_recording():
     assert info["mode"] == "pre-recorded"
     n = min(len(ref), len(log))
     assert np.allclose(log[kl.CMD_COLS].to_numpy()[:n], ref[kl.JOINT_COLS].to_numpy()[:n])
+
+
+def test_a_ledge_height_is_refused_for_the_beam():
+    with pytest.raises(ValueError, match="ledge_height_m is for the ledge world"):
+        kinesthetic.record("beam", "flop", 0, ledge_height_m=0.2)

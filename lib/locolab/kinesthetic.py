@@ -55,6 +55,8 @@ def record(obstacle: str, approach: str, seed: int, *, params: dict | None = Non
     """Simultaneous mode. Returns (reference DataFrame, info); info['live_success'] is the outcome of the
     slave during the recording, info['phases'] the operator's phase times. ledge_height_m: record on a
     ledge of this height (m) instead of the stock 6 in one (the operator watches for that height)."""
+    if ledge_height_m is not None and obstacle != "ledge":
+        raise ValueError(f"ledge_height_m is for the ledge world, not {obstacle!r}")
     rng = np.random.default_rng(seed)
     h = sw.LEDGE_HEIGHT_M if ledge_height_m is None else ledge_height_m
     intent = op.Intent(obstacle, approach, params, rng=np.random.default_rng(seed + 1), ledge_height_m=h)
