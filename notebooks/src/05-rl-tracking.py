@@ -421,10 +421,13 @@ e1 = err[err.controller.isin(orig)].drop(columns=["paper_max_err_x_m", "paper_ma
 print(e1.join(paper_err, on="trajectory").round(3).to_string(index=False))
 print(done[done.controller.isin(orig)].round(2).to_string(index=False))
 print(ra.under_paper(orig).to_string())
-whole_1 = ra.whole_path_errors(orig)
-print(whole_1[whole_1.cause == "passed"].round(3).to_string(index=False))
 print(rf.summary().set_index("controller").loc[["ppo-s0", "ppo-s1", "ppo-s2", "ppof-s0", "ppof-s1", "ppof-s2",
                                                 *orig, "los"]].round(3).to_string())
+
+# %%
+# let go on past the reference point (a live re-simulation: see "Does eq. 6's pass rule hide better tracking?")
+whole_1 = ra.whole_path_errors(orig)
+print(whole_1[whole_1.cause == "passed"].round(3).to_string(index=False))
 
 # %% [markdown]
 # The original code's settings do not bring the paper's errors either.
@@ -457,9 +460,14 @@ print(rf.summary().set_index("controller").loc[["ppo-s0", "ppo-s1", "ppo-s2", "p
 # table keep eq. 6 as it is), each of those rollouts is run again with the same policy, letting it go on
 # past the reference point to the end of the path (`ra.whole_path_errors`): are its maximum errors over the
 # whole path below the paper's?
+#
+# These rollouts are simulated anew each time the notebook runs, from the committed models. On a CPU whose
+# floating-point kernels differ from those of the machine that built this notebook, each rollout matches the
+# committed one up to the pass and then drifts. Some whole-path maxima change by up to 2 cm; on the one
+# other CPU we ran, the four runs named below and their values did not change. nbval therefore checks that
+# this cell and the `whole_1` cell above run, not their printed numbers.
 
 # %%
-# NBVAL_CHECK_OUTPUT
 whole = ra.whole_path_errors(runs)
 print(whole[whole.cause == "passed"].round(3).to_string(index=False))
 print(ra.under_paper(runs, whole_path=whole).to_string())
