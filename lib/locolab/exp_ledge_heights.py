@@ -69,8 +69,7 @@ def scaled_reference(approach: str, pitch_scale: float, root=None) -> tuple[np.n
     """(t_s, theta_rad[n, 16]): the ledge reference as recorded (`as_recorded`) with its pitch joints
     (even indices) times pitch_scale, clipped to the joint range (rad)."""
     t, th = as_recorded(*kl.load_reference(OBSTACLE, approach, root))
-    if pitch_scale != 1.0:
-        th[:, 0::2] *= pitch_scale
+    th[:, 0::2] *= pitch_scale
     from .snake_robot import JOINT_RANGE_RAD
     return t, np.clip(th, -JOINT_RANGE_RAD, JOINT_RANGE_RAD)
 
@@ -82,10 +81,10 @@ def rerecord(approach: str, height_in: float) -> tuple[np.ndarray, np.ndarray, l
     return ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy(), attempts
 
 
-def trial(approach: str, pitch_scale: float, height_in: float, k: int, root=None, reference=None) -> dict:
-    """Trial k (1..5) of one approach on a ledge height_in inches high; returns its row. reference:
-    (t_s, theta_rad) to replay instead of the committed recording with its pitch joints scaled."""
-    t, th = reference if reference is not None else scaled_reference(approach, pitch_scale, root)
+def trial(approach: str, pitch_scale: float, height_in: float, k: int, reference) -> dict:
+    """Trial k (1..5) of one approach on a ledge height_in inches high, replaying reference (t_s,
+    theta_rad); returns its row."""
+    t, th = reference
     duration = float(t[-1]) + 1.0 / replay.RATE_HZ       # as the recording experiment replays it
     model = sw.ledge_model(height_in * sw.INCH_M)
     seed = exp_recording.trial_seed(OBSTACLE, approach, k)
@@ -108,10 +107,11 @@ def run(task: dict, out) -> dict:
         for h in task["heights_in"]:
             t, th, attempts = rerecord(a, h)
             recordings[f"{h:g}"] = {"attempts": attempts, "duration_s": float(t[-1])}
-            rows += [trial(a, 1.0, h, k, reference=(t, th)) for k in range(1, task["trials"] + 1)]
+            rows += [trial(a, 1.0, h, k, (t, th)) for k in range(1, task["trials"] + 1)]
         meta = {"variant": RERECORDED, "pitch_scale": 1.0, "recordings": recordings, "units": units}
     else:
-        rows = [trial(a, s, h, k) for h in task["heights_in"] for k in range(1, task["trials"] + 1)]
+        ref = scaled_reference(a, s)          # read once per task, not per trial
+        rows = [trial(a, s, h, k, ref) for h in task["heights_in"] for k in range(1, task["trials"] + 1)]
         meta = {"reference": f"data/recording/reference/{OBSTACLE}-{a}.parquet", "pitch_scale": s, "units": units}
     logs.write_table(pd.DataFrame(rows), path, metadata=meta)
     return {"files": [path], "successes": sum(r["success"] for r in rows)}

@@ -54,7 +54,7 @@ def _check_names(obstacle, approach):
         raise ValueError(f"unknown approach {approach!r} (known: {', '.join(APPROACHES)})")
 
 
-def _check_exact(df: pd.DataFrame, path, field: str, found: list, want: list, what: str) -> None:
+def _check_exact(path, field: str, found: list, want: list, what: str) -> None:
     """The columns `found` (of one kind) must be exactly `want`; else LogError naming the missing or extra ones."""
     if sorted(found) != sorted(want):
         extra = sorted(set(found) - set(want))
@@ -67,13 +67,13 @@ def check_joint_count(df: pd.DataFrame, path, prefix: str) -> None:
     """Exactly N_JOINTS columns named prefix_00 .. prefix_15, no more, no fewer."""
     found = [c for c in df.columns if c.startswith(prefix + "_") and c[len(prefix) + 1:].isdigit()]
     want = [f"{prefix}_{k:02d}" for k in range(N_JOINTS)]
-    _check_exact(df, path, prefix, found, want, f"{N_JOINTS} joints {want[0]}..{want[-1]}")
+    _check_exact(path, prefix, found, want, f"{N_JOINTS} joints {want[0]}..{want[-1]}")
 
 
 def check_accelerometers(df: pd.DataFrame, path) -> None:
     """Exactly the columns acc_00_x .. acc_15_z, one x, y, z triple per module, no more, no fewer."""
     found = [c for c in df.columns if c.startswith("acc_")]
-    _check_exact(df, path, "acc", found, ACC_COLS,
+    _check_exact(path, "acc", found, ACC_COLS,
                  f"{N_JOINTS} modules {ACC_COLS[0]}..{ACC_COLS[-1]} ({len(ACC_COLS)} columns)")
 
 
