@@ -6,7 +6,9 @@ robot's bus); each servo moves its set point toward the latest command no faster
 limit, after a small latency, and its position loop is force-limited at the torque limit.
 
 Trial-to-trial variation (seeded, `variation(seed)`), the kinds the real robot meets:
-- start pose: head offset dx, dy ~ U(-1, 1) cm, heading ~ U(-3, 3) deg;
+- start pose: heading ~ U(-3, 3) deg, turned about the body's middle; the body's nearest point
+  START_GAP_M + dx from the obstacle's near face, dx ~ U(-1, 1) cm (so 2 to 4 cm, never inside it);
+  along the face dy ~ U(-1, 1) cm;
 - friction: every surface's sliding friction scaled by ~ U(0.85, 1.15);
 - servo response: position gain scaled by ~ U(0.85, 1.15), command latency ~ U(0, 50) ms.
 
@@ -49,6 +51,22 @@ def variation(seed: int | None) -> dict:
             "latency_s": float(rng.uniform(0, v["latency_s"]))}
 
 
+def start_head_xy(obstacle: str, dx_m: float, dy_m: float, yaw_deg: float) -> tuple[float, float]:
+    """Head position (m) of a start pose turned by yaw_deg about the body's middle, then placed so that
+    the body's nearest point to the near face is dx_m closer than in the common start pose (and dy_m
+    along the face). Turning about the head instead would swing the tail by up to L sin 3 deg = 5.4 cm,
+    more than the 3 cm gap: the tail would start inside the obstacle."""
+    x0, y0, _ = sw.start_head_pos(obstacle)
+    half = sr.N_MODULES * sr.MODULE_LENGTH_M / 2          # head tip to the body's middle, along its axis
+    yaw = sw.START_YAW_RAD + math.radians(yaw_deg)
+    tail = (-math.cos(yaw), -math.sin(yaw))                 # unit vector from the head toward the tail
+    tail0 = (-math.cos(sw.START_YAW_RAD), -math.sin(sw.START_YAW_RAD))
+    cx, cy = x0 + half * tail0[0], y0 + half * tail0[1]     # the common pose's middle
+    # the axis's ends are at cx -+ half * tail_x; the nearest one to the face (+x) keeps the gap
+    cx += dx_m - half * abs(tail[0] - tail0[0])
+    return cx - half * tail[0], cy + dy_m - half * tail[1]
+
+
 class Slave:
     """The slave snake in an obstacle world, with servo model, variation and 20 Hz logging."""
 
@@ -78,8 +96,8 @@ class Slave:
 
     def _set_start(self):
         d, v = self.data, self.var
-        x0, y0, z0 = sw.start_head_pos(self.obstacle)
-        d.qpos[0:3] = [x0 + v["dx_m"], y0 + v["dy_m"], z0]
+        x, y = start_head_xy(self.obstacle, v["dx_m"], v["dy_m"], v["yaw_deg"])
+        d.qpos[0:3] = [x, y, sw.start_head_pos(self.obstacle)[2]]
         yaw = sw.START_YAW_RAD + math.radians(v["yaw_deg"])
         d.qpos[3:7] = [math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)]
         self.mj.mj_forward(self.model, d)

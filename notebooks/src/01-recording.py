@@ -116,7 +116,9 @@ if fig is not None:
 # did not hold on the trials (beam roll: 6/6 in tuning, 2/5 in the trials): a candidate must get over
 # in 7 of 8 seeded replays of its direct run (A) before it is recorded by 3 operator seeds, each live
 # run and 2 replays counting (B, of 9); a roll must also turn the body at least 3 times about its own
-# axis, and a beam run does not count if the snake went round the beam's end.
+# axis, and a beam run does not count if the snake went round the beam's end. The scores below were
+# earned with the earlier start-pose variation (heading turned about the head, see *Replay trials*); the
+# search is not re-run, so they stand as found.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -149,11 +151,16 @@ print(refs.to_string(index=False))
 # ## Replay trials
 #
 # Each reference is replayed five times on the slave, each trial with seeded variation of the kinds
-# the real robot meets: start pose (head offset ±1 cm in x and y, heading ±3°), friction of every surface
-# (×0.85–1.15), servo response (position gain ×0.85–1.15, command latency 0–50 ms). The trial logs hold
+# the real robot meets: start pose (heading ±3°, turned about the body's middle; the body's nearest point
+# 3 ± 1 cm from the face, ±1 cm along it), friction of every surface (×0.85–1.15), servo response (position gain ×0.85–1.15, command latency 0–50 ms). The trial logs hold
 # time, commands, joint feedback and every module's accelerometer at 20 Hz, each row the mean over the
 # 50 ms before it (the first row, which has no period before it, holds the mean over the first one; it
 # used to log the start state's sensor value, about 0: the snake is set down 1 mm above the floor).
+# Until this version the heading was turned about the head, which swings the 1 m body's tail by up to
+# 5.4 cm, more than the 3 cm gap: six of the 50 trials started with the tail up to 1.7 cm inside the
+# obstacle, pushed out by the contact solver in the first step. The trials are re-run with the body's
+# middle as the pivot (`replay.start_head_xy`; a test checks that no trial starts in contact with the
+# obstacle); Table I's total stayed 37/50 (beam head-to-tail 4 → 5, ledge flop 5 → 4).
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -281,7 +288,7 @@ print(f"data/recording: {size_mb:.0f} MB (budget 60 MB)")
 #   from the text.
 # - **Fragile climbs.** The
 #   ledge climbs are dynamic (the body is flung up within a few seconds) and fragile: ledge flop's first
-#   recording failed live, its second replays 5/5; two ledge approaches whose tuning scores were 0 gave
+#   recording failed live, its second replays 4/5; two ledge approaches whose tuning scores were 0 gave
 #   recordings that replay 4/5. How well a recording replays depends on the recording as much as on
 #   the approach.
 # - **Start pose.** The paper shows its start poses only in photographs; we put the snake alongside the

@@ -82,7 +82,7 @@ print(rt.reference_speed_frame().round(2).to_string(index=False))
 # So in our simulation a 10× replay is not "no issue": at 5× and 10× the commanded joint speeds are several
 # times what the servos can follow, and nothing climbs except one of the five 10× beam rolls — a roll that
 # fails at 1× and 2×, so more likely a lucky end state than a working climb. At 2× the quasi-static beam
-# climbs still work, although their fastest moments already exceed the limit, while the dynamic ledge
+# climbs still work (beam head to tail 3/5, the others 5/5), although their fastest moments already exceed the limit, while the dynamic ledge
 # climbs fail — except ledge pinch, the one recording whose 99th-percentile joint speed stays under the
 # limit at 2×. That is a correlation over ten recordings, not a proof of the cause: the beam climbs pass
 # the limit at 2× as well and still get over. The paper's remark may mean that its software pipeline handled 10×, or
@@ -140,18 +140,18 @@ print(rec.pivot(index="height_in", columns="approach", values="live_success").to
 # %% [markdown]
 # What the heights show (the table and the figure above; "climbs" means at least 4 of 5 trials):
 # - **A recording transfers over a band of heights, mostly below the one it was made on.** Unchanged,
-#   flop climbs every ledge from 3 to 6 in, head to tail 3 to 6.5 in, pinch 3 to 7.5 in. Tail to head,
+#   flop climbs every ledge from 3 to 6 in, head to tail 3 to 7 in, pinch 3 to 7.5 in. Tail to head,
 #   the least robust recording, climbs only at 6 and 6.5 in, so a lower ledge is not always easier for a
 #   motion tuned to a higher one. Nothing climbs 8.5 in or more, and roll climbs nothing.
 # - **One number of adaptation helps some motions and ruins others.** Scaling the lift moves the ceiling for
-#   two approaches: flop with its pitch angles × 1.1 climbs up to 7.5 in, and pinch × 0.9 climbs 8 in
+#   two approaches: flop with its pitch angles × 1.1 climbs up to 7 in, and pinch × 0.9 climbs 8 in
 #   (5/5), the highest ledge any replay climbs. No scale helps across the board. Pinch × 1.25 fails even
 #   the 3 in ledge (0/5), and × 0.8 ruins flop and head to tail. So the lift is a per-approach, per-height
 #   parameter that has to be searched, as the paper's proposed optimization would; it is not a gain that
 #   follows the height.
 # - **Re-recording with the same intent does not raise the ceiling.** Recorded anew on each height, the
 #   operator's motions climb about the same band as the 6 in recording replayed unchanged: pinch up to
-#   7.5 in, head to tail and tail to head 6.5 in, flop 6 in. Flop dips at 5 to 5.5 in (2/5, 1/5): there
+#   7.5 in, head to tail 7 in, tail to head 6.5 in, flop 6 in. Flop dips at 5 to 5.5 in (1/5, 0/5): there
 #   the new recording gets the slave up live, but its replays mostly fail. From 8 in (7.5 in for flop and tail to head) no recording gets
 #   the slave up live, even after three tries. What limits the height is the intent, the shapes the
 #   search of notebook 01 tuned on the 6 in ledge, not the recording of it. A higher ledge needs a new
@@ -162,19 +162,79 @@ print(rec.pivot(index="height_in", columns="approach", values="live_success").to
 #   for trial. With 5 trials per cell, a count at a band's edge is a coarse estimate.
 
 # %% [markdown]
+# ## Beyond the paper: how far from the start pose does a recording still climb?
+# The paper's future work (Sec. VI) is to optimise the reduced trajectories "to improve robustness …
+# (especially with respect to initial position relative to the obstacle)". Before one optimises, one
+# needs to know how robust they are. `python -m locolab regenerate start-offsets` replays every recording
+# (`original`, the stream as recorded) and its refined reduction (`refined`, Table II's last column) from
+# start poses moved away from the common one: the body's nearest point 1 to 12 cm from the face (the
+# common pose: 3 cm), and the body turned by ±5, ±10 and ±20° about its middle at the 3 cm gap (+: the
+# head end nearer the face). Each condition uses Table I's five trial seeds, whose own variation (±1 cm,
+# ±3°, friction, servo) comes on top, so the common pose is Table I and Table II again, trial for trial
+# (`tests/test_exp_start_offsets.py`). `gaps_4of5_cm` and `yaws_4of5_deg` give the unbroken range around
+# the common pose in which at least 4 of 5 trials climb ("-": not even the common pose does).
+
+# %%
+from locolab import exp_start_offsets as so
+st = tables.build("start-offsets")
+tables.save(st, "start-offsets");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print("successes/trials per start gap (cm, heading 0) and heading (deg, gap 3 cm)")
+print(st.to_string(index=False))
+
+# %%
+fig = so.plot_offsets(variant="original")
+figures.save(fig, "03-start-offsets-original");
+
+# %%
+fig = so.plot_offsets(variant="refined")
+figures.save(fig, "03-start-offsets-refined");
+
+# %% [markdown]
+# What the start poses show:
+# - **On the beam the climbs hardly care where the snake is put down.** The four beam climbs that work
+#   get over in at least 4 of 5 trials from nearly every start pose tried (65 to 69 of 70 replays each):
+#   flop from 1 to 9 cm (2/5 at 12 cm), head to tail from 3 to 12 cm (3/5 at 2 cm, 4/5 at 1 cm), tail to
+#   head and pinch from 1 to 12 cm, and all of them at every heading from −20 to +20°, except pinch turned
+#   +20° (head end nearer the face: 0/5). Quasi-static crawling forgives a misplaced start.
+# - **On the ledge the dynamic climbs want their start pose.** Ledge flop climbs at 4 of 5 only from 1 to
+#   3 cm and straight (2/5 at −5°, 3/5 at +5°; 21 of 70 replays in all). Head to tail does not mind the
+#   gap (4/5 at every gap but 5 cm, 3/5) but does mind the heading: 4/5 from −10 to +5°, 0/5 at ±20°. Tail
+#   to head climbs at 4 of 5 at the common pose but not at 1, 2 or 4 cm (3/5), then 5/5 at 5 and 7 cm,
+#   2/5 at 9 cm and 5/5 at 12 cm: its success is no smooth function of the start, so no single tolerance
+#   describes it. Ledge pinch, the one ledge climb that is not a throw, climbs 70 of 70: from
+#   every gap and heading, recorded and refined.
+# - **Rolls climb from no start pose**, on either obstacle, recorded or refined (0 of 280): moving the snake
+#   nearer, farther or turned does not get round the wheel bound of notebook 01.
+# - **The refined reductions trade robustness differently.** On the beam they are about as robust as the
+#   recordings (pinch refined climbs at +20° too, 5/5; tail to head refined fails there, 0/5). On the ledge
+#   refined head to tail climbs from no start pose (0 of 70) and refined tail to head in 28 of 70, but
+#   refined flop, weaker than the recording at the common pose (3/5 against 4/5), climbs more often away
+#   from it (37 of 70 against 21; 5/5 at 9 cm). A reduction's score at one start pose says little about
+#   its robustness.
+# - So the optimisation the paper proposes has most to gain on the ledge, and the start pose is a
+#   parameter it must include. With 5 trials per cell, a 3/5 beside cells of 5/5 is within the noise of
+#   the count; the totals over 70 replays are the firmer numbers.
+
+# %% [markdown]
 # ## What we find
 # On the beam, where the motions are slow and quasi-static, the reductions replay as well as the originals
 # (beam flop 5/5 original, 4/5 reduced, 5/5 refined; the paper: 4/5, 5/5, 5/5). On the ledge our climbs are
 # dynamic: the snake throws its front up and the timing of that throw matters, and the reductions, within
-# 0.004 rad² per joint, lose it — ledge flop falls from 5/5 to 0/5 (reduced) and 3/5 (refined), ledge head to
-# tail from 4/5 to 1/5 and 0/5. So the paper's "no decrease in success" does not carry over to these climbs,
+# 0.004 rad² per joint, lose it — ledge flop falls from 4/5 to 0/5 (reduced) and 3/5 (refined), ledge head to
+# tail from 4/5 to 0/5 and 0/5. So the paper's "no decrease in success" does not carry over to these climbs,
 # and a refined reduction, though closer in the mean-squared sense (notebook 02), is not always the one
 # whose end pose is closer (Fig 5 above). Ledge pinch, which climbs since the stricter operator search
 # of notebook 01 (5/5), is the exception on the ledge: its reductions climb 5/5 and 5/5 as well. The
 # rolls, which never get over their obstacle in notebook 01, do not climb reduced either.
 # Beyond the paper, on ledges of other heights: the recordings climb a band of heights, mostly below
 # the 6 in they were made on, up to 7.5 in for pinch. One lift scale extends that band to 8 in for pinch,
-# but not for every approach. Recording again with the same intent does not raise the ceiling.
+# but not for every approach. Recording again with the same intent does not raise the ceiling. From
+# other start poses: the beam climbs forgive a start 1 to 12 cm from the face and turned up to ±20°; the
+# ledge throws do not (flop wants the common gap and heading, head to tail the heading, tail to head's
+# outcome jumps from one gap to the next), and ledge pinch climbs from every start pose tried.
 #
 # ## What differs from the paper, and why
 # - Our recordings come from a simulated operator on a simulated master (notebook 01), so their "noise" is
