@@ -75,3 +75,9 @@ def test_gap_and_heading_conditions_include_the_common_pose_once():
     c = so.conditions()
     assert c.count((so.NOMINAL_GAP_CM, 0.0)) == 1 and len(set(c)) == len(c)
     assert so.NOMINAL_GAP_CM == pytest.approx(sw.START_GAP_M * 100)
+
+
+def test_load_without_data_names_the_command(tmp_path):
+    from locolab.errors import DataMissing
+    with pytest.raises(DataMissing, match="regenerate start-offsets"):
+        so.load(tmp_path)

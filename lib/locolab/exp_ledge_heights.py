@@ -27,7 +27,6 @@ import pandas as pd
 
 from . import exp_recording, kinesthetic_log as kl, logs, paths, registry, replay
 from . import snake_worlds as sw
-from .errors import DataMissing
 from .registry import Experiment
 
 NAME = "ledge-heights"
@@ -125,10 +124,7 @@ registry.experiment(Experiment(
 
 def load(root=None) -> pd.DataFrame:
     """Every replay, one row per (approach, pitch scale, height, trial)."""
-    folder = (paths.REPO if root is None else root) / "data" / NAME
-    files = sorted(folder.glob("*.parquet"))
-    if not files:
-        raise DataMissing(f"{folder} has no replays: run `python -m locolab regenerate {NAME} --workers 2`")
+    files = logs.experiment_files(NAME, root)
     cols = ["approach", "pitch_scale", "height_in", "trial", "seed", "success"]
     # the variant is in each file's metadata (the replays of the 6 in recording carry none)
     return pd.concat([logs.read_table(f, cols).assign(variant=logs.read_metadata(f).get("variant", REPLAYED))

@@ -10,9 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import exp_recording, exp_reduction, kinesthetic_log as kl, logs, paper, paths, registry, replay
+from . import exp_recording, exp_reduction, kinesthetic_log as kl, logs, paper, registry, replay
 from . import snake_worlds as sw
-from .errors import DataMissing
 from .registry import Experiment
 
 NAME = "reduced-trials"
@@ -75,10 +74,7 @@ registry.experiment(Experiment(
 def load(root=None) -> pd.DataFrame:
     """Every reduced-trial replay, with the original replays (from the recording experiment) as variant
     'original'; one row per (obstacle, approach, variant, trial)."""
-    folder = (paths.REPO if root is None else root) / "data" / NAME
-    files = sorted(folder.glob("*.parquet"))
-    if not files:
-        raise DataMissing(f"{folder} has no replays: run `python -m locolab regenerate {NAME}`")
+    files = logs.experiment_files(NAME, root)
     reduced = pd.concat([logs.read_table(f, ["obstacle", "approach", "variant", "trial", "success"]) for f in files])
     orig = kl.load_summary(root)[["obstacle", "approach", "trial", "seed", "success"]].assign(variant="original")
     out = pd.concat([orig, reduced[orig.columns.tolist() + [c for c in reduced.columns if c not in orig.columns]]],

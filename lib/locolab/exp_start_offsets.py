@@ -19,12 +19,10 @@ data/start-offsets/<obstacle>-<approach>.parquet, one row per variant, condition
 """
 from __future__ import annotations
 
-import numpy as np
 import pandas as pd
 
-from . import exp_ledge_heights, exp_recording, exp_reduction, kinesthetic_log as kl, logs, paths, registry, replay
+from . import exp_ledge_heights, exp_recording, exp_reduction, kinesthetic_log as kl, logs, registry, replay
 from . import snake_worlds as sw
-from .errors import DataMissing
 from .registry import Experiment
 
 NAME = "start-offsets"
@@ -104,10 +102,7 @@ registry.experiment(Experiment(
 
 def load(root=None) -> pd.DataFrame:
     """Every replay, one row per (obstacle, approach, variant, gap, heading, trial)."""
-    folder = (paths.REPO if root is None else root) / "data" / NAME
-    files = sorted(folder.glob("*.parquet"))
-    if not files:
-        raise DataMissing(f"{folder} has no replays: run `python -m locolab regenerate {NAME} --workers 2`")
+    files = logs.experiment_files(NAME, root)
     cols = ["obstacle", "approach", "variant", "gap_cm", "yaw_deg", "trial", "seed", "success"]
     return pd.concat([logs.read_table(f, cols)[cols] for f in files], ignore_index=True)
 

@@ -13,7 +13,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .errors import LogError
+from .errors import DataMissing, LogError
 
 
 def write_table(df: pd.DataFrame, path: Path, metadata: Mapping | None = None) -> Path:
@@ -87,3 +87,14 @@ def check_frame(df: pd.DataFrame, path, columns: Iterable[str] | None = None, *,
         if (d <= 0).any():
             i = int(np.argmax(d <= 0)) + 1
             raise LogError(path, increasing, f"not strictly increasing at row {i} ({t[i - 1]} -> {t[i]})")
+
+
+def experiment_files(name: str, root: Path | None = None) -> list[Path]:
+    """The parquet files in data/<name>/ of the repository (or of root), sorted; DataMissing, naming the
+    command that writes them, if there are none."""
+    from . import paths
+    folder = (paths.REPO if root is None else Path(root)) / "data" / name
+    files = sorted(folder.glob("*.parquet"))
+    if not files:
+        raise DataMissing(f"{folder} has no replays: run `python -m locolab regenerate {name} --workers 2`")
+    return files

@@ -19,6 +19,7 @@ PLUGINS = (
     "locolab.exp_reduced_trials",
     "locolab.exp_ledge_heights",
     "locolab.exp_start_offsets",
+    "locolab.exp_robust_lift",
     "locolab.exp_rl",
     "locolab.exp_rl_friction",
     "locolab.exp_elm",

@@ -60,9 +60,10 @@ def start_head_xy(obstacle: str, dx_m: float, dy_m: float, yaw_deg: float) -> tu
     half = sr.N_MODULES * sr.MODULE_LENGTH_M / 2          # head tip to the body's middle, along its axis
     yaw = sw.START_YAW_RAD + math.radians(yaw_deg)
     tail = (-math.cos(yaw), -math.sin(yaw))                 # unit vector from the head toward the tail
-    tail0 = (-math.cos(sw.START_YAW_RAD), -math.sin(sw.START_YAW_RAD))
+    tail0 = (-math.cos(sw.START_YAW_RAD), -math.sin(sw.START_YAW_RAD))   # the common pose: along +y
     cx, cy = x0 + half * tail0[0], y0 + half * tail0[1]     # the common pose's middle
-    # the axis's ends are at cx -+ half * tail_x; the nearest one to the face (+x) keeps the gap
+    # the axis's ends are at cx -+ half * tail_x; the one nearer the face (+x) keeps the gap (tail0's
+    # x is 0 up to rounding; it stays in the sum because the committed trials were computed so)
     cx += dx_m - half * abs(tail[0] - tail0[0])
     return cx - half * tail[0], cy + dy_m - half * tail[1]
 

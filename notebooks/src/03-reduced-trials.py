@@ -219,6 +219,45 @@ figures.save(fig, "03-start-offsets-refined");
 #   the count; the totals over 70 replays are the firmer numbers.
 
 # %% [markdown]
+# ## Beyond the paper: buying robustness with one optimised number
+# The paper proposes to optimise the reduced parameters for robustness to the start pose; the smallest
+# such optimisation is a grid search over one number. `python -m locolab regenerate robust-lift` takes
+# the three ledge throws (flop, head to tail, tail to head: the fragile rows above) and searches their
+# lift scale (every pitch joint's angle times 0.9 to 1.3, as for the ledge heights), scoring each scale
+# by its successes over all 14 start poses above on 3 tuning seeds that no committed trial uses. The best
+# scale (ties: the one nearest 1) is then replayed from the same 14 start poses with Table I's five seeds,
+# beside the recording's own row of the table above.
+
+# %%
+from locolab import exp_robust_lift as rlift
+lift = tables.build("robust-lift")
+tables.save(lift, "robust-lift");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print("tuning: successes over 14 start poses x 3 tuning seeds per lift scale; then the chosen scale and the")
+print("recording on Table I's seeds: at the common pose and over all 14 start poses")
+print(lift.to_string(index=False))
+
+# %%
+fig = rlift.plot_lift()
+figures.save(fig, "03-robust-lift");
+
+# %% [markdown]
+# What one optimised number buys:
+# - **Flop: more than twice as robust.** The search picks a lift of × 1.2 (31 of 42 tuning replays,
+#   against 16 for the recording). On Table I's seeds it climbs from 49 of the 70 start poses × trials,
+#   against the recording's 21, and 5/5 at the common pose (recording 4/5): at least 4 of 5 from 3 to 9 cm
+#   and from −10 to +5°, where the recording managed only 1 to 3 cm and 0°. It still fails at ±20° (0/5) and
+#   is uneven at 2 cm (2/5).
+# - **Head to tail and tail to head: the recording is already the best.** For both, × 1 wins the tuning (25
+#   and 42 of 42), so the optimisation changes nothing. One number does not fix every motion; what limits
+#   these two is not how high they lift.
+# - The tuning seeds are few (3 per start pose) and kinder than the trials: tail to head scores 42/42 in
+#   tuning and 56/70 on Table I's seeds. The choice was made on the tuning seeds alone and the Table I
+#   seeds only judge it, so the flop gain is not fitted to the trials it is measured on.
+
+# %% [markdown]
 # ## What we find
 # On the beam, where the motions are slow and quasi-static, the reductions replay as well as the originals
 # (beam flop 5/5 original, 4/5 reduced, 5/5 refined; the paper: 4/5, 5/5, 5/5). On the ledge our climbs are
@@ -234,7 +273,9 @@ figures.save(fig, "03-start-offsets-refined");
 # but not for every approach. Recording again with the same intent does not raise the ceiling. From
 # other start poses: the beam climbs forgive a start 1 to 12 cm from the face and turned up to ±20°; the
 # ledge throws do not (flop wants the common gap and heading, head to tail the heading, tail to head's
-# outcome jumps from one gap to the next), and ledge pinch climbs from every start pose tried.
+# outcome jumps from one gap to the next), and ledge pinch climbs from every start pose tried. One
+# optimised number, the lift scale searched on tuning seeds, makes ledge flop climb from 49 of 70 start
+# poses × trials instead of 21; for the other two ledge throws the recording's own scale is the best.
 #
 # ## What differs from the paper, and why
 # - Our recordings come from a simulated operator on a simulated master (notebook 01), so their "noise" is
