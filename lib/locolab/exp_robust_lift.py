@@ -50,6 +50,7 @@ def choose(scores: dict) -> float:
 
 
 def _replay(approach, fn, duration, scale, gap, yaw, phase, k, seed) -> dict:
+    """One ledge replay of fn from start pose (gap cm, yaw deg) with trial seed `seed`; its row."""
     _, ok, info = replay.replay_trial(OBSTACLE, fn, duration, seed, var=so.offset_variation(seed, gap, yaw), log=False)
     return {"approach": approach, "phase": phase, "pitch_scale": float(scale), "gap_cm": float(gap),
             "yaw_deg": float(yaw), "trial": k, "seed": seed, "success": bool(ok), "max_x_m": info["max_x_m"]}
@@ -113,15 +114,21 @@ def lift_table(root=None) -> pd.DataFrame:
         ch = g[g.phase == "chosen"]
         row["chosen_scale"] = float(ch.pitch_scale.iloc[0])
         rec = off[off.approach == a]
-        nominal = lambda d: d[(d.gap_cm == so.NOMINAL_GAP_CM) & (d.yaw_deg == 0)]  # noqa: E731
-        row["recording_common"] = f"{int(nominal(rec).success.sum())}/{len(nominal(rec))}"
-        row["chosen_common"] = f"{int(nominal(ch).success.sum())}/{len(nominal(ch))}"
-        row["recording_all"] = f"{int(rec.success.sum())}/{len(rec)}"
-        row["chosen_all"] = f"{int(ch.success.sum())}/{len(ch)}"
+        row["recording_common"], row["chosen_common"] = _count(_common(rec)), _count(_common(ch))
+        row["recording_all"], row["chosen_all"] = _count(rec), _count(ch)
         row["chosen_gaps_4of5_cm"] = _range(ch, "gap_cm", "yaw_deg", 0.0, so.NOMINAL_GAP_CM)
         row["chosen_yaws_4of5_deg"] = _range(ch, "yaw_deg", "gap_cm", so.NOMINAL_GAP_CM, 0.0)
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _common(d: pd.DataFrame) -> pd.DataFrame:
+    """The rows at the common start pose (3 cm, heading 0)."""
+    return d[(d.gap_cm == so.NOMINAL_GAP_CM) & (d.yaw_deg == 0)]
+
+
+def _count(d: pd.DataFrame) -> str:
+    return f"{int(d.success.sum())}/{len(d)}"
 
 
 def _range(d: pd.DataFrame, col: str, other: str, other_value: float, nominal: float) -> str:

@@ -68,6 +68,7 @@ def offset_variation(seed: int, gap_cm: float, yaw_deg: float) -> dict:
 
 def trial(obstacle: str, approach: str, variant: str, fn, duration_s: float, gap_cm: float, yaw_deg: float,
           k: int) -> dict:
+    """Trial k (1..5, Table I's seed) of one variant from start pose (gap_cm, yaw_deg); its row."""
     seed = exp_recording.trial_seed(obstacle, approach, k)
     _, ok, info = replay.replay_trial(obstacle, fn, duration_s, seed, var=offset_variation(seed, gap_cm, yaw_deg),
                                       log=False, keep_states=1)
