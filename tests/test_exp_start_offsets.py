@@ -81,3 +81,14 @@ def test_load_without_data_names_the_command(tmp_path):
     from locolab.errors import DataMissing
     with pytest.raises(DataMissing, match="regenerate start-offsets"):
         so.load(tmp_path)
+
+
+def test_final_poses_titles_follow_the_committed_outcomes():
+    fig = so.final_poses("ledge", "flop", [3.0, 9.0])
+    if fig is None:
+        pytest.skip("no offscreen GL")
+    df = so.load()
+    want = [bool(df[(df.obstacle == "ledge") & (df.approach == "flop") & (df.variant == "original") & (df.gap_cm == g)
+                    & (df.yaw_deg == 0) & (df.trial == 1)].success.iloc[0]) for g in (3.0, 9.0)]
+    titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
+    assert [t.endswith("success") for t in titles] == want and len(titles) == 2

@@ -193,6 +193,15 @@ fig = so.plot_offsets(variant="refined")
 figures.save(fig, "03-start-offsets-refined");
 
 # %% [markdown]
+# Final poses of trial 1 of ledge flop (the recording) put down 1, 3, 5 and 9 cm from the face. From 5 cm
+# on, the throw lands the front on the ledge but leaves the rear on the floor against the face:
+
+# %%
+fig = so.final_poses("ledge", "flop", [1.0, 3.0, 5.0, 9.0])
+if fig is not None:
+    figures.save(fig, "03-start-offsets-ledge-flop");
+
+# %% [markdown]
 # What the start poses show:
 # - **On the beam the climbs hardly care where the snake is put down.** The four beam climbs that work
 #   get over in at least 4 of 5 trials from nearly every start pose tried (65 to 69 of 70 replays each):
