@@ -152,9 +152,10 @@ print(refs.to_string(index=False))
 #
 # Each reference is replayed five times on the slave, each trial with seeded variation of the kinds
 # the real robot meets: start pose (heading ±3°, turned about the body's middle; the body's nearest point
-# 3 ± 1 cm from the face, ±1 cm along it), friction of every surface (×0.85–1.15), servo response (position gain ×0.85–1.15, command latency 0–50 ms). The trial logs hold
-# time, commands, joint feedback and every module's accelerometer at 20 Hz, each row the mean over the
-# 50 ms before it (the first row, which has no period before it, holds the mean over the first one; it
+# 3 ± 1 cm from the face, ±1 cm along it), friction of every surface (×0.85–1.15), servo response
+# (position gain ×0.85–1.15, command latency 0–50 ms). The trial logs hold time, commands, joint
+# feedback and every module's accelerometer at 20 Hz, each row the mean over the 50 ms before it (the
+# first row, which has no period before it, holds the mean over the first one; it
 # used to log the start state's sensor value, about 0: the snake is set down 1 mm above the floor).
 # Until this version the heading was turned about the head, which swings the 1 m body's tail by up to
 # 5.4 cm, more than the 3 cm gap: six of the 50 trials started with the tail up to 1.7 cm inside the
