@@ -13,11 +13,11 @@ def test_slice_regenerates_committed_rows(tmp_path):
     out = outputs_for(so.NAME, False, tmp_path)
     out.data.mkdir(parents=True)
     task = {**next(t for t in so.tasks(False) if t["id"] == "ledge-pinch"), "conditions": [[7.0, 0.0], [3.0, -10.0]],
-            "variants": ["refined"], "trials": 1}
+            "variants": ["original", "refined"], "trials": 1}
     so.run(task, out)
     fresh = logs.read_table(out.data / "ledge-pinch.parquet")
     committed = logs.read_table(paths.DATA / so.NAME / "ledge-pinch.parquet")
-    want = committed[(committed.variant == "refined") & (committed.trial == 1)
+    want = committed[(committed.trial == 1)
                      & (((committed.gap_cm == 7) & (committed.yaw_deg == 0))
                         | ((committed.gap_cm == 3) & (committed.yaw_deg == -10)))].reset_index(drop=True)
     pd.testing.assert_frame_equal(fresh, want)
@@ -68,7 +68,7 @@ def test_tolerated_range_is_contiguous_around_the_nominal():
 
 def test_bad_variant_is_refused():
     with pytest.raises(ValueError, match="variant"):
-        so.command("beam", "flop", "reduced-twice")
+        so.command("beam", "flop", "reduced-twice", None)
 
 
 def test_gap_and_heading_conditions_include_the_common_pose_once():

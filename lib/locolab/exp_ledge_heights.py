@@ -64,13 +64,18 @@ def as_recorded(t_s: np.ndarray, theta_rad: np.ndarray) -> tuple[np.ndarray, np.
     return np.round(t_s, 4), np.round(theta_rad / res) * res
 
 
-def scaled_reference(approach: str, pitch_scale: float, root=None) -> tuple[np.ndarray, np.ndarray]:
-    """(t_s, theta_rad[n, 16]): the ledge reference as recorded (`as_recorded`) with its pitch joints
-    (even indices) times pitch_scale, clipped to the joint range (rad)."""
-    t, th = as_recorded(*kl.load_reference(OBSTACLE, approach, root))
-    th[:, 0::2] *= pitch_scale
+def scale_pitch(t_s: np.ndarray, theta_rad: np.ndarray, pitch_scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """(t_s, a copy of theta_rad[n, 16] with its pitch joints (even indices) times pitch_scale, clipped to
+    the joint range (rad))."""
     from .snake_robot import JOINT_RANGE_RAD
-    return t, np.clip(th, -JOINT_RANGE_RAD, JOINT_RANGE_RAD)
+    th = theta_rad.copy()
+    th[:, 0::2] *= pitch_scale
+    return t_s, np.clip(th, -JOINT_RANGE_RAD, JOINT_RANGE_RAD)
+
+
+def scaled_reference(approach: str, pitch_scale: float, root=None) -> tuple[np.ndarray, np.ndarray]:
+    """(t_s, theta_rad[n, 16]): the ledge reference as recorded (`as_recorded`), `scale_pitch`ed."""
+    return scale_pitch(*as_recorded(*kl.load_reference(OBSTACLE, approach, root)), pitch_scale)
 
 
 def rerecord(approach: str, height_in: float) -> tuple[np.ndarray, np.ndarray, list]:
@@ -84,7 +89,7 @@ def trial(approach: str, pitch_scale: float, height_in: float, k: int, reference
     """Trial k (1..5) of one approach on a ledge height_in inches high, replaying reference (t_s,
     theta_rad); returns its row."""
     t, th = reference
-    duration = float(t[-1]) + 1.0 / replay.RATE_HZ       # as the recording experiment replays it
+    duration = replay.duration_s(t)
     model = sw.ledge_model(height_in * sw.INCH_M)
     seed = exp_recording.trial_seed(OBSTACLE, approach, k)
     _, ok, info = replay.replay_trial(OBSTACLE, replay.from_samples(t, th), duration, seed, log=False,

@@ -74,7 +74,7 @@ def run(task: dict, out) -> dict:
     t_s = ref["time_s"].to_numpy()
     theta = ref[kl.JOINT_COLS].to_numpy()
     fn = replay.from_samples(t_s, theta)
-    duration = float(t_s[-1]) + 1.0 / replay.RATE_HZ
+    duration = replay.duration_s(t_s)
     trials = []
     for k in range(1, task["trials"] + 1):
         ts = trial_seed(o, a, k)

@@ -44,7 +44,7 @@ def _overhang(obstacle: str, qpos) -> int:
 def run(task: dict, out) -> dict:
     o, a, v = task["obstacle"], task["approach"], task["variant"]
     t_ref, th_ref = kl.load_reference(o, a)
-    duration = float(t_ref[-1]) + 1.0 / replay.RATE_HZ   # as the recording experiment replays the original
+    duration = replay.duration_s(t_ref)                  # as the recording experiment replays the original
     if v in FAST:
         command, speedup = replay.from_samples(t_ref, th_ref), FAST[v]
     else:

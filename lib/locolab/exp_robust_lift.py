@@ -58,17 +58,17 @@ def _replay(approach, fn, duration, scale, gap, yaw, phase, k, seed) -> dict:
 
 def run(task: dict, out) -> dict:
     a = task["approach"]
-    t, _ = kl.load_reference(OBSTACLE, a)
-    duration = float(t[-1]) + 1.0 / replay.RATE_HZ        # as the recording experiment replays it
+    ref = lh.as_recorded(*kl.load_reference(OBSTACLE, a))     # read once, scaled per candidate
+    duration = replay.duration_s(ref[0])                      # as the recording experiment replays it
     rows, scores = [], {}
     for s in task["scales"]:
-        fn = replay.from_samples(*lh.scaled_reference(a, s))
+        fn = replay.from_samples(*lh.scale_pitch(*ref, s))
         r = [_replay(a, fn, duration, s, g, y, "tuning", k, tuning_seed(a, k)) for g, y in task["conditions"]
              for k in range(1, task["tuning_trials"] + 1)]
         scores[float(s)] = sum(x["success"] for x in r)
         rows += r
     best = choose(scores)
-    fn = replay.from_samples(*lh.scaled_reference(a, best))
+    fn = replay.from_samples(*lh.scale_pitch(*ref, best))
     rows += [_replay(a, fn, duration, best, g, y, "chosen", k, exp_recording.trial_seed(OBSTACLE, a, k))
              for g, y in task["conditions"] for k in range(1, task["trials"] + 1)]
     path = out.data / f"{a}.parquet"

@@ -48,10 +48,11 @@ def tasks(quick: bool) -> list[dict]:
             for o in kl.OBSTACLES for a in kl.APPROACHES]
 
 
-def command(obstacle: str, approach: str, variant: str, root=None):
-    """The command source of a variant: the reference stream as recorded, or the refined keyframes."""
+def command(obstacle: str, approach: str, variant: str, reference):
+    """The command source of a variant: reference (t_s, theta_rad, the stream as recorded) itself, or the
+    refined keyframes."""
     if variant == "original":
-        return replay.from_samples(*exp_ledge_heights.as_recorded(*kl.load_reference(obstacle, approach, root)))
+        return replay.from_samples(*reference)
     if variant == "refined":
         return exp_reduction.load_keyframes(obstacle, approach, "refined")
     raise ValueError(f"start-offsets: variant must be one of {VARIANTS}, got {variant!r}")
@@ -81,11 +82,11 @@ def trial(obstacle: str, approach: str, variant: str, fn, duration_s: float, gap
 
 def run(task: dict, out) -> dict:
     o, a = task["obstacle"], task["approach"]
-    t_ref, _ = kl.load_reference(o, a)
-    duration = float(t_ref[-1]) + 1.0 / replay.RATE_HZ     # as the recording experiment replays it
+    ref = exp_ledge_heights.as_recorded(*kl.load_reference(o, a))
+    duration = replay.duration_s(ref[0])                   # as the recording experiment replays it
     rows = []
     for v in task["variants"]:
-        fn = command(o, a, v)
+        fn = command(o, a, v, ref)
         rows += [trial(o, a, v, fn, duration, g, y, k) for g, y in task["conditions"]
                  for k in range(1, task["trials"] + 1)]
     path = out.data / f"{o}-{a}.parquet"

@@ -156,7 +156,7 @@ def went_round(obstacle: str, states, model=None) -> bool:
 def _screen(obstacle: str, approach: str, t_s, theta) -> tuple[int, float]:
     """The nominal replay of the direct run: (success, the body's net turns about its own axis)."""
     fn = replay.from_samples(t_s, theta)
-    dur = float(t_s[-1]) + 1.0 / replay.RATE_HZ
+    dur = replay.duration_s(t_s)
     df, ok, info = replay.replay_trial(obstacle, fn, dur, None, log=True,
                                        keep_states=int(dur) if obstacle == "beam" else 0)
     turns = float(np.mean(replay.axial_turns(df)))
@@ -233,7 +233,7 @@ def score_replays(obstacle, t_s, theta, seeds, over_only: bool = False) -> int:
     """Successful replays of a command stream under the seeded variations; over_only (the stricter
     search): on the beam a success only counts if no module went round the beam's end."""
     fn = replay.from_samples(t_s, theta)
-    dur = float(t_s[-1]) + 1.0 / replay.RATE_HZ
+    dur = replay.duration_s(t_s)
     check = over_only and obstacle == "beam"
     n = 0
     for s in seeds:

@@ -207,6 +207,12 @@ def replay_trial(obstacle: str, command_fn, duration_s: float, seed: int | None,
     return df, success, info
 
 
+def duration_s(t_s) -> float:
+    """Replay length (s) of a 20 Hz reference with sample times t_s: its last sample plus one tick, so
+    the last command is held for its own tick before the settle."""
+    return float(t_s[-1]) + 1.0 / RATE_HZ
+
+
 def from_samples(t_s, theta_rad):
     """A command_fn holding the last sample at or before t (the 20 Hz stream as received)."""
     t_s = np.asarray(t_s, dtype=float)
