@@ -89,6 +89,15 @@ class Slave:
         self.latest = np.zeros(sr.N_MODULES)
         self.pending: list[tuple[float, np.ndarray]] = []
         self.steps_per_tick = int(round(1.0 / RATE_HZ / m.opt.timestep))
+        self._dq = np.zeros(sr.N_MODULES)
+        self._settled = False
+        a = self.ids.acc.reshape(sr.N_MODULES, 3)
+        stride = int(a[1, 0] - a[0, 0])
+        if not ((a == a[0, 0] + stride * np.arange(sr.N_MODULES)[:, None] + np.arange(3)).all()):
+            raise ValueError(f"{obstacle}: accelerometer sensors are not evenly strided in sensordata: {a[:, 0]}")
+        # a view of the 16 accelerometers' readings in sensordata: no copy per physics step
+        self._acc_view = self.data.sensordata[a[0, 0]:a[0, 0] + stride * sr.N_MODULES].reshape(
+            sr.N_MODULES, stride)[:, :3]
         self.rows: list[np.ndarray] = []
         self.acc_sum = np.zeros(3 * sr.N_MODULES)
         self.acc_n = 0
@@ -135,16 +144,24 @@ class Slave:
         vmax = sr.SPEED_LIMIT_RAD_S * dt
         self.acc_sum = np.zeros(3 * sr.N_MODULES)
         self.acc_n = 0
-        step, ctrl, sd, acc = self.mj.mj_step, d.ctrl, d.sensordata, self.ids.acc
+        step, ctrl, setpoint, dq = self.mj.mj_step, d.ctrl, self.setpoint, self._dq
+        acc_sum, acc_view = self.acc_sum.reshape(sr.N_MODULES, 3), self._acc_view
         for _ in range(self.steps_per_tick):
             while self.pending and self.pending[0][0] <= d.time + 1e-9:
                 self.latest = self.pending.pop(0)[1]
-            # the servo's set point moves toward the latest command at most at the speed limit
-            self.setpoint += np.minimum(np.maximum(self.latest - self.setpoint, -vmax), vmax)
-            ctrl[:] = self.setpoint
+                self._settled = False
+            # the servo's set point moves toward the latest command at most at the speed limit (once it
+            # has arrived the step is zero and is skipped: the same numbers, less work)
+            if not self._settled:
+                np.subtract(self.latest, setpoint, out=dq)
+                np.maximum(dq, -vmax, out=dq)
+                np.minimum(dq, vmax, out=dq)
+                setpoint += dq
+                self._settled = bool((setpoint == self.latest).all())
+            ctrl[:] = setpoint      # every step: MuJoCo's reset after an instability zeroes ctrl
             step(m, d)
             if log:
-                self.acc_sum += sd[acc]
+                acc_sum += acc_view
                 self.acc_n += 1
             if judge_window:
                 f, o = sw.contacts(m, d, self.ids)
