@@ -41,15 +41,12 @@ def test_every_task_covers_every_condition_variant_and_trial():
 
 @pytest.mark.parametrize("gap_cm,yaw_deg", [(1.0, 0.0), (12.0, 0.0), (3.0, 20.0), (3.0, -20.0)])
 def test_start_pose_is_at_the_conditions_gap(gap_cm, yaw_deg):
-    import mujoco
     seed = 3001
     v = so.offset_variation(seed, gap_cm, yaw_deg)
     base = replay.variation(seed)
     assert v["yaw_deg"] == pytest.approx(base["yaw_deg"] + yaw_deg)
     s = replay.Slave("beam", v)
-    ob = s.model.geom("obstacle").id
-    gap = min(mujoco.mj_geomDistance(s.model, s.data, g, ob, 0.5, None)
-              for g in range(s.model.ngeom) if s.model.geom_bodyid[g] != 0)
+    gap = sw.obstacle_gap_m(s.model, s.data)
     # the trial's own dx (within +-1 cm) comes on top of the condition's gap
     assert gap == pytest.approx(gap_cm / 100 - base["dx_m"], abs=1e-6)
     # the heading is the body's: the head-to-tail direction turned by the total yaw

@@ -59,6 +59,17 @@ def test_best_separation_picks_a_separating_threshold():
     assert best["true_alarms"] == 2 and best["false_alarms"] == 0
 
 
+def test_best_separation_puts_no_threshold_on_repeated_errors():
+    import pandas as pd
+    # four successes share one maximum error: a threshold equal to it would tie with the gap's midpoint
+    # and win as the lower one; between distinct values only, the threshold is the midpoint
+    ev = pd.DataFrame({"max_error_m_s2": [1.0, 4.0, 4.0, 4.0, 4.0, 20.0, 30.0],
+                       "success": [True] * 5 + [False, True]})
+    best = fd.best_separation(ev)
+    assert best["threshold"] == 12.0
+    assert best["true_alarms"] == 1 and best["false_alarms"] == 1
+
+
 def test_on_committed_trials_every_non_baseline_trial_is_evaluated():
     from locolab import kinesthetic_log as kl
     s = kl.load_summary()

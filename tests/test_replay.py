@@ -94,14 +94,6 @@ def test_axial_turns_counts_turns_of_gravity_in_the_cross_section():
     assert np.allclose(replay.axial_turns(pd.DataFrame(still)), 0.0)
 
 
-def _nearest_gap_m(s):
-    """Distance (m) from the slave's nearest module surface to the obstacle, from MuJoCo's geometry."""
-    import mujoco
-    ob = s.model.geom("obstacle").id
-    mods = [g for g in range(s.model.ngeom) if s.model.geom_bodyid[g] != 0]
-    return min(mujoco.mj_geomDistance(s.model, s.data, g, ob, 0.2, None) for g in mods)
-
-
 @pytest.mark.parametrize("obstacle", ["beam", "ledge"])
 def test_no_trial_starts_inside_or_touching_the_obstacle(obstacle):
     # the heading turns about the body's middle: turned about the head, the tail swung up to 5.4 cm,
@@ -110,7 +102,8 @@ def test_no_trial_starts_inside_or_touching_the_obstacle(obstacle):
     for a in kl.APPROACHES:
         for k in range(1, 6):
             v = replay.variation(exp_recording.trial_seed(obstacle, a, k))
-            gap = _nearest_gap_m(replay.Slave(obstacle, v))
+            s = replay.Slave(obstacle, v)
+            gap = sw.obstacle_gap_m(s.model, s.data)
             assert gap == pytest.approx(sw.START_GAP_M - v["dx_m"], abs=1e-6), (a, k, v)
             assert gap > 0.019
 
@@ -119,7 +112,7 @@ def test_no_trial_starts_inside_or_touching_the_obstacle(obstacle):
 def test_start_pose_turns_about_the_middle_and_keeps_the_gap(yaw_deg):
     v = dict(replay.variation(None), yaw_deg=yaw_deg, dx_m=0.005, dy_m=0.01)
     s = replay.Slave("beam", v)
-    assert _nearest_gap_m(s) == pytest.approx(sw.START_GAP_M - 0.005, abs=1e-6)
+    assert sw.obstacle_gap_m(s.model, s.data) == pytest.approx(sw.START_GAP_M - 0.005, abs=1e-6)
     # the middle (halfway between link_08 and link_09 on the straight body) is where the common pose
     # has it, moved by dy along the face and back by half the body's length times |sin(yaw)|
     xm, ym, _ = 0.5 * (s.data.xpos[s.model.body("link_08").id] + s.data.xpos[s.model.body("link_09").id])

@@ -245,8 +245,8 @@ def plot_roc(evaluations: dict, thresholds=None):
 
 
 def best_separation(evaluation) -> dict:
-    """The threshold (between observed maximum errors) with the most correct decisions; ties: lowest."""
-    e = np.sort(evaluation.max_error_m_s2.to_numpy())
+    """The threshold (between distinct observed maximum errors) with the most correct decisions; ties: lowest."""
+    e = np.unique(evaluation.max_error_m_s2.to_numpy())
     candidates = np.concatenate([[e[0] - 0.1], (e[1:] + e[:-1]) / 2, [e[-1] + 0.1]])
     failed = ~evaluation.success.to_numpy(bool)
     scores = [confusion(evaluation.max_error_m_s2, failed, float(th)) for th in candidates if th > 0]

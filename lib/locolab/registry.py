@@ -20,6 +20,7 @@ PLUGINS = (
     "locolab.exp_ledge_heights",
     "locolab.exp_start_offsets",
     "locolab.exp_robust_lift",
+    "locolab.exp_recovery",
     "locolab.exp_rl",
     "locolab.exp_rl_friction",
     "locolab.exp_elm",

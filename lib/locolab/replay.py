@@ -191,6 +191,17 @@ class Slave:
         return bool(ok) and not unstable, info
 
 
+def settle_and_judge(s: Slave, last_cmd) -> tuple[bool, dict]:
+    """Hold the last command SETTLE_S (unlogged; on the ledge, watch floor contact over the last
+    LEDGE_WINDOW_S), then judge success: Slave.judge."""
+    last = np.asarray(last_cmd, dtype=float)
+    nsettle = int(round(SETTLE_S * RATE_HZ))
+    for i in range(nsettle):
+        window = s.obstacle == "ledge" and i >= nsettle - int(LEDGE_WINDOW_S * RATE_HZ)
+        s.step_tick(last, log=False, judge_window=window)
+    return s.judge()
+
+
 def replay_trial(obstacle: str, command_fn, duration_s: float, seed: int | None, *, speedup: float = 1.0,
                  var: dict | None = None, log: bool = True, model=None, keep_states: int = 0):
     """Replay `command_fn` (theta(t_s) -> 16 angles, rad) for `duration_s` of recording time.
@@ -210,12 +221,7 @@ def replay_trial(obstacle: str, command_fn, duration_s: float, seed: int | None,
         s.step_tick(command_fn(t_rec), log=log)
         if every and i % every == 0:
             states.append((s.data.time, s.data.qpos.copy()))
-    last = np.asarray(command_fn(duration_s), dtype=float)
-    nsettle = int(round(SETTLE_S * RATE_HZ))
-    for i in range(nsettle):
-        window = obstacle == "ledge" and i >= nsettle - int(LEDGE_WINDOW_S * RATE_HZ)
-        s.step_tick(last, log=False, judge_window=window)
-    success, info = s.judge()
+    success, info = settle_and_judge(s, command_fn(duration_s))
     if keep_states:
         states.append((s.data.time, s.data.qpos.copy()))
     info.update({"variation": var, "wall_s": time.perf_counter() - t0, "sim_s": float(s.data.time),

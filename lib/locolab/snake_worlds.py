@@ -112,6 +112,15 @@ def snake_extent_x(model, data, ids: Ids) -> tuple[float, float]:
     return float(xs.min() - RADIUS_M), float(xs.max() + RADIUS_M)
 
 
+def obstacle_gap_m(model, data, distmax_m: float = 0.5) -> float:
+    """Distance (m) from the snake's nearest surface to the obstacle, from MuJoCo's geometry
+    (mj_geomDistance; distmax_m when farther)."""
+    import mujoco
+    ob = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "obstacle")
+    mods = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0]
+    return min(mujoco.mj_geomDistance(model, data, g, ob, distmax_m, None) for g in mods)
+
+
 def contacts(model, data, ids: Ids) -> tuple[bool, bool]:
     """(snake touches floor, snake touches obstacle) in the current state."""
     floor = obst = False

@@ -104,6 +104,72 @@ for name, ev in evaluations.items():
 fd.threshold_explorer(pair, errors, THRESHOLD_M_S2)
 
 # %% [markdown]
+# ## Beyond the paper: closing the loop — detect on-line, rewind, try again
+# The paper's future work (Sec. VI, item 4) is to "extend the failure detection scheme to close the loop and
+# apply corrective action in real-time". Three failures at the common start pose (above) are too few to judge
+# a detector, let alone a correction, so the `recovery` experiment (`locolab.exp_recovery`) replays each
+# recording from notebook 03's 14 start poses (8 gaps, 6 headings), where the ledge throws often fail:
+# - the same detector runs on-line during the replay (head module, 5-sample mean against the approach's
+#   Table I baseline trial low-passed at 1 Hz; a test checks that it gives this notebook's error signal);
+# - each approach's threshold is the one with the most correct decisions on 3 *tuning* seeds per pose that no
+#   trial uses, and is then fixed for Table I's five seeds per pose ("open": the same 70 replays per approach
+#   as notebook 03's start-offsets, now watched by the detector);
+# - the corrective action is the simplest an operator has: on detection, play the recording backwards for
+#   5 s of recording time, then forward again (at most twice per trial; "closed").
+#
+# The rolls have no successful trial, hence no baseline, and are left out. Each row: 70 trials per phase.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_recovery
+
+rec = exp_recovery.recovery_table()
+tables.save(rec, "recovery")
+print(rec.iloc[:, :7].to_string(index=False))
+print()
+print(rec[["obstacle", "approach", "open_successes", "closed_successes", "rescued", "broken", "retries"]].to_string(index=False))
+
+# %% [markdown]
+# Off the common pose the detector does its job on the ledge: with thresholds fixed on other seeds it flags
+# 84 of the 87 ledge failures and 23 of the 193 ledge successes, 14 of those the pinch's (its tuning seeds had
+# no failure, so its threshold sits just above their errors). On the beam 7 of the 13 failures go unseen: their
+# largest errors lie among the successes'. Each dot below is one open-loop replay's largest error:
+
+# %%
+fig = exp_recovery.plot_errors()
+figures.save(fig, "04-recovery-errors");
+
+# %% [markdown]
+# The rewind, though, rescues nothing, and every false alarm it acts on risks a success. Why: after a
+# rewind the detector fires again almost always, and mostly *before* the replay is back at the recording
+# time where it first fired:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+r = exp_recovery.redetections()
+print(f"acted on: {r['acted_on']} trials; flagged again after a rewind: {r['flagged_again']}, "
+      f"{r['before_first_time']} of them before the replay was back where it first fired; "
+      f"median {r['median_s_after_rewind']:.2f} s after the rewind ended")
+changed = exp_recovery.changed_trials()
+print(changed.to_string(index=False))
+
+# %%
+ex = changed.iloc[0]       # the first trial the rewind changed, open loop against closed loop
+fig = exp_recovery.final_poses(ex.obstacle, ex.approach, ex.gap_cm, ex.yaw_deg, int(ex.trial))
+if fig is not None:
+    figures.save(fig, "04-recovery-changed");
+
+# %% [markdown]
+# **Reading.** Playing the joints backwards does not carry the body back. A failed throw has already put the
+# snake somewhere else in the world — across the ledge's edge, slid, turned — and the rewound and replayed
+# stretch starts from there, so it deviates from the baseline sooner than the first time. The same holds for a
+# false alarm: the rewind disturbs a climb that was going to work (above: a successful ledge climb turned
+# into a failure). Two things would be needed for a correction that works, neither of which the recorded
+# climb contains: a motion that moves the body relative to the obstacle (back off and approach again), and a
+# detector with a reference for the state *after* a correction — this one compares with the baseline at the
+# same recording time, which the corrected replay no longer shares.
+
+# %% [markdown]
 # ## What differs from the paper, and why
 # - The paper's trials ran on the real robot; ours replay the recorded trajectories in MuJoCo with seeded
 #   variation of start pose, friction and servo response (notebook 01), so our failures come from the
@@ -111,6 +177,9 @@ fd.threshold_explorer(pair, errors, THRESHOLD_M_S2)
 # - The paper's low-pass filter and threshold are not stated: we use a 1 Hz Butterworth and show the whole
 #   threshold sweep instead of one hand-picked value; "best threshold" above is picked on these same trials,
 #   so it is an upper bound on what a threshold fixed in advance would do.
+# - Recovery (beyond the paper): the paper proposes closing the loop but not how; the rewind-and-retry is our
+#   choice of the simplest corrective action, the start poses are notebook 03's, and the thresholds are chosen
+#   per approach on tuning seeds. The detector acts one 20 Hz tick after the sample that crossed the threshold.
 # - In our simulation the error of *successful* replays is already several m/s² within seconds: the seeded
 #   start-pose and latency variation shifts the timing of contacts and impacts, and the snake's waves make
 #   the head's acceleration change fast, so a fixed-time comparison with one baseline separates failures from
