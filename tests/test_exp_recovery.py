@@ -67,6 +67,11 @@ def test_rewind_plays_the_recording_backwards_then_forward(short, monkeypatch):
     assert cmds.shape[0] == len(seq)
     assert np.array_equal(cmds, np.array([fn(j / replay.RATE_HZ) for j in seq]))
     assert info["sim_s"] == pytest.approx((len(seq) / replay.RATE_HZ) + replay.SETTLE_S, abs=1e-6)
+    # one rewind at most: back once, then forward to the end past the second crossing
+    _, once = er.closed_loop_trial("ledge", ref, fake, var, 50.0, act=True, max_retries=1)
+    assert once["retry_at_s"] == [2.0]
+    seq1 = list(range(i0 + 1)) + back + list(range(i0 - k + 1, n))
+    assert np.array_equal(np.array(once["rows"])[:, 1:1 + sr.N_MODULES], np.array([fn(j / replay.RATE_HZ) for j in seq1]))
 
 
 def _committed(o, a):
@@ -113,14 +118,20 @@ def test_committed_thresholds_are_the_tuning_choice_and_detections_follow_them()
         assert not tun.detected.any()                                   # observed before any threshold
         op = g[g.phase == "open"]
         assert (op.detected == (op.max_error_m_s2 > thr)).all() and (op.retries == 0).all()
-        cl = g[g.phase == "closed"]
-        assert ((cl.retries > 0) == (cl.detected)).all() and (cl.retries <= er.MAX_RETRIES).all()
+        for phase, most in (("closed", er.MAX_RETRIES), ("closed_once", 1)):
+            cl = g[g.phase == phase]
+            assert len(cl) == len(op) and ((cl.retries > 0) == cl.detected).all() and (cl.retries <= most).all()
+        # a replay the detector left alone is the open loop's
+        quiet = g[(g.phase == "closed_once") & ~g.detected].merge(op, on=["gap_cm", "yaw_deg", "trial"])
+        assert (quiet.success_x == quiet.success_y).all() and (quiet.sim_s_x == quiet.sim_s_y).all()
 
 
 def test_table_counts_add_up():
     t = er.recovery_table()
     num = lambda col: t[col].str.split("/").str[0].astype(int)      # noqa: E731
-    assert (num("closed_successes") == num("open_successes") + t.rescued - t.broken).all()
+    for pre in ("closed_", "once_"):
+        assert (num(f"{pre}successes") == num("open_successes") + t[f"{pre}rescued"] - t[f"{pre}broken"]).all()
+    assert (t.once_rewinds <= num("open_detected") + num("open_false_alarms")).all()   # one per flagged trial
     assert (num("open_detected") + num("open_false_alarms") <= len(so.conditions()) * er.TRIALS).all()
 
 

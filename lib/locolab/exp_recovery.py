@@ -23,7 +23,9 @@ count (notebook 04 has 3 non-roll failures at the common pose). Per approach:
 2. phase "open": the detector observes with that threshold, on Table I's five trial seeds per pose: the
    same replays as start-offsets' "original" rows (a test checks the outcomes), now with their error
    signals: detected failures and false alarms on trials the threshold never saw;
-3. phase "closed": the same seeds and poses with the rewind on.
+3. phase "closed": the same seeds and poses with the rewind on;
+4. phase "closed_once": the same with a single rewind, so that what the detector does after a rewind
+   cannot matter: is it the rewind itself that fails?
 
 A replay in which the detector never fires is the open-loop replay bit for bit. The rolls have no
 successful Table I trial and so no baseline; they are left out.
@@ -51,7 +53,8 @@ MODULE = 0               # the head module, as in the paper's Fig 6
 TUNING_TRIALS = 3
 TUNING_BASE_SEED = 5000  # as robust-lift: the committed trials use 3000..3199
 TRIALS = exp_recording.N_TRIALS
-PHASES = ("tuning", "open", "closed")
+PHASES = ("tuning", "open", "closed", "closed_once")
+RETRIES = {"tuning": 0, "open": 0, "closed": MAX_RETRIES, "closed_once": 1}
 _ACC0 = 1 + 2 * sr.N_MODULES + 3 * MODULE     # the module's acc_x column in a Slave log row
 
 
@@ -83,12 +86,13 @@ def baseline(obstacle: str, approach: str, root=None) -> tuple[int, np.ndarray]:
 
 
 def closed_loop_trial(obstacle: str, reference, base_lp: np.ndarray, var: dict, threshold: float | None,
-                      act: bool) -> tuple[bool, dict]:
+                      act: bool, max_retries: int | None = None) -> tuple[bool, dict]:
     """Replay reference (t_s, theta_rad) with the on-line detector; rewind on detection if `act`.
 
-    threshold None: observe only, nothing detected. Returns (success, info); info holds the error
+    threshold None: observe only, nothing detected. max_retries: rewinds at most (default MAX_RETRIES). Returns (success, info); info holds the error
     signal's maximum (m/s^2), the recording times (s) of the detections acted on (`retry_at_s`) and of
     the first crossing (`first_detect_s`, NaN if none), the simulated time and the final state."""
+    max_retries = MAX_RETRIES if max_retries is None else max_retries
     fn = replay.from_samples(*reference)
     n = int(round(replay.duration_s(reference[0]) * replay.RATE_HZ))
     s = replay.Slave(obstacle, var)
@@ -103,7 +107,7 @@ def closed_loop_trial(obstacle: str, reference, base_lp: np.ndarray, var: dict, 
         if threshold is not None and err > threshold:
             if math.isnan(first):
                 first = i / replay.RATE_HZ
-            if act and len(retries) < MAX_RETRIES:
+            if act and len(retries) < max_retries:
                 retries.append(i / replay.RATE_HZ)
                 back = max(0, i - int(round(REWIND_S * replay.RATE_HZ)))
                 for j in range(i - 1, back - 1, -1):           # the recording played backwards
@@ -143,7 +147,7 @@ def replay_phase(o, a, ref, base_lp, phase, conditions, trials, seed_of, thresho
         for k in range(1, trials + 1):
             seed = seed_of(o, a, k)
             ok, info = closed_loop_trial(o, ref, base_lp, so.offset_variation(seed, g, y), threshold,
-                                         act=phase == "closed")
+                                         act=RETRIES[phase] > 0, max_retries=RETRIES[phase])
             rows.append(_row(o, a, phase, g, y, k, seed, ok, info))
     return rows
 
@@ -156,7 +160,7 @@ def run(task: dict, out) -> dict:
     rows = replay_phase(o, a, ref, base_lp, "tuning", conds, task["tuning_trials"], tuning_seed, None)
     # a task may name its threshold (a slice of a committed run); otherwise the tuning rows choose it
     threshold = task.get("threshold_m_s2") or choose_threshold(pd.DataFrame(rows))
-    for phase in ("open", "closed"):
+    for phase in PHASES[1:]:
         rows += replay_phase(o, a, ref, base_lp, phase, conds, task["trials"], exp_recording.trial_seed, threshold)
     path = out.data / f"{o}-{a}.parquet"
     meta = {"threshold_m_s2": threshold, "baseline_trial": base_k, "rewind_s": REWIND_S, "max_retries": MAX_RETRIES,
@@ -200,27 +204,30 @@ def _frac(k: int, n: int) -> str:
                 "poses, and a rewind-and-retry on detection", experiment=NAME)
 def recovery_table(root=None) -> pd.DataFrame:
     """One row per approach: its threshold; on the tuning seeds and on Table I's seeds (open loop), the
-    failures detected and the successes flagged; successes open and closed loop, and the trials the rewind
-    turned from failure to success (rescued) and from success to failure (broken)."""
+    failures detected and the successes flagged; successes open loop, closed loop (up to MAX_RETRIES
+    rewinds) and with one rewind (`once_`), with the trials the rewind turned from failure to success
+    (rescued) and from success to failure (broken), and the rewinds done."""
     df, th = load(root), thresholds(root)
     key = ["gap_cm", "yaw_deg", "trial"]
     rows = []
     for (o, a), g in df.groupby(["obstacle", "approach"], sort=False):
-        tun, op, cl = (g[g.phase == p] for p in PHASES)
+        tun, op = g[g.phase == "tuning"], g[g.phase == "open"]
         thr = th[(o, a)]
         alarm = tun.max_error_m_s2 > thr
-        pair = op.merge(cl, on=key, suffixes=("_open", "_closed"))
-        rows.append({
-            "obstacle": o, "approach": a, "threshold_m_s2": round(thr, 2),
-            "tuning_detected": _frac((alarm & ~tun.success).sum(), (~tun.success).sum()),
-            "tuning_false_alarms": _frac((alarm & tun.success).sum(), tun.success.sum()),
-            "open_detected": _frac((op.detected & ~op.success).sum(), (~op.success).sum()),
-            "open_false_alarms": _frac((op.detected & op.success).sum(), op.success.sum()),
-            "open_successes": _frac(op.success.sum(), len(op)),
-            "closed_successes": _frac(cl.success.sum(), len(cl)),
-            "rescued": int((~pair.success_open & pair.success_closed).sum()),
-            "broken": int((pair.success_open & ~pair.success_closed).sum()),
-            "retries": int(cl.retries.sum())})
+        row = {"obstacle": o, "approach": a, "threshold_m_s2": round(thr, 2),
+               "tuning_detected": _frac((alarm & ~tun.success).sum(), (~tun.success).sum()),
+               "tuning_false_alarms": _frac((alarm & tun.success).sum(), tun.success.sum()),
+               "open_detected": _frac((op.detected & ~op.success).sum(), (~op.success).sum()),
+               "open_false_alarms": _frac((op.detected & op.success).sum(), op.success.sum()),
+               "open_successes": _frac(op.success.sum(), len(op))}
+        for phase, pre in (("closed", "closed_"), ("closed_once", "once_")):
+            cl = g[g.phase == phase]
+            pair = op.merge(cl, on=key, suffixes=("_open", "_closed"))
+            row.update({f"{pre}successes": _frac(cl.success.sum(), len(cl)),
+                        f"{pre}rescued": int((~pair.success_open & pair.success_closed).sum()),
+                        f"{pre}broken": int((pair.success_open & ~pair.success_closed).sum()),
+                        f"{pre}rewinds": int(cl.retries.sum())})
+        rows.append(row)
     order = {x: i for i, x in enumerate(kl.OBSTACLES + kl.APPROACHES)}
     out = pd.DataFrame(rows)
     return out.sort_values(["obstacle", "approach"], key=lambda c: c.map(order), ignore_index=True)
@@ -251,29 +258,34 @@ def plot_errors(root=None):
 
 
 def final_poses(obstacle: str, approach: str, gap_cm: float, yaw_deg: float, trial_k: int, root=None):
-    """Renders of one trial's final pose open loop and closed loop; None without GL."""
+    """Renders of one trial's final pose open loop, closed loop and with one rewind; None without GL."""
     from .recording_figures import CAM, _grid, _render_many
     full = logs.read_table(logs.experiment_files(NAME, root)[0].parent / f"{obstacle}-{approach}.parquet")
     sel = full[(full.gap_cm == gap_cm) & (full.yaw_deg == yaw_deg) & (full.trial == trial_k)]
-    rows = [sel[sel.phase == p].iloc[0] for p in ("open", "closed")]
+    phases = ("open", "closed", "closed_once")
+    rows = [sel[sel.phase == p].iloc[0] for p in phases]
     qs = [[r[c] for c in full.columns if c.startswith("qpos_")] for r in rows]
     ims = _render_many(obstacle, qs, CAM[obstacle], 360, 270)
     if all(i is None for i in ims):
         return None
-    titles = [f"{p} loop: {'success' if r['success'] else 'failure'}"
-              + (f" ({int(r['retries'])} rewinds, at {r['retry_at_s'].replace(',', ' and ')} s)" if r["retries"] else "")
-              for p, r in zip(("open", "closed"), rows)]
+    names = {"open": "open loop", "closed": "closed loop", "closed_once": "one rewind"}
+    titles = [f"{names[p]}: {'success' if r['success'] else 'failure'}"
+              + (f"\n(rewound at {r['retry_at_s'].replace(',', ' and ')} s)" if r["retries"] else "")
+              for p, r in zip(phases, rows)]
     return _grid(ims, titles, len(ims), (3.6 * len(ims), 3.2))
 
 
 def changed_trials(root=None) -> pd.DataFrame:
-    """The trials whose outcome the rewind changed: obstacle, approach, gap, heading, trial, the open and
-    closed outcomes, the rewinds' recording times."""
+    """The trials whose outcome a rewind changed: obstacle, approach, gap, heading, trial, the open,
+    closed and one-rewind outcomes, the closed loop's rewinds' recording times."""
     df = load(root)
     key = ["obstacle", "approach", "gap_cm", "yaw_deg", "trial"]
     m = df[df.phase == "open"].merge(df[df.phase == "closed"], on=key, suffixes=("_open", "_closed"))
-    m = m[m.success_open != m.success_closed]
-    return m[key + ["success_open", "success_closed", "first_detect_s_open", "retry_at_s_closed"]].reset_index(drop=True)
+    once = df[df.phase == "closed_once"][key + ["success"]].rename(columns={"success": "success_once"})
+    m = m.merge(once, on=key)
+    m = m[(m.success_open != m.success_closed) | (m.success_open != m.success_once)]
+    return m[key + ["success_open", "success_closed", "success_once", "first_detect_s_open",
+                    "retry_at_s_closed"]].reset_index(drop=True)
 
 
 def redetections(root=None) -> dict:

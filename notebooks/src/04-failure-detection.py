@@ -115,7 +115,8 @@ fd.threshold_explorer(pair, errors, THRESHOLD_M_S2)
 #   trial uses, and is then fixed for Table I's five seeds per pose ("open": the same 70 replays per approach
 #   as notebook 03's start-offsets, now watched by the detector);
 # - the corrective action is the simplest an operator has: on detection, play the recording backwards for
-#   5 s of recording time, then forward again (at most twice per trial; "closed").
+#   5 s of recording time, then forward again (at most twice per trial: "closed"); and once more with a single
+#   rewind ("once"), so that whatever the detector does after a rewind cannot matter.
 #
 # The rolls have no successful trial, hence no baseline, and are left out. Each row: 70 trials per phase.
 
@@ -127,7 +128,7 @@ rec = exp_recovery.recovery_table()
 tables.save(rec, "recovery")
 print(rec.iloc[:, :7].to_string(index=False))
 print()
-print(rec[["obstacle", "approach", "open_successes", "closed_successes", "rescued", "broken", "retries"]].to_string(index=False))
+print(rec.drop(columns=rec.columns[2:7]).to_string(index=False))
 
 # %% [markdown]
 # Off the common pose the detector does its job on the ledge: with thresholds fixed on other seeds it flags
@@ -140,9 +141,9 @@ fig = exp_recovery.plot_errors()
 figures.save(fig, "04-recovery-errors");
 
 # %% [markdown]
-# The rewind, though, rescues nothing, and every false alarm it acts on risks a success. Why: after a
-# rewind the detector fires again almost always, and mostly *before* the replay is back at the recording
-# time where it first fired:
+# The rewind, though, rescues nothing, and a false alarm it acts on often costs a success. After a rewind
+# the detector fires again almost always, and mostly *before* the replay is back at the recording time where
+# it first fired. The trials whose outcome a rewind changed:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -154,20 +155,21 @@ changed = exp_recovery.changed_trials()
 print(changed.to_string(index=False))
 
 # %%
-ex = changed.iloc[0]       # the first trial the rewind changed, open loop against closed loop
+ex = changed.iloc[0]       # the first trial a rewind changed: open loop, closed loop, one rewind
 fig = exp_recovery.final_poses(ex.obstacle, ex.approach, ex.gap_cm, ex.yaw_deg, int(ex.trial))
 if fig is not None:
     figures.save(fig, "04-recovery-changed");
 
 # %% [markdown]
-# **Reading.** Playing the joints backwards does not carry the body back. A failed throw has already put the
-# snake somewhere else in the world — across the ledge's edge, slid, turned — and the rewound and replayed
-# stretch starts from there, so it deviates from the baseline sooner than the first time. The same holds for a
-# false alarm: the rewind disturbs a climb that was going to work (above: a successful ledge climb turned
-# into a failure). Two things would be needed for a correction that works, neither of which the recorded
-# climb contains: a motion that moves the body relative to the obstacle (back off and approach again), and a
-# detector with a reference for the state *after* a correction — this one compares with the baseline at the
-# same recording time, which the corrected replay no longer shares.
+# **Reading.** Playing the joints backwards does not take the body back. Stepping back along the recording
+# undoes the joint angles, not the slides and turns of the body over the ground and the ledge on the way; the
+# replay starts again from elsewhere and deviates from the baseline sooner than the first time (the detector
+# fires again, above). A single rewind, with no second firing to act on, does no better: neither rescues any
+# of the 100 failures, and of the 24 successes a false alarm sends back, up to two rewinds lose 10 and one
+# rewind loses 8 (the two ledge pinches come back). So the correction fails, not the detector. One that
+# works needs what the recorded climb does not contain: a motion that moves the body relative to the obstacle
+# (back off and approach again), and a reference for the state after a correction — this detector compares
+# with the baseline at the same recording time, which the corrected replay no longer shares.
 
 # %% [markdown]
 # ## What differs from the paper, and why
@@ -180,6 +182,7 @@ if fig is not None:
 # - Recovery (beyond the paper): the paper proposes closing the loop but not how; the rewind-and-retry is our
 #   choice of the simplest corrective action, the start poses are notebook 03's, and the thresholds are chosen
 #   per approach on tuning seeds. The detector acts one 20 Hz tick after the sample that crossed the threshold.
+#   Renders follow the snake, so the three final poses above are seen from where each body ended.
 # - In our simulation the error of *successful* replays is already several m/s² within seconds: the seeded
 #   start-pose and latency variation shifts the timing of contacts and impacts, and the snake's waves make
 #   the head's acceleration change fast, so a fixed-time comparison with one baseline separates failures from
