@@ -114,13 +114,16 @@ def test_committed_thresholds_are_the_tuning_choice_and_detections_follow_them()
         tun = g[g.phase == "tuning"]
         assert len(tun) == len(so.conditions()) * er.TUNING_TRIALS
         assert not set(tun.seed) & set(range(3000, 3200))              # tuning never sees a trial seed
-        assert er.choose_threshold(tun) == pytest.approx(thr, rel=1e-6)      # rows are stored as float32
+        assert er.choose_threshold(tun) == thr       # chosen on the errors as stored (float32)
         assert not tun.detected.any()                                   # observed before any threshold
         op = g[g.phase == "open"]
         assert (op.detected == (op.max_error_m_s2 > thr)).all() and (op.retries == 0).all()
         for phase, most in (("closed", er.MAX_RETRIES), ("closed_once", 1)):
             cl = g[g.phase == phase]
             assert len(cl) == len(op) and ((cl.retries > 0) == cl.detected).all() and (cl.retries <= most).all()
+            # up to the first crossing a closed-loop replay is the open loop's: the same trials fire, as early
+            assert (cl.detected.to_numpy() == op.detected.to_numpy()).all()
+            assert (cl.first_detect_s.to_numpy() == op.first_detect_s.to_numpy()).all()
         # a replay the detector left alone is the open loop's
         quiet = g[(g.phase == "closed_once") & ~g.detected].merge(op, on=["gap_cm", "yaw_deg", "trial"])
         assert (quiet.success_x == quiet.success_y).all() and (quiet.sim_s_x == quiet.sim_s_y).all()
@@ -131,7 +134,7 @@ def test_table_counts_add_up():
     num = lambda col: t[col].str.split("/").str[0].astype(int)      # noqa: E731
     for pre in ("closed_", "once_"):
         assert (num(f"{pre}successes") == num("open_successes") + t[f"{pre}rescued"] - t[f"{pre}broken"]).all()
-    assert (t.once_rewinds <= num("open_detected") + num("open_false_alarms")).all()   # one per flagged trial
+    assert (t.once_rewinds == num("open_detected") + num("open_false_alarms")).all()   # one per flagged trial
     assert (num("open_detected") + num("open_false_alarms") <= len(so.conditions()) * er.TRIALS).all()
 
 

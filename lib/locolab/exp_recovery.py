@@ -89,9 +89,10 @@ def closed_loop_trial(obstacle: str, reference, base_lp: np.ndarray, var: dict, 
                       act: bool, max_retries: int | None = None) -> tuple[bool, dict]:
     """Replay reference (t_s, theta_rad) with the on-line detector; rewind on detection if `act`.
 
-    threshold None: observe only, nothing detected. max_retries: rewinds at most (default MAX_RETRIES). Returns (success, info); info holds the error
-    signal's maximum (m/s^2), the recording times (s) of the detections acted on (`retry_at_s`) and of
-    the first crossing (`first_detect_s`, NaN if none), the simulated time and the final state."""
+    threshold None: observe only, nothing detected. max_retries: rewinds at most (default MAX_RETRIES).
+    Returns (success, info); info holds the error signal's maximum (m/s^2), the recording times (s) of
+    the detections acted on (`retry_at_s`) and of the first crossing (`first_detect_s`, NaN if none), the
+    simulated time, the final state and the 20 Hz log rows."""
     max_retries = MAX_RETRIES if max_retries is None else max_retries
     fn = replay.from_samples(*reference)
     n = int(round(replay.duration_s(reference[0]) * replay.RATE_HZ))

@@ -118,7 +118,8 @@ fd.threshold_explorer(pair, errors, THRESHOLD_M_S2)
 #   5 s of recording time, then forward again (at most twice per trial: "closed"); and once more with a single
 #   rewind ("once"), so that whatever the detector does after a rewind cannot matter.
 #
-# The rolls have no successful trial, hence no baseline, and are left out. Each row: 70 trials per phase.
+# The rolls have no successful trial, hence no baseline, and are left out. Each row: 42 tuning replays, then
+# 70 replays in each other phase.
 
 # %%
 # NBVAL_CHECK_OUTPUT
