@@ -29,7 +29,7 @@ def _head_acc(rows):
 def test_online_error_is_failure_detection_error_signal(short):
     _, base_lp, var = short
     ref = lh.as_recorded(*kl.load_reference("ledge", "flop"))        # whole: as long as the baseline
-    ok, info = er.closed_loop_trial("ledge", ref, base_lp, var, None, act=False)
+    ok, info = er.closed_loop_trial("ledge", ref, base_lp, var, None, max_retries=0)
     acc = _head_acc(info["rows"])
     raw = fd.trial_acc("ledge", "flop", fd.baseline_trial(kl.load_summary(), "ledge", "flop"), 0)[1]
     assert len(acc) == len(ref[0]) == len(raw)
@@ -38,15 +38,15 @@ def test_online_error_is_failure_detection_error_signal(short):
     assert not info["retry_at_s"] and np.isnan(info["first_detect_s"])
     # and at a threshold under the maximum the first crossing is failure_detection.detect's
     thr = 0.9 * offline.max()
-    _, seen = er.closed_loop_trial("ledge", ref, base_lp, var, thr, act=False)
+    _, seen = er.closed_loop_trial("ledge", ref, base_lp, var, thr, max_retries=0)
     assert seen["first_detect_s"] == pytest.approx(fd.detect(offline, np.arange(len(acc)) / replay.RATE_HZ, thr).time_s)
     assert not seen["retry_at_s"] and np.array_equal(seen["qpos"], info["qpos"])
 
 
 def test_a_detector_that_never_fires_changes_nothing(short):
     ref, base_lp, var = short
-    _, a = er.closed_loop_trial("ledge", ref, base_lp, var, None, act=False)
-    _, b = er.closed_loop_trial("ledge", ref, base_lp, var, 1e9, act=True)
+    _, a = er.closed_loop_trial("ledge", ref, base_lp, var, None, max_retries=0)
+    _, b = er.closed_loop_trial("ledge", ref, base_lp, var, 1e9)
     assert np.array_equal(np.array(a["rows"]), np.array(b["rows"]))
     assert np.array_equal(a["qpos"], b["qpos"]) and not b["retry_at_s"]
 
@@ -55,10 +55,10 @@ def test_rewind_plays_the_recording_backwards_then_forward(short, monkeypatch):
     ref, _, var = short
     monkeypatch.setattr(er, "REWIND_S", 1.0)
     k, i0, n = 20, 40, len(ref[0])          # 1 s back at 20 Hz; the detector fires at tick i0 only
-    _, open_ = er.closed_loop_trial("ledge", ref, np.zeros((n, 3)), var, None, act=False)
+    _, open_ = er.closed_loop_trial("ledge", ref, np.zeros((n, 3)), var, None, max_retries=0)
     fake = fd.moving_average(_head_acc(open_["rows"]))     # the trial's own signal: error ~0 ...
     fake[i0] += 100.0                                      # ... except at tick i0
-    _, info = er.closed_loop_trial("ledge", ref, fake, var, 50.0, act=True)
+    _, info = er.closed_loop_trial("ledge", ref, fake, var, 50.0)
     assert info["retry_at_s"] == [i0 / replay.RATE_HZ] * er.MAX_RETRIES == [2.0, 2.0]
     back = list(range(i0 - 1, i0 - k - 1, -1))
     seq = list(range(i0 + 1)) + back + list(range(i0 - k + 1, i0 + 1)) + back + list(range(i0 - k + 1, n))
@@ -68,7 +68,7 @@ def test_rewind_plays_the_recording_backwards_then_forward(short, monkeypatch):
     assert np.array_equal(cmds, np.array([fn(j / replay.RATE_HZ) for j in seq]))
     assert info["sim_s"] == pytest.approx((len(seq) / replay.RATE_HZ) + replay.SETTLE_S, abs=1e-6)
     # one rewind at most: back once, then forward to the end past the second crossing
-    _, once = er.closed_loop_trial("ledge", ref, fake, var, 50.0, act=True, max_retries=1)
+    _, once = er.closed_loop_trial("ledge", ref, fake, var, 50.0, max_retries=1)
     assert once["retry_at_s"] == [2.0]
     seq1 = list(range(i0 + 1)) + back + list(range(i0 - k + 1, n))
     assert np.array_equal(np.array(once["rows"])[:, 1:1 + sr.N_MODULES], np.array([fn(j / replay.RATE_HZ) for j in seq1]))

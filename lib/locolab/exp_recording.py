@@ -32,6 +32,14 @@ def trial_seed(obstacle, approach, k):
     return _seed(obstacle, approach) + k
 
 
+TUNING_BASE_SEED = 5000   # seeds for choices made beyond the paper (robust-lift, recovery): never a trial's
+
+
+def tuning_seed(obstacle, approach, k):
+    """Tuning seed k of an approach: trial_seed's layout moved to TUNING_BASE_SEED, disjoint from 3000..3199."""
+    return trial_seed(obstacle, approach, k) - BASE_SEED + TUNING_BASE_SEED
+
+
 def tasks(quick: bool) -> list[dict]:
     out = []
     for o in kl.OBSTACLES:

@@ -51,15 +51,10 @@ REWIND_S = 5.0           # recording time rewound per detection, s
 MAX_RETRIES = 2
 MODULE = 0               # the head module, as in the paper's Fig 6
 TUNING_TRIALS = 3
-TUNING_BASE_SEED = 5000  # as robust-lift: the committed trials use 3000..3199
 TRIALS = exp_recording.N_TRIALS
 PHASES = ("tuning", "open", "closed", "closed_once")
 RETRIES = {"tuning": 0, "open": 0, "closed": MAX_RETRIES, "closed_once": 1}
 _ACC0 = 1 + 2 * sr.N_MODULES + 3 * MODULE     # the module's acc_x column in a Slave log row
-
-
-def tuning_seed(obstacle: str, approach: str, k: int) -> int:
-    return exp_recording.trial_seed(obstacle, approach, k) - exp_recording.BASE_SEED + TUNING_BASE_SEED
 
 
 def approaches(summary) -> list[tuple[str, str]]:
@@ -70,9 +65,9 @@ def approaches(summary) -> list[tuple[str, str]]:
 
 def tasks(quick: bool) -> list[dict]:
     if quick:
-        return [{"id": "ledge-flop", "seed": tuning_seed("ledge", "flop", 1), "obstacle": "ledge",
+        return [{"id": "ledge-flop", "seed": exp_recording.tuning_seed("ledge", "flop", 1), "obstacle": "ledge",
                  "approach": "flop", "conditions": [[5.0, 0.0]], "tuning_trials": 1, "trials": 1}]
-    return [{"id": f"{o}-{a}", "seed": tuning_seed(o, a, 1), "obstacle": o, "approach": a,
+    return [{"id": f"{o}-{a}", "seed": exp_recording.tuning_seed(o, a, 1), "obstacle": o, "approach": a,
              "conditions": [list(c) for c in so.conditions()], "tuning_trials": TUNING_TRIALS, "trials": TRIALS}
             for o, a in approaches(kl.load_summary())]
 
@@ -86,10 +81,11 @@ def baseline(obstacle: str, approach: str, root=None) -> tuple[int, np.ndarray]:
 
 
 def closed_loop_trial(obstacle: str, reference, base_lp: np.ndarray, var: dict, threshold: float | None,
-                      act: bool, max_retries: int | None = None) -> tuple[bool, dict]:
-    """Replay reference (t_s, theta_rad) with the on-line detector; rewind on detection if `act`.
+                      max_retries: int | None = None) -> tuple[bool, dict]:
+    """Replay reference (t_s, theta_rad) with the on-line detector; rewind on detection, at most
+    max_retries times (default MAX_RETRIES; 0: the detector only observes).
 
-    threshold None: observe only, nothing detected. max_retries: rewinds at most (default MAX_RETRIES).
+    threshold None: nothing is detected.
     Returns (success, info); info holds the error signal's maximum (m/s^2), the recording times (s) of
     the detections acted on (`retry_at_s`) and of the first crossing (`first_detect_s`, NaN if none), the
     simulated time, the final state and the 20 Hz log rows."""
@@ -108,7 +104,7 @@ def closed_loop_trial(obstacle: str, reference, base_lp: np.ndarray, var: dict, 
         if threshold is not None and err > threshold:
             if math.isnan(first):
                 first = i / replay.RATE_HZ
-            if act and len(retries) < max_retries:
+            if len(retries) < max_retries:
                 retries.append(i / replay.RATE_HZ)
                 back = max(0, i - int(round(REWIND_S * replay.RATE_HZ)))
                 for j in range(i - 1, back - 1, -1):           # the recording played backwards
@@ -148,7 +144,7 @@ def replay_phase(o, a, ref, base_lp, phase, conditions, trials, seed_of, thresho
         for k in range(1, trials + 1):
             seed = seed_of(o, a, k)
             ok, info = closed_loop_trial(o, ref, base_lp, so.offset_variation(seed, g, y), threshold,
-                                         act=RETRIES[phase] > 0, max_retries=RETRIES[phase])
+                                         max_retries=RETRIES[phase])
             rows.append(_row(o, a, phase, g, y, k, seed, ok, info))
     return rows
 
@@ -158,7 +154,8 @@ def run(task: dict, out) -> dict:
     ref = lh.as_recorded(*kl.load_reference(o, a))
     base_k, base_lp = baseline(o, a)
     conds = task["conditions"]
-    rows = replay_phase(o, a, ref, base_lp, "tuning", conds, task["tuning_trials"], tuning_seed, None)
+    rows = replay_phase(o, a, ref, base_lp, "tuning", conds, task["tuning_trials"],
+                        exp_recording.tuning_seed, None)
     # a task may name its threshold (a slice of a committed run); otherwise the tuning rows choose it
     threshold = task.get("threshold_m_s2") or choose_threshold(pd.DataFrame(rows))
     for phase in PHASES[1:]:
@@ -260,20 +257,16 @@ def plot_errors(root=None):
 
 def final_poses(obstacle: str, approach: str, gap_cm: float, yaw_deg: float, trial_k: int, root=None):
     """Renders of one trial's final pose open loop, closed loop and with one rewind; None without GL."""
-    from .recording_figures import CAM, _grid, _render_many
+    from .recording_figures import final_pose_grid
     full = logs.read_table(logs.experiment_files(NAME, root)[0].parent / f"{obstacle}-{approach}.parquet")
     sel = full[(full.gap_cm == gap_cm) & (full.yaw_deg == yaw_deg) & (full.trial == trial_k)]
     phases = ("open", "closed", "closed_once")
     rows = [sel[sel.phase == p].iloc[0] for p in phases]
-    qs = [[r[c] for c in full.columns if c.startswith("qpos_")] for r in rows]
-    ims = _render_many(obstacle, qs, CAM[obstacle], 360, 270)
-    if all(i is None for i in ims):
-        return None
     names = {"open": "open loop", "closed": "closed loop", "closed_once": "one rewind"}
     titles = [f"{names[p]}: {'success' if r['success'] else 'failure'}"
               + (f"\n(rewound at {r['retry_at_s'].replace(',', ' and ')} s)" if r["retries"] else "")
               for p, r in zip(phases, rows)]
-    return _grid(ims, titles, len(ims), (3.6 * len(ims), 3.2))
+    return final_pose_grid(obstacle, rows, titles)
 
 
 def changed_trials(root=None) -> pd.DataFrame:

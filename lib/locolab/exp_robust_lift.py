@@ -26,12 +26,11 @@ OBSTACLE = "ledge"
 APPROACHES = ("flop", "head_to_tail", "tail_to_head")      # the ledge throws; pinch climbs 70/70 already
 SCALES = (0.9, 1.0, 1.1, 1.2, 1.3)
 TUNING_TRIALS = 3
-TUNING_BASE_SEED = 5000        # the committed trials use 3000..3199
 TRIALS = exp_recording.N_TRIALS
 
 
 def tuning_seed(approach: str, k: int) -> int:
-    return exp_recording.trial_seed(OBSTACLE, approach, k) - exp_recording.BASE_SEED + TUNING_BASE_SEED
+    return exp_recording.tuning_seed(OBSTACLE, approach, k)
 
 
 def tasks(quick: bool) -> list[dict]:

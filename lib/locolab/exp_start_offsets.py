@@ -181,13 +181,9 @@ def plot_offsets(root=None, variant: str = "original"):
 
 def final_poses(obstacle: str, approach: str, gaps_cm, variant: str = "original", trial_k: int = 1, root=None):
     """Renders of the final pose of one trial from each of several start gaps (heading 0); None without GL."""
-    from .recording_figures import CAM, _grid, _render_many
+    from .recording_figures import final_pose_grid
     full = logs.read_table(logs.experiment_files(NAME, root)[0].parent / f"{obstacle}-{approach}.parquet")
     rows = [full[(full.variant == variant) & (full.gap_cm == g) & (full.yaw_deg == 0) & (full.trial == trial_k)].iloc[0]
             for g in gaps_cm]
-    qs = [[r[c] for c in full.columns if c.startswith("qpos_")] for r in rows]
-    ims = _render_many(obstacle, qs, CAM[obstacle], 360, 270)
-    if all(i is None for i in ims):
-        return None
     titles = [f"start {g:g} cm from the face: {'success' if r['success'] else 'failure'}" for g, r in zip(gaps_cm, rows)]
-    return _grid(ims, titles, len(ims), (3.6 * len(ims), 3.2))
+    return final_pose_grid(obstacle, rows, titles)

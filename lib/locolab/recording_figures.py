@@ -32,6 +32,16 @@ def _render_many(world: str, qposes, camera="oblique", width=480, height=360, mo
     return ims if ims is not None else [None] * len(qposes)
 
 
+def final_pose_grid(obstacle: str, rows, titles):
+    """One panel per row of a replay table (its stored final state, columns qpos_00..), titled; None
+    without GL."""
+    qs = [[r[c] for c in r.index if c.startswith("qpos_")] for r in rows]
+    ims = _render_many(obstacle, qs, CAM[obstacle], 360, 270)
+    if all(i is None for i in ims):
+        return None
+    return _grid(ims, titles, len(ims), (3.6 * len(ims), 3.2))
+
+
 def _render_qpos(world: str, qpos, camera="oblique", width=480, height=360):
     return _render_many(world, [qpos], camera, width, height)[0]
 
