@@ -5,7 +5,10 @@ writes the same file). Another CPU takes other SIMD code paths in numpy, torch a
 the last bits of a float: the RL logs then agree to about 1e-6 until the first policy update, and an ELM
 run agrees to float32 through its training, then drifts in its closed-loop run, where even its judged
 outcome can change (notebook 06 counts how often)."""
+import hashlib
+
 import pandas as pd
+import pytest
 
 ATOL = 1e-4
 RTOL = 1e-4
@@ -15,3 +18,15 @@ def assert_close(new: pd.DataFrame, committed: pd.DataFrame, atol: float = ATOL,
     """The same columns, rows and non-float values; floats within atol + rtol * |committed|."""
     pd.testing.assert_frame_equal(new.reset_index(drop=True), committed.reset_index(drop=True),
                                   check_exact=False, atol=atol, rtol=rtol)
+
+
+def sha(path) -> str:
+    """sha256 of a file's bytes."""
+    return hashlib.sha256(open(path, "rb").read()).hexdigest()
+
+
+def need(path):
+    """`path`, or skip the test where it is not regenerated yet."""
+    if not path.exists():
+        pytest.skip(f"{path} not regenerated yet")
+    return path

@@ -1,25 +1,14 @@
 """Evaluation rollouts, the LOS baseline, Table 2 statistics and the error table, on committed data."""
-import hashlib
-
 import numpy as np
 import pandas as pd
 import pytest
 
 from locolab import exp_rl, logs, los_guidance as los, paper, paths, rl_analysis as ra, snake_tracking as st
-from _close import assert_close
+from _close import assert_close, need, sha
 from locolab.errors import DataMissing, LogError
 
 DATA = paths.DATA / "rl"
 
-
-def _sha(p):
-    return hashlib.sha256(open(p, "rb").read()).hexdigest()
-
-
-def _need(p):
-    if not p.exists():
-        pytest.skip(f"{p} not regenerated yet")
-    return p
 
 
 def test_body_points_match_the_environment():
@@ -55,20 +44,20 @@ def test_los_steers_toward_the_path():
 
 @pytest.mark.parametrize("controller", ["los", "ppo-s0", "ppo4-s0", "ppo4n-s0", "ppon-s0"])
 def test_evaluation_rollout_regenerates_committed_file(tmp_path, controller):
-    committed = _need(DATA / f"eval-{controller}-0.parquet")
+    committed = need(DATA / f"eval-{controller}-0.parquet")
     if controller == "los":
         act = los.action
     else:
         from locolab import rl_training
-        act = ra.policy_controller(rl_training.load_model(_need(paths.MODELS / "rl" / f"{controller}.zip")))
+        act = ra.policy_controller(rl_training.load_model(need(paths.MODELS / "rl" / f"{controller}.zip")))
     df = ra.rollout(act, st.TEST_TRAJECTORIES["0"])
     p = logs.write_table(df, tmp_path / committed.name, logs.read_metadata(committed))
-    if _sha(p) != _sha(committed):          # another CPU's float kernels: the same rollout to ~1e-6
+    if sha(p) != sha(committed):          # another CPU's float kernels: the same rollout to ~1e-6
         assert_close(logs.read_table(p, finite=False), logs.read_table(committed, finite=False))
 
 
 def test_rewards_table_is_the_statistics_of_the_logged_values():
-    _need(DATA / "ppo-s0-curve.parquet")
+    need(DATA / "ppo-s0-curve.parquet")
     t = ra.rewards_table()
     assert list(t.columns) == ["algorithm", "n", "mean", "sd", "median", "iqr", "min", "max", "paper_mean", "paper_sd"]
     for _, row in t.iterrows():
@@ -81,7 +70,7 @@ def test_rewards_table_is_the_statistics_of_the_logged_values():
 
 
 def test_statistical_tests_on_committed_curves():
-    _need(DATA / "ppo-s0-curve.parquet")
+    need(DATA / "ppo-s0-curve.parquet")
     from scipy import stats
     r = ra.stats_tests()
     groups = [ra.load_curve(ra.TABLE2_TASK[a])["ep_rew_mean"].to_numpy(np.float64) for a in r["ks"]]
@@ -108,7 +97,7 @@ def test_stats_distinguish_different_samples(tmp_path):
 
 
 def test_errors_table_matches_the_rollouts():
-    _need(DATA / "eval-los-0.parquet")
+    need(DATA / "eval-los-0.parquet")
     t = ra.errors_table()
     assert list(t.columns) == ["trajectory", "controller", "max_err_x_m", "max_err_y_m",
                                "paper_max_err_x_m", "paper_max_err_y_m"]
@@ -131,7 +120,7 @@ def test_missing_data_is_reported(tmp_path):
 
 
 def test_variant_comparison_is_the_logged_runs():
-    _need(DATA / "ppo4-s0-curve.parquet")
+    need(DATA / "ppo4-s0-curve.parquet")
     c = ra.variant_comparison().set_index("run")
     # one row per committed PPO run of every layout (the tasks of exp_rl)
     ppo_tasks = [t["id"] for t in exp_rl.tasks(False) if t["algo"] == "ppo"]
@@ -153,7 +142,7 @@ def test_variant_comparison_is_the_logged_runs():
 
 
 def test_layout_summary_aggregates_every_run_of_each_layout():
-    _need(DATA / "ppo4-s0-curve.parquet")
+    need(DATA / "ppo4-s0-curve.parquet")
     from locolab import exp_rl_friction
     from locolab.rl_training import VARIANTS
     assert set(ra.LAYOUTS) == {"ppo", *VARIANTS}          # a new layout must say what it changes
@@ -202,7 +191,7 @@ def test_physics_floor_threads_each_replay_the_whole_control_sequence():
 
 def test_obs_norm_stats_are_the_models_filter():
     from locolab import rl_training
-    z = _need(paths.MODELS / "rl" / "ppo4n-s0.zip")
+    z = need(paths.MODELS / "rl" / "ppo4n-s0.zip")
     t = ra.obs_norm_stats("ppo4n-s0")
     fe = rl_training.load_model(z).policy.features_extractor
     assert list(t["state"]) == ra.STATE_NAMES and len(t) == st.OBS_DIM
@@ -214,7 +203,7 @@ def test_obs_norm_stats_are_the_models_filter():
 
 
 def test_completion_cause_is_eq6_on_the_last_row(tmp_path):
-    _need(DATA / "eval-ppon-s0-0.parquet")
+    need(DATA / "eval-ppon-s0-0.parquet")
     done = ra.completion_table().set_index(["controller", "trajectory"])
     for (run, traj), r in done.iterrows():
         last = ra.load_eval(run, traj).iloc[-1]
@@ -235,7 +224,7 @@ def test_completion_cause_is_eq6_on_the_last_row(tmp_path):
 
 
 def test_whole_path_errors_continue_the_committed_rollout():
-    _need(DATA / "eval-ppon-s0-0.parquet")
+    need(DATA / "eval-ppon-s0-0.parquet")
     from locolab import rl_training
     t = ra.whole_path_errors(["ppon-s0"]).set_index("trajectory")
     assert list(t["cause"]) == ["passed", "passed", "end", "passed"]
@@ -258,7 +247,7 @@ def test_whole_path_errors_continue_the_committed_rollout():
 
 
 def test_under_paper_is_the_error_table_against_the_paper():
-    _need(DATA / "eval-ppo4n-s1-0.parquet")
+    need(DATA / "eval-ppo4n-s1-0.parquet")
     runs = ["ppo-s0", "ppo4n-s1"]
     t = ra.under_paper(runs)
     assert t.index.tolist() == runs and list(t.columns) == list(ra.TEST_TRAJECTORIES) + ["of_4"]
@@ -275,7 +264,7 @@ def test_under_paper_is_the_error_table_against_the_paper():
 
 
 def test_run_curves_draw_each_run_as_logged():
-    _need(DATA / "ppof-s0-curve.parquet")
+    need(DATA / "ppof-s0-curve.parquet")
     fig = ra.plot_run_curves(("ppo-s0", "ppof-s0"))
     lines = fig.axes[0].get_lines()
     assert [ln.get_label() for ln in lines] == ["ppo-s0", "ppof-s0", "paper: PPO median"]

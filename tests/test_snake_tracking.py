@@ -270,3 +270,54 @@ def test_speed_obs_state_round_trip_is_exact():
     b.set_state(state)
     yb = [b.step(x)[0] for x in acts[40:]]
     assert np.array_equal(np.array(ya), np.array(yb)) and np.abs(np.array(ya)[:, 23:]).max() > 0
+
+
+@pytest.mark.parametrize("n", [4, 12])
+def test_other_numbers_of_joints_pass_check_env_with_their_sizes(n):
+    from gymnasium.utils.env_checker import check_env
+    env = st.SnakeTrackingEnv(n_joints=n)
+    check_env(env, skip_render_check=True)
+    assert env.observation_space.shape == (2 * n + 7,) and env.action_space.shape == (2 * n + 1,)
+    assert st.dims(n, True) == (2 * n + 9, 2 * n + 1) and st.n_joints_of(2 * n + 1) == n
+    obs, _ = env.reset(seed=0)
+    low, high, delta, p0 = sp.vectors(n)
+    assert np.array_equal(obs[:2 * n + 1], p0.astype(np.float32)) and len(p0) == 2 * n + 1
+    assert np.array_equal(delta[:n], sp.DELTA_MAX[:n]) and delta[-1] == sp.DELTA_MAX[-1]
+
+
+@pytest.mark.parametrize("n", [4, 12])
+def test_com_and_heading_of_other_snakes_are_mujocos(n):
+    """The tracked point and heading, computed from qpos, agree with MuJoCo's own body frames."""
+    # (to 10 um and 1e-5 rad: com_xy reads the yaw of the root off its quaternion, ignoring the tiny tilt)
+    env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], n_joints=n)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        env.step(rng.uniform(-1, 1, env.act_dim))
+    mujoco.mj_forward(env.model, env.data)
+    ids = [env.model.body(f"seg{i}").id for i in range(n + 1)]
+    w = env.model.body_mass[ids]
+    assert np.array(env.com_xy()) == pytest.approx((w @ env.data.xipos[ids, :2]) / w.sum(), abs=1e-5)
+    yaws = [math.atan2(env.data.xmat[b][3], env.data.xmat[b][0]) for b in ids]
+    assert env.heading() == pytest.approx(st.wrap(float(np.mean(np.unwrap(yaws)))), abs=1e-5)
+    # the servos follow eq. 5 for all n joints: ctrl[0] is the joint behind the head (i = n)
+    assert np.array_equal(env.data.ctrl, sp.joint_angles(env.params, env.k - 1)[::-1])
+
+
+def test_eight_joints_asked_for_is_the_papers_environment():
+    a, b = st.SnakeTrackingEnv(trajectory=[(15.0, 1.0)]), st.SnakeTrackingEnv(trajectory=[(15.0, 1.0)], n_joints=8)
+    oa, _ = a.reset(seed=3)
+    ob, _ = b.reset(seed=3)
+    rng = np.random.default_rng(1)
+    for _ in range(40):
+        act = rng.uniform(-1, 1, 17)
+        assert np.array_equal(oa, ob)
+        oa, ra_, *_ = a.step(act)
+        ob, rb, *_ = b.step(act)
+        assert ra_ == rb
+
+
+@pytest.mark.parametrize("bad", [1, 17, 8.5])
+def test_bad_number_of_joints_is_a_clear_error(bad):
+    with pytest.raises(UsageError, match="n_joints"):
+        st.SnakeTrackingEnv(n_joints=bad)

@@ -22,12 +22,27 @@ BETA0_RAD = sp.BETA0_RAD
 BETA_LIMITS_RAD = (0.3, 1.2)
 
 
-def action(obs: np.ndarray) -> np.ndarray:
-    """LOS action for an observation of SnakeTracking-v0 (23 values)."""
-    params = np.asarray(obs[:17], dtype=np.float64)
-    e_x, e_theta = float(obs[18]), float(obs[20])
+def action(obs: np.ndarray, n_joints: int = sp.N_JOINTS) -> np.ndarray:
+    """LOS action for an observation of SnakeTracking-v0 (23 values; 2n + 7 for a snake of n joints)."""
+    n = int(n_joints)
+    low, high, delta, _ = sp.vectors(n)
+    params = np.asarray(obs[:2 * n + 1], dtype=np.float64)
+    e_x, e_theta = float(obs[2 * n + 2]), float(obs[2 * n + 4])
     target = params.copy()
-    target[:8] = sp.ALPHA0_RAD
-    target[8:16] = np.clip(BETA0_RAD - K_SPEED * e_x, *BETA_LIMITS_RAD)
-    target[16] = np.clip(-K_HEADING * e_theta, *sp.GAMMA_RANGE_RAD)
-    return np.clip((target - params) / sp.DELTA_MAX, -1.0, 1.0).astype(np.float32)
+    target[:n] = sp.ALPHA0_RAD
+    target[n:2 * n] = np.clip(BETA0_RAD - K_SPEED * e_x, *BETA_LIMITS_RAD)
+    target[2 * n] = np.clip(-K_HEADING * e_theta, *sp.GAMMA_RANGE_RAD)
+    return np.clip((target - params) / delta, -1.0, 1.0).astype(np.float32)
+
+
+class Controller:
+    """act(obs) -> action of the LOS controller for a snake of `n_joints` joints (the gains are the ones
+    tuned on the paper's 8); `n_joints` tells rl_analysis.rollout which robot to build."""
+
+    speed_obs = False
+
+    def __init__(self, n_joints: int = sp.N_JOINTS):
+        self.n_joints = int(n_joints)
+
+    def __call__(self, obs):
+        return action(obs, self.n_joints)

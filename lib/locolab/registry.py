@@ -23,6 +23,7 @@ PLUGINS = (
     "locolab.exp_recovery",
     "locolab.exp_rl",
     "locolab.exp_rl_friction",
+    "locolab.exp_rl_joints",
     "locolab.exp_elm",
 )
 

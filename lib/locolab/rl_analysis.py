@@ -13,7 +13,7 @@ import pandas as pd
 from . import logs, paper, paths, serpenoid as sp
 from .errors import DataMissing, LogError
 from .rl_training import VARIANTS, algo_of
-from .snake_tracking import SPEED_OBS_DIM, TEST_TRAJECTORIES, SnakeTrackingEnv, failure_kind
+from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv, dims, failure_kind, n_joints_of
 
 DATA = paths.DATA / "rl"
 MODELS = paths.MODELS / "rl"
@@ -21,10 +21,18 @@ ALGO_NAMES = {"ppo": "PPO", "sac": "SAC", "td3": "TD3", "ddpg": "DDPG"}
 TABLE2_TASK = {"PPO": "ppo-s0", "SAC": "sac-s0", "TD3": "td3-s0", "DDPG": "ddpg-s0"}
 TRAJ_FILE = {"0": "0", "+22.5": "p22.5", "-22.5": "m22.5", "combined": "combined"}
 EVAL_MAX_STEPS = 1000
-EVAL_COLUMNS = (["k", "t_s", "x_m", "y_m", "head_x_m", "head_y_m", "ref_x_m", "ref_y_m", "e_d_m", "e_x_m",
-                 "e_y_m", "e_theta_rad", "theta_rad", "vartheta_rad", "reward", "terminated"]
-                + [f"a{i}" for i in range(17)] + [f"p{i}" for i in range(17)]
-                + [f"q{i}_rad" for i in range(1, 9)] + [f"qpos{i}" for i in range(15)])
+
+
+def eval_columns(n_joints: int = sp.N_JOINTS) -> list[str]:
+    """Columns of an evaluation rollout of a snake of n_joints joints (2n + 1 actions and parameters)."""
+    m = 2 * n_joints + 1
+    return (["k", "t_s", "x_m", "y_m", "head_x_m", "head_y_m", "ref_x_m", "ref_y_m", "e_d_m", "e_x_m",
+             "e_y_m", "e_theta_rad", "theta_rad", "vartheta_rad", "reward", "terminated"]
+            + [f"a{i}" for i in range(m)] + [f"p{i}" for i in range(m)]
+            + [f"q{i}_rad" for i in range(1, n_joints + 1)] + [f"qpos{i}" for i in range(7 + n_joints)])
+
+
+EVAL_COLUMNS = eval_columns()
 
 
 def _need(path: Path) -> Path:
@@ -41,8 +49,11 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     (row 0 = the reset state). Columns EVAL_COLUMNS; q1..q8 in the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
-    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, else the paper's)."""
-    env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False))
+    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, else the paper's),
+    of the robot it drives (its n_joints, else the paper's 8)."""
+    n = getattr(act, "n_joints", sp.N_JOINTS)
+    env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
+                           n_joints=n)
     env.set_friction(*friction)
     obs, _ = env.reset(seed=0)
     rows = []
@@ -54,25 +65,27 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
         cx, cy = env.com_xy()
         rows.append([k, k * env.dt, cx, cy, hx, hy, err[7][0], err[7][1], err[0], err[1], err[2], err[3],
                      err[4], err[5], r, float(term)] + list(a) + list(env.params)
-                    + list(q[7:15][::-1]) + list(q[:15]))
+                    + list(q[7:7 + n][::-1]) + list(q[:7 + n]))
 
-    row(0, obs, np.zeros(17), 0.0, False)
+    row(0, obs, np.zeros(env.act_dim), 0.0, False)
     for k in range(1, max_steps + 1):
         a = np.asarray(act(obs), dtype=np.float64)
         obs, r, term, trunc, _ = env.step(a)
         row(k, obs, np.clip(a, -1, 1), r, term)
         if term or trunc:
             break
-    return pd.DataFrame(rows, columns=EVAL_COLUMNS)
+    return pd.DataFrame(rows, columns=eval_columns(n))
 
 
 class policy_controller:
-    """act(obs) -> action of a trained policy (deterministic); speed_obs: whether it reads the 25-value
-    state of SnakeTrackingEnv(speed_obs=True), which rollout then builds."""
+    """act(obs) -> action of a trained policy (deterministic); n_joints: the robot it drives (from its
+    action size); speed_obs: whether it reads the state of SnakeTrackingEnv(speed_obs=True) (25 values
+    for 8 joints), which rollout then builds."""
 
     def __init__(self, model):
         self.model = model
-        self.speed_obs = tuple(model.observation_space.shape) == (SPEED_OBS_DIM,)
+        self.n_joints = n_joints_of(model.action_space.shape[0])
+        self.speed_obs = tuple(model.observation_space.shape) == (dims(self.n_joints, True)[0],)
 
     def __call__(self, obs):
         return self.model.predict(obs, deterministic=True)[0]
@@ -105,9 +118,9 @@ def evaluate_all(data_dir: Path, models_dir: Path) -> list[Path]:
     return files
 
 
-def load_eval(controller: str, traj: str, data_dir: Path = DATA) -> pd.DataFrame:
+def load_eval(controller: str, traj: str, data_dir: Path = DATA, n_joints: int = sp.N_JOINTS) -> pd.DataFrame:
     return logs.read_table(_need(Path(data_dir) / f"eval-{controller}-{TRAJ_FILE[traj]}.parquet"),
-                           EVAL_COLUMNS, increasing="k")
+                           eval_columns(n_joints), increasing="k")
 
 
 # -- training curves and Table 2 --------------------------------------------------------------------------

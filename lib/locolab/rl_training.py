@@ -35,7 +35,8 @@ import yaml
 
 from . import logs, paths
 from .errors import LogError, UsageError
-from .snake_tracking import OBS_DIM, SPEED_OBS_DIM, SnakeTrackingEnv
+from .planar_snake import N_JOINTS_RANGE
+from .snake_tracking import OBS_DIM, SPEED_OBS_DIM, SnakeTrackingEnv, dims, n_joints_of
 
 HYPERPARAMS = Path(__file__).with_name("hyperparams")
 ALGOS = ("ppo", "sac", "td3", "ddpg")
@@ -65,6 +66,8 @@ def fingerprint(algo: str, hp: dict | None = None) -> str:
     here = Path(__file__).parent
     files = [here / "snake_tracking.py", here / "serpenoid.py", paths.MJCF / "planar_snake.xml",
              HYPERPARAMS / f"{algo}.yml"]
+    if (hp or {}).get("env_kwargs", {}).get("n_joints", 8) != 8:
+        files.append(here / "planar_snake.py")
     if (hp or {}).get("update") == "numpy":
         files.append(here / "numpy_ppo.py")
     for f in files:
@@ -568,7 +571,11 @@ def load_model(path: Path, algo: str | None = None):
     except Exception as exc:  # noqa: BLE001  (SB3 raises many kinds)
         raise LogError(path, None, f"cannot load as {algo.upper()} ({type(exc).__name__}: {exc})") from None
     shape = tuple(model.observation_space.shape)
-    if shape not in ((OBS_DIM,), (SPEED_OBS_DIM,)):
+    n = n_joints_of(model.action_space.shape[0]) if len(model.action_space.shape) == 1 else 0   # 2n + 1 actions
+    known_n = N_JOINTS_RANGE[0] <= n <= N_JOINTS_RANGE[1]
+    if not known_n or shape not in ((dims(n)[0],), (dims(n, True)[0],)):
+        want = (f"({dims(n)[0]},) or ({dims(n, True)[0]},) for its {n} joints" if known_n and n != 8
+                else f"({OBS_DIM},), or ({SPEED_OBS_DIM},) with speed_obs")
         raise LogError(path, "observation_space", f"shape {shape}, but SnakeTracking-v0 observations have shape "
-                                                  f"({OBS_DIM},), or ({SPEED_OBS_DIM},) with speed_obs")
+                                                  f"{want}")
     return model

@@ -36,14 +36,30 @@ DELTA_MAX = np.array([D_ALPHA_MAX_RAD] * N_JOINTS + [D_BETA_MAX_RAD] * N_JOINTS 
 PARAMS0 = np.array([ALPHA0_RAD] * N_JOINTS + [BETA0_RAD] * N_JOINTS + [GAMMA0_RAD])
 
 
+def vectors(n_joints: int = N_JOINTS) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(LOW, HIGH, DELTA_MAX, PARAMS0) for a snake of `n_joints` joints (2n + 1 values each; the same
+    per-joint bounds, increments and reset values as the paper's 8)."""
+    n = int(n_joints)
+    if n == N_JOINTS:
+        return LOW, HIGH, DELTA_MAX, PARAMS0
+    per = lambda a, b, g: np.array([a] * n + [b] * n + [g])        # noqa: E731
+    return (per(ALPHA_RANGE_RAD[0], BETA_RANGE_RAD[0], GAMMA_RANGE_RAD[0]),
+            per(ALPHA_RANGE_RAD[1], BETA_RANGE_RAD[1], GAMMA_RANGE_RAD[1]),
+            per(D_ALPHA_MAX_RAD, D_BETA_MAX_RAD, D_GAMMA_MAX_RAD), per(ALPHA0_RAD, BETA0_RAD, GAMMA0_RAD))
+
+
 def joint_angles(params: np.ndarray, k: int, omega: float = OMEGA_RAD_PER_STEP) -> np.ndarray:
-    """Eq. 5 for all 8 joints. params = [alpha_1..8, beta_1..8, gamma] (rad); k: step index."""
-    alpha = params[:N_JOINTS]
-    phase = np.cumsum(params[N_JOINTS:2 * N_JOINTS])
-    return alpha * np.sin(k * omega + phase) + params[2 * N_JOINTS]
+    """Eq. 5 for all n joints. params = [alpha_1..n, beta_1..n, gamma] (rad; n = 8 in the paper);
+    k: step index."""
+    n = (len(params) - 1) // 2
+    alpha = params[:n]
+    phase = np.cumsum(params[n:2 * n])
+    return alpha * np.sin(k * omega + phase) + params[2 * n]
 
 
-def update(params: np.ndarray, action: np.ndarray) -> np.ndarray:
-    """params + action * DELTA_MAX, clipped to the bounds (action in [-1, 1]^17, clipped too)."""
+def update(params: np.ndarray, action: np.ndarray, low: np.ndarray = LOW, high: np.ndarray = HIGH,
+           delta: np.ndarray = DELTA_MAX) -> np.ndarray:
+    """params + action * delta, clipped to [low, high] (action in [-1, 1]^17, clipped too); other
+    numbers of joints pass their vectors()."""
     a = np.minimum(np.maximum(action, -1.0), 1.0)           # np.clip's values, without its overhead
-    return np.minimum(np.maximum(params + a * DELTA_MAX, LOW), HIGH)
+    return np.minimum(np.maximum(params + a * delta, low), high)

@@ -15,6 +15,8 @@ Frames and units (SI; angles in rad):
 - e_theta = wrap(psi_los - theta): psi_los points from p to a look-ahead target LOOKAHEAD_M ahead
   of p's projection on the current piece, as in line-of-sight guidance.
 State (23): [alpha_1..8, beta_1..8, gamma, e_d, e_x, e_y, e_theta, theta, vartheta].
+With n_joints = n (beyond the paper; locolab.planar_snake) the state has 2n + 7 values and the action
+2n + 1, in the same order; n = 8 is the paper's robot.
 With speed_obs (beyond the paper) two more, 25 in all: [..., v_x, v_y], the centre of mass's mean velocity
 (m/s) over the last SPEED_WINDOW_STEPS control steps (one serpenoid wave period, so the undulation
 averages out; fewer right after a reset, 0 at it), in the frame of the piece holding the reference point.
@@ -35,7 +37,7 @@ import numpy as np
 import locolab  # noqa: F401  (selects the GL backend before mujoco)
 import mujoco
 
-from . import paths, serpenoid as sp
+from . import paths, planar_snake, serpenoid as sp
 from .errors import LocolabError, UsageError
 
 XML = paths.MJCF / "planar_snake.xml"
@@ -54,6 +56,16 @@ MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
 OBS_DIM, ACT_DIM = 23, 17
 SPEED_OBS_DIM = OBS_DIM + 2           # ... with speed_obs
+
+
+def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False) -> tuple[int, int]:
+    """(state size, action size) for a snake of n_joints joints: (2n + 7 (+ 2 with speed_obs), 2n + 1)."""
+    return 2 * n_joints + 7 + (2 if speed_obs else 0), 2 * n_joints + 1
+
+
+def n_joints_of(action_dim: int) -> int:
+    """The number of joints whose action has `action_dim` values (2n + 1)."""
+    return (int(action_dim) - 1) // 2
 SPEED_WINDOW_STEPS = int(round(2 * math.pi / sp.OMEGA_RAD_PER_STEP))   # 63 steps = 4.03 s
 SPEED_LIMIT_M_S = 1.0                 # observation bound on v_x, v_y
 TEST_TRAJECTORIES = {
@@ -153,16 +165,20 @@ class SnakeTrackingEnv(gym.Env):
     ordinary reward; e_d >= 0.5 m still ends it. friction_range=(lo, hi) (beyond the paper: domain
     randomisation): at every reset the ground friction along and across the segments is multiplied by
     two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's. speed_obs=True
-    (beyond the paper) adds the measured velocity to the state (module docstring)."""
+    (beyond the paper) adds the measured velocity to the state (module docstring). n_joints (beyond the
+    paper) builds the robot with that many joints (locolab.planar_snake; `xml_file` is then not read)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
     def __init__(self, trajectory=None, xml_file: str | Path = XML, frame_skip: int = FRAME_SKIP,
                  render_mode: str | None = None, end_on_pass: bool = True,
-                 friction_range: tuple[float, float] | None = None, speed_obs: bool = False):
+                 friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
+                 n_joints: int = sp.N_JOINTS):
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
-        self.obs_dim = SPEED_OBS_DIM if self.speed_obs else OBS_DIM
+        self.n_joints = n = planar_snake.check_n_joints(n_joints)
+        self.obs_dim, self.act_dim = dims(n, self.speed_obs)
+        self._low, self._high, self._delta, self._params0 = sp.vectors(n)
         if friction_range is not None:
             lo, hi = (check_friction_factor(n, f) for n, f in zip(("range low", "range high"), friction_range))
             if lo > hi:
@@ -170,28 +186,29 @@ class SnakeTrackingEnv(gym.Env):
             friction_range = (lo, hi)
         self.friction_range = friction_range
         self.fixed = check_trajectory(trajectory) if trajectory is not None else None
-        self.model = mujoco.MjModel.from_xml_path(str(xml_file))
+        self.model = (mujoco.MjModel.from_xml_path(str(xml_file)) if n == sp.N_JOINTS
+                      else planar_snake.model(n))
         self.data = mujoco.MjData(self.model)
         self.frame_skip = int(frame_skip)
         self.dt = self.model.opt.timestep * self.frame_skip
         self.render_mode = render_mode
-        hi = np.concatenate([sp.HIGH, [10.0, 10.0, 10.0, math.pi, math.pi, math.pi]]).astype(np.float32)
-        lo = np.concatenate([sp.LOW, [0.0, -10.0, -10.0, -math.pi, -math.pi, -math.pi]]).astype(np.float32)
+        hi = np.concatenate([self._high, [10.0, 10.0, 10.0, math.pi, math.pi, math.pi]]).astype(np.float32)
+        lo = np.concatenate([self._low, [0.0, -10.0, -10.0, -math.pi, -math.pi, -math.pi]]).astype(np.float32)
         if self.speed_obs:
             hi = np.concatenate([hi, [SPEED_LIMIT_M_S] * 2]).astype(np.float32)
             lo = np.concatenate([lo, [-SPEED_LIMIT_M_S] * 2]).astype(np.float32)
         self.observation_space = gym.spaces.Box(lo, hi, dtype=np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (ACT_DIM,), dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.act_dim,), dtype=np.float32)
         self._obs_lo, self._obs_hi = lo, hi
         self._ctrl = self.data.ctrl
         self._qpos = self.data.qpos
         self._half = float(self.model.site("head").pos[0])          # half a segment length, m
-        self._mass = [float(self.model.body_mass[self.model.body(f"seg{i}").id]) for i in range(9)]
+        self._mass = [float(self.model.body_mass[self.model.body(f"seg{i}").id]) for i in range(n + 1)]
         self._mtot = sum(self._mass)
         self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self._friction0 = self.model.pair_friction[:, :2].copy()
         self.friction_scale = (1.0, 1.0)
-        self.params = sp.PARAMS0.copy()
+        self.params = self._params0.copy()
         self.k = 0
         self.path = Polyline(self.fixed or [(0.0, 1.0)])
         self._com_hist = deque(maxlen=SPEED_WINDOW_STEPS + 1)   # speed_obs: the last positions, (x, y) m
@@ -199,14 +216,14 @@ class SnakeTrackingEnv(gym.Env):
 
     # -- geometry -------------------------------------------------------------------------------
     def heading(self) -> float:
-        """Mean yaw of the 9 segments (rad, wrapped)."""
+        """Mean yaw of the n + 1 segments (rad, wrapped)."""
         q = self._qpos
         yaw = 2.0 * math.atan2(q[6], q[3])
         acc, tot = yaw, yaw
-        for j in range(7, 15):
+        for j in range(7, 7 + self.n_joints):
             acc += q[j]
             tot += acc
-        return wrap(tot / 9.0)
+        return wrap(tot / (self.n_joints + 1))
 
     def head_xy(self) -> tuple[float, float]:
         """The head tip (site 'head'), from qpos alone (valid right after mj_step, unlike site_xpos)."""
@@ -223,7 +240,7 @@ class SnakeTrackingEnv(gym.Env):
         w = self._mass
         sx, sy = w[0] * cx, w[0] * cy
         h = self._half
-        for j in range(8):
+        for j in range(self.n_joints):
             yaw += q[7 + j]
             vx, vy = math.cos(yaw), math.sin(yaw)
             cx -= h * (ux + vx)
@@ -267,10 +284,11 @@ class SnakeTrackingEnv(gym.Env):
 
     def _obs(self, err) -> np.ndarray:
         o = np.empty(self.obs_dim, dtype=np.float32)
-        o[:17] = self.params
-        o[17:23] = err[:6]
+        m = self.act_dim
+        o[:m] = self.params
+        o[m:m + 6] = err[:6]
         if self.speed_obs:
-            o[23:] = self.velocity()
+            o[m + 6:] = self.velocity()
         return np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
 
     # -- gym API --------------------------------------------------------------------------------
@@ -288,7 +306,7 @@ class SnakeTrackingEnv(gym.Env):
         mujoco.mj_forward(self.model, self.data)
         com = self.com_xy()
         self.path = Polyline(spec, origin=com)
-        self.params = sp.PARAMS0.copy()
+        self.params = self._params0.copy()
         self.k = 0
         self._ctrl[:] = sp.joint_angles(self.params, 0)[::-1]
         self._com_hist.clear()
@@ -298,7 +316,7 @@ class SnakeTrackingEnv(gym.Env):
         return self._obs(err), self._info(err)
 
     def step(self, action):
-        self.params = sp.update(self.params, action)
+        self.params = sp.update(self.params, action, self._low, self._high, self._delta)
         self._ctrl[:] = sp.joint_angles(self.params, self.k)[::-1]   # ctrl[0] = joint behind the head = i=8
         mujoco.mj_step(self.model, self.data, self.frame_skip)
         self.k += 1

@@ -13,8 +13,9 @@
 # Here: the same interface in MuJoCo (model `models/mjcf/planar_snake.xml`, environment
 # `locolab/SnakeTracking-v0` in `locolab.snake_tracking`), stable-baselines3 training
 # (`locolab.rl_training`, hyperparameters in `lib/locolab/hyperparams/*.yml`), runs through
-# `python -m locolab regenerate rl`. This notebook loads `data/rl/` and `models/rl/` (and, for the
-# grounds beyond the paper, `data/rl-friction/`); the few rollouts it re-runs are diagnoses.
+# `python -m locolab regenerate rl`. This notebook loads `data/rl/` and `models/rl/` (and, beyond the
+# paper, `data/rl-friction/` for other grounds and `data/rl-joints/` for other numbers of joints); the few
+# rollouts it re-runs are diagnoses.
 
 # %% tags=["parameters"]
 REGENERATE = False
@@ -32,6 +33,7 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     from locolab import runner
     runner.regenerate("rl", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-friction", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
 # ## Set-up: robot, frames, state, action, reward
@@ -637,6 +639,79 @@ fig = rf.plot(("ppovr-s0", "ppovr-s1", "ppovr-s2", "los", "ppov-s0", "ppov-s1", 
 # So a measure of how the body moves is what let PPO adapt to the ground, the ability the paper's
 # introduction claims for learning over LOS. It does not close the accuracy gap to the paper's numbers:
 # that gap stays a matter of the interface (the pass rule and where the errors are measured from, below).
+
+# %% [markdown]
+# ## Beyond the paper: snakes of other numbers of joints
+# The paper's closing section: "examining its performance on robots with different numbers of joints and
+# constraints could be an important research topic". A modular robot grows by modules, so ours are the
+# paper's module repeated behind the same head (`locolab.planar_snake`: each segment the committed model's
+# last one, a 0.1 m capsule of 0.1 kg with the same joint, servo and ground contact; a test checks every
+# module): 4, 6 and 12 joints, 0.5–1.3 m long. Nothing else changes — eq. 5 for n joints, the same
+# per-joint bounds and increments, the same reward, training trajectories and hyperparameters, 10⁶ steps,
+# seeds 0–2 — except that the state and action grow with the robot (2n + 7 and 2n + 1 values). The runs
+# use PPO's update in numpy, so the paper's 8 joints are the `ppof-s0..s2` runs above, trained the same
+# way (`python -m locolab regenerate rl-joints`, ~10–15 min per run; `locolab.exp_rl_joints`). LOS runs
+# each robot with the gains tuned on 8 joints, untouched.
+#
+# Before any learning: how fast does each robot crawl under the reset serpenoid (α = 0.4, β = 0.9 rad on
+# every joint, no action), against the reference point's 0.1 m/s? (Simulated anew; m/s.)
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_joints as rj
+
+print({n: round(rj.open_loop_speed(n), 3) for n in (4, 6, 8, 12)})
+
+# %% [markdown]
+# And the fastest uniform wave (the same α and β on every joint) on a grid over α ∈ [0.2, 1.0] and
+# β ∈ [0.3, 1.2] rad for the 4-joint robot (`rj.fastest_wave`; 90 simulations):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print({k: round(v, 3) for k, v in rj.fastest_wave(4).items()})
+
+# %% [markdown]
+# The test rollouts of every run (3 per size) and of LOS, on the four test paths, and the training reward
+# (`rj.summary`, table `rl-joints`): `reached_end` of `rollouts` reach the end of their path, `below_paper`
+# of them have both maximum errors under the paper's, `best_run_below` is the most paths under the paper's
+# for one run (the target for the paper's robot is 4).
+
+# %%
+# NBVAL_CHECK_OUTPUT
+joints = rj.summary()
+tables.save(joints, "rl-joints")
+print(joints.round(3).to_string(index=False))
+print(rj.rollouts().round(3).to_string(index=False))
+
+# %%
+fig = rj.plot()
+figures.save(fig, "rl-joints")
+
+# %% [markdown]
+# What the number of joints does, with everything else the paper's:
+# - **4 joints cannot keep up.** Under the reset wave the 0.5 m robot crawls at 0.04 m/s, and no uniform
+#   wave on the grid gets it past 0.076 m/s; the reference point moves at 0.10. Every rollout of every
+#   seed loses the reference point (e_d reaches 0.5 m) after 190–274 steps. PPO did learn something: its
+#   robots go 0.062–0.074 m/s, close to that best uniform wave and almost twice what LOS gets out of the
+#   same body (0.035–0.044 m/s, lost after 105–128 steps). The training reward never leaves −100 or so:
+#   the task, not the learner, is out of reach.
+# - **6 joints learn as well as 8.** Mean training reward −20.2 (SD 1.4 over seeds) against −25.9 (SD 5.3)
+#   for the paper's 8 joints; 11 of 12 test rollouts reach the end of their path (8 joints: 8 of 12, the
+#   rest passing the reference point). The maximum errors are somewhat larger: 0.143 / 0.074 m (x / y,
+#   mean over the rollouts) against 0.099 / 0.059 m.
+# - **12 joints learn more slowly.** Mean training reward −41.0 (SD 4.1), its last logged value −13.6
+#   against −7.9 for 8 joints: with 25 actions the same 10⁶ steps buy less. 11 of 12 rollouts reach the
+#   end, with the largest PPO errors here, 0.183 / 0.087 m. A run also costs more: 15 min on this machine,
+#   against 9–10 for 4 and 6 joints.
+# - **LOS gains from a longer body on a straight path**: on 12 joints it tracks 0° with 0.079 / 0.021 m,
+#   under the paper's PPO maxima there, the only rollout of this section that is. On the turns its
+#   errors grow with the body (combined path: 0.234, 0.184 and 0.388 m in x for 6, 8 and 12 joints).
+# - No PPO run of any size is under the paper's maxima on any test path.
+#
+# So the method carries over to other modular snakes, within limits the physics sets: the body needs
+# enough joints for the serpenoid to travel at the reference's speed at all (more than 4 here), and each
+# pair of joints added makes the policy's problem bigger for the same training budget. The paper's 8
+# joints sit in the middle of that range; 6 do as well on every count but the errors.
 
 # %% [markdown]
 # ## What differs from the paper, and why
