@@ -4,7 +4,7 @@ import pytest
 
 from locolab import exp_rl_joints as rj, logs, los_guidance as los, paths, rl_analysis as ra, rl_training as rt
 from locolab import serpenoid as sp, snake_tracking as st
-from locolab.errors import DataMissing, LogError
+from locolab.errors import DataMissing, LogError, UsageError
 from _close import assert_close, need, sha
 
 DATA = paths.DATA / rj.NAME
@@ -134,6 +134,9 @@ def test_rollouts_and_summary_are_the_committed_evaluations():
 def test_missing_model_names_the_command(tmp_path):
     with pytest.raises(DataMissing, match="regenerate rl-joints"):
         rj.controller("ppoj4-s0", tmp_path)
+    for bad in ("los-j1", "los-jx"):
+        with pytest.raises(UsageError, match="n_joints"):
+            rj.controller(bad, tmp_path)
     with pytest.raises(DataMissing, match=r"ppoj4-s0-curve.parquet is missing: run .*regenerate rl-joints --only ppoj4-s0"):
         rj.summary(tmp_path)
 

@@ -61,9 +61,10 @@ def run(task: dict, out) -> dict:
 
 def controller(name: str, models_dir: Path):
     """act(obs) -> action: "los-j<n>" (LOS for n joints) or the policy models_dir/<name>.zip."""
-    from . import los_guidance, rl_analysis, rl_training
+    from . import los_guidance, planar_snake, rl_analysis, rl_training
     if name.startswith("los-j"):
-        return los_guidance.Controller(int(name[len("los-j"):]))
+        n = name[len("los-j"):]
+        return los_guidance.Controller(planar_snake.check_n_joints(int(n) if n.isdigit() else n))
     path = Path(models_dir) / f"{name}.zip"
     if not path.exists():
         raise DataMissing(f"{path} is missing: run `python -m locolab regenerate {NAME}`")

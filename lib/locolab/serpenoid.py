@@ -59,7 +59,7 @@ def joint_angles(params: np.ndarray, k: int, omega: float = OMEGA_RAD_PER_STEP) 
 
 def update(params: np.ndarray, action: np.ndarray, low: np.ndarray = LOW, high: np.ndarray = HIGH,
            delta: np.ndarray = DELTA_MAX) -> np.ndarray:
-    """params + action * delta, clipped to [low, high] (action in [-1, 1]^17, clipped too); other
-    numbers of joints pass their vectors()."""
+    """params + action * delta, clipped to [low, high] (action in [-1, 1]^(2n + 1), clipped too); the
+    defaults are the paper's 8 joints', other numbers of joints pass their vectors()."""
     a = np.minimum(np.maximum(action, -1.0), 1.0)           # np.clip's values, without its overhead
     return np.minimum(np.maximum(params + a * delta, low), high)
