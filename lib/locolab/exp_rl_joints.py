@@ -124,18 +124,15 @@ def rollouts(data_dir: Path = DATA) -> pd.DataFrame:
     committed evaluation rollout ended, its maximum |e_x| and |e_y| (m), mean e_d (m), mean speed of the
     centre of mass (m/s) and whether both maxima are below the paper's on a rollout that reached the end."""
     from . import rl_analysis as ra
+    from .exp_rl_friction import summarize
     from .snake_tracking import TEST_TRAJECTORIES
     rows = []
     for n in sorted((*JOINTS, 8)):
+        src = _eval_dir(n, data_dir)
         for c in controllers(n):
             for traj in TEST_TRAJECTORIES:
-                df = ra.load_eval(c, traj, _eval_dir(n, data_dir), n_joints=n)
-                cause = ra.ending(df, source=f"eval-{c}-{ra.TRAJ_FILE[traj]}")
-                ex, ey = ra.max_errors(df)
-                t = float(df["t_s"].iloc[-1])
-                dist = float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0], df["y_m"].iloc[-1] - df["y_m"].iloc[0]))
-                rows.append([n, c, traj, int(df["k"].iloc[-1]), cause, ex, ey, float(df["e_d_m"].mean()),
-                             dist / t if t > 0 else 0.0, ra.below_paper(traj, ex, ey, cause == "end")])
+                df = ra.load_eval(c, traj, src, n_joints=n)
+                rows.append({"joints": n, "controller": c, "trajectory": traj, **summarize(df, traj)})
     return pd.DataFrame(rows, columns=ROLLOUT_COLUMNS)
 
 

@@ -25,7 +25,7 @@ BETA_LIMITS_RAD = (0.3, 1.2)
 def action(obs: np.ndarray, n_joints: int = sp.N_JOINTS) -> np.ndarray:
     """LOS action for an observation of SnakeTracking-v0 (23 values; 2n + 7 for a snake of n joints)."""
     n = int(n_joints)
-    low, high, delta, _ = sp.vectors(n)
+    delta = sp.vectors(n)[2]
     params = np.asarray(obs[:2 * n + 1], dtype=np.float64)
     e_x, e_theta = float(obs[2 * n + 2]), float(obs[2 * n + 4])
     target = params.copy()
