@@ -155,9 +155,10 @@ def summary(data_dir: Path = DATA) -> pd.DataFrame:
                    "reward_final": np.nan, "train_min": np.nan}
             if kind == "ppo":
                 src = _eval_dir(n, data_dir)
-                means = [ra.load_curve(c, src)["ep_rew_mean"].mean() for c in runs]
+                rewards = [ra.load_curve(c, src)["ep_rew_mean"] for c in runs]
+                means = [x.mean() for x in rewards]
                 row.update(reward_mean=float(np.mean(means)), reward_sd=float(np.std(means, ddof=1)),
-                           reward_final=float(np.mean([ra.load_curve(c, src)["ep_rew_mean"].iloc[-1] for c in runs])),
+                           reward_final=float(np.mean([x.iloc[-1] for x in rewards])),
                            train_min=float(np.mean([ra.load_run(c, src)["wall_s"] for c in runs])) / 60.0)
             end = r[r.cause == "end"]
             row.update(rollouts=len(r), reached_end=len(end), below_paper=int(r.below_paper.sum()),
@@ -172,8 +173,9 @@ def summary(data_dir: Path = DATA) -> pd.DataFrame:
 
 def plot(data_dir: Path = DATA):
     """(a) every run's logged training reward, coloured by its number of joints; (b) how PPO's test
-    rollouts end, per number of joints (LOS's, as markers); (c) the maximum |e_x| and |e_y| of the PPO
-    rollouts that reach the end of the path, with LOS's and the paper's range."""
+    rollouts end, per number of joints (LOS's count of rollouts reaching the end written above each bar);
+    (c) the maximum |e_x| and |e_y| of the PPO and LOS rollouts that reach the end of the path, with the
+    paper's range."""
     import matplotlib.pyplot as plt
     from . import paper, rl_analysis as ra
     roll = rollouts(data_dir)

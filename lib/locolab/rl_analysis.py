@@ -46,7 +46,8 @@ def _need(path: Path) -> Path:
 def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True,
             friction: tuple[float, float] = (1.0, 1.0)) -> pd.DataFrame:
     """Run controller `act(obs) -> action` on trajectory `spec` from reset; one row per control step
-    (row 0 = the reset state). Columns EVAL_COLUMNS; q1..q8 in the paper's numbering (1 = tail).
+    (row 0 = the reset state). Columns eval_columns(n) (EVAL_COLUMNS for the paper's 8 joints); q1..qn in
+    the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
     MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, else the paper's),

@@ -54,13 +54,15 @@ ANGLE_LIMIT_DEG = 45.0                # supported range of a piece's angle
 LENGTH_RANGE_M = (0.2, 5.0)           # supported range of a piece's length
 MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
-OBS_DIM, ACT_DIM = 23, 17
-SPEED_OBS_DIM = OBS_DIM + 2           # ... with speed_obs
 
 
 def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False) -> tuple[int, int]:
     """(state size, action size) for a snake of n_joints joints: (2n + 7 (+ 2 with speed_obs), 2n + 1)."""
     return 2 * n_joints + 7 + (2 if speed_obs else 0), 2 * n_joints + 1
+
+
+OBS_DIM, ACT_DIM = dims()             # the paper's 23 and 17
+SPEED_OBS_DIM = dims(speed_obs=True)[0]   # ... 25 with speed_obs
 
 
 def n_joints_of(action_dim: int) -> int:
