@@ -271,3 +271,20 @@ def test_run_curves_draw_each_run_as_logged():
     c = ra.load_curve("ppof-s0")
     np.testing.assert_array_equal(lines[1].get_ydata(), c["ep_rew_mean"].to_numpy())
     assert lines[2].get_ydata()[0] == paper.RL["table2"]["PPO"]["median"]
+
+
+def test_reward_margin_sets_the_policy_beside_the_zero_action():
+    need(DATA / "eval-ppo-s0-0.parquet")
+    m = ra.reward_margin("ppo-s0")
+    assert sorted(set(m["trajectory"])) == sorted(st.TEST_TRAJECTORIES)
+    for traj, g in m.groupby("trajectory"):
+        pol = g[g["controller"] == "ppo-s0"].iloc[0]
+        zero = g[g["controller"] == "zero action"].iloc[0]
+        committed = ra.load_eval("ppo-s0", traj)
+        assert pol["return"] == pytest.approx(float(committed["reward"].sum()))
+        assert pol["gain_over_zero"] == pytest.approx(pol["return"] - zero["return"]) and zero["gain_over_zero"] == 0
+    # the zero action leaves the serpenoid parameters at their reset values for the whole rollout
+    z = ra.rollout(ra.zero_controller(), st.TEST_TRAJECTORIES["0"], max_steps=40)
+    params = z[[f"p{i}" for i in range(17)]].to_numpy()
+    assert len(z) == 41 and np.all(params == params[0])
+    assert np.all(z[[f"a{i}" for i in range(17)]].to_numpy() == 0)

@@ -103,6 +103,9 @@ def test_reward_eq6_and_failure_rules():
     obs, r, term, trunc, _ = env.step(np.zeros(17))
     ed, eth = obs[17], obs[20]
     assert not term and r == pytest.approx(-((ed * 1e3) ** 2 / 1e6 + 0.2 * (eth * 1e3) ** 2 / 1e6), rel=1e-5)
+    err = env.errors()
+    assert r == st.tracking_reward(err[0], err[3])          # the step's reward is tracking_reward's, exactly
+    assert st.tracking_reward(0.1, 0.0) == pytest.approx(-0.01) and st.tracking_reward(0.0, 0.1) == pytest.approx(-0.002)
     # robot moved far behind: e_d >= 0.5 -> -100 and the episode ends
     env.reset(seed=0)
     env.data.qpos[0] -= 0.6

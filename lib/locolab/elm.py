@@ -13,6 +13,10 @@ Episode timeline (times in s of simulated time):
 The controller period is 8.2 ms times (1 + u), u ~ U(-0.15, 0.15) drawn per step from the task's seed.
 EpisodeConfig's mix, jitter and noise2_sd default to the paper's reading above; other values are only used
 by the sensitivity sweep (exp_elm.SENSITIVITY).
+With stop_mse set (experiment elm-stop, the paper's Sec. VI "MSE as a dynamic stopping criterion"), phase 1
+ends early: at the first controller step at least one gait period into it at which the mean squared RLS error
+of the phase's last gait period of updates is below stop_mse, and at 5 + T1 at the latest; phase 2 then
+lasts as long as phase 1 did (the paper's equal stages).
 """
 from __future__ import annotations
 
@@ -158,12 +162,13 @@ class EpisodeConfig:
     w_scale: float = 1.0         # W_hidden ~ N(0, w_scale^2); the paper: 1
     knee_stance_rad: float | None = None     # the teacher's stance knee command (rad); None: the gait's (-0.30)
     knee_spring: tuple | None = None         # (rest angle rad, stiffness N m/rad) of the knee springs; None: the MJCF's
+    stop_mse: float | None = None            # rad^2: end phase 1 by the MSE rule above (train1_s its cap); None: never
 
     def to_dict(self) -> dict:
-        """The fields; servo_speed_rad_s, w_scale, knee_stance_rad and knee_spring only when not the default
-        (they came after the first runs, whose files hold every other field and stay as they were)."""
+        """The fields; servo_speed_rad_s, w_scale, knee_stance_rad, knee_spring and stop_mse only when not the
+        default (they came after the first runs, whose files hold every other field and stay as they were)."""
         d = asdict(self)
-        for k in ("servo_speed_rad_s", "knee_stance_rad", "knee_spring"):
+        for k in ("servo_speed_rad_s", "knee_stance_rad", "knee_spring", "stop_mse"):
             if d[k] is None:
                 del d[k]
         if d["w_scale"] == 1.0:
@@ -185,12 +190,18 @@ def run_episode(cfg: EpisodeConfig):
     teacher_share(0.0, cfg.mix)                     # an unknown schedule fails before the episode
     if not 0.0 <= cfg.jitter < 1.0 or not cfg.noise2_sd >= 0.0:
         raise UsageError(f"ELM: need 0 <= jitter < 1 and noise2_sd >= 0, got {cfg.jitter!r}, {cfg.noise2_sd!r}")
+    if cfg.stop_mse is not None and not (np.isfinite(cfg.stop_mse) and cfg.stop_mse > 0):
+        raise UsageError(f"ELM: stop_mse must be a positive number of rad^2 (or None), got {cfg.stop_mse!r}")
+    period_steps = int(round(gait.period_s / PERIOD_S))      # one gait period of controller steps (72)
+    stage1_mse: list[float] = []
+    stop_now = False
     rng = np.random.default_rng(cfg.seed)
     ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]), w_scale=cfg.w_scale)
     robot = Quadruped(servo_speed_rad_s=cfg.servo_speed_rad_s, knee_spring=cfg.knee_spring)
     t1 = NORM_S
     t2 = t1 + cfg.train1_s
-    t3 = t2 + cfg.train2_s
+    train2_s = cfg.train2_s
+    t3 = t2 + train2_s
     t4 = t3 + cfg.run_s
     t5 = t4 + cfg.cut_s
     t6 = t5 + cfg.recover_s
@@ -217,8 +228,12 @@ def run_episode(cfg: EpisodeConfig):
                 mse = float(np.mean(e * e))
                 if t < t2:
                     phase, u = "train1", y
+                    if cfg.stop_mse is not None:
+                        stage1_mse.append(mse)
+                        stop_now = (len(stage1_mse) >= period_steps
+                                    and float(np.mean(stage1_mse[-period_steps:])) < cfg.stop_mse)
                 else:
-                    a = teacher_share((t - t2) / cfg.train2_s, cfg.mix)
+                    a = teacher_share((t - t2) / train2_s, cfg.mix)
                     phase, u = "train2", a * y + (1.0 - a) * yhat
             else:
                 u = ctrl.output()
@@ -236,6 +251,14 @@ def run_episode(cfg: EpisodeConfig):
         robot.advance(dt)
         t = robot.time
         k += 1
+        if stop_now:            # the rule fired: phase 2 starts now and lasts as long as phase 1 did
+            stop_now = False
+            t2 = min(t, t2)
+            train2_s = t2 - t1
+            t3 = t2 + train2_s
+            t4 = t3 + cfg.run_s
+            t5 = t4 + cfg.cut_s
+            t6 = t5 + cfg.recover_s
     cols = (["time_s", "phase"] + [f"enc_{n}" for n in ENCODERS] + [f"cmd_{n}" for n in ACTUATORS]
             + [f"teach_{n}" for n in ACTUATORS] + ["mse", "trunk_x_m", "trunk_y_m", "trunk_z_m", "trunk_up"])
     log = pd.DataFrame(rows, columns=cols)

@@ -112,7 +112,8 @@ def run(task: dict, out) -> dict:
     cfg = EpisodeConfig(gait=task["gait"], H=task["H"], B=task["B"], train1_s=task["train_s"],
                         train2_s=task["train_s"], run_s=task.get("run_s", 30.0), cut_s=CUT_S,
                         recover_s=task.get("recover_s", 10.0), seed=task["seed"],
-                        qpos_every=4 if task["full"] else 0, **SENSITIVITY[task.get("variant", "paper")])
+                        qpos_every=4 if task["full"] else 0, stop_mse=task.get("stop_mse"),
+                        **SENSITIVITY[task.get("variant", "paper")])
     log, qlog, info = run_episode(cfg)
     ev = evaluate(log, FREQ_HZ)
     meta = {"task": task, "config": cfg.to_dict(), "N": info["N"], "t_phases": info["t_phases"],

@@ -64,3 +64,44 @@ def model(n_joints: int = N_JOINTS) -> mujoco.MjModel:
     if check_n_joints(n_joints) == N_JOINTS:
         return mujoco.MjModel.from_xml_path(str(XML))
     return spec(n_joints).compile()
+
+
+# Beyond the paper: posts on the ground (its closing section: "scenarios involving obstacles").
+POST_RADIUS_M = 0.03           # a vertical cylinder, our choice: a peg a little thicker than the body (r 0.02 m)
+POST_HEIGHT_M = 0.10
+POST_FRICTION = 0.3            # body on post, both directions (our choice: a smooth post)
+MAX_POSTS = 64
+
+
+def check_posts(posts, where: str = "obstacles") -> tuple[tuple[float, float], ...]:
+    """Post centres as ((x, y), ...) in m, finite, at most MAX_POSTS; else a UsageError naming `where`."""
+    import numpy as np
+    try:
+        a = np.asarray(posts, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise UsageError(f"{where}: expected a sequence of (x, y) post centres in m, got {posts!r}") from None
+    if a.size == 0:
+        a = a.reshape(0, 2)
+    if a.ndim != 2 or a.shape[1] != 2:
+        raise UsageError(f"{where}: expected (x, y) pairs, got an array of shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise UsageError(f"{where}: post centres must be finite (m), got {a.tolist()}")
+    if len(a) > MAX_POSTS:
+        raise UsageError(f"{where}: {len(a)} posts, at most {MAX_POSTS} supported")
+    return tuple((float(x), float(y)) for x, y in a)
+
+
+def with_posts(posts, n_joints: int = N_JOINTS) -> mujoco.MjModel:
+    """The planar snake (`n_joints`) on the same ground with fixed vertical posts (POST_RADIUS_M, POST_HEIGHT_M)
+    at `posts` ((x, y) m). Each post touches every segment through its own contact pair (condim 3, friction
+    POST_FRICTION); the ground pairs are unchanged. No posts: the same model as `model(n_joints)`."""
+    n = check_n_joints(n_joints)
+    s = spec(n)
+    for j, (x, y) in enumerate(check_posts(posts)):
+        s.worldbody.add_geom(name=f"post{j}", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                             size=[POST_RADIUS_M, POST_HEIGHT_M / 2, 0.0], pos=[x, y, POST_HEIGHT_M / 2],
+                             rgba=[0.45, 0.35, 0.25, 1.0], contype=0, conaffinity=0)
+        for i in range(n + 1):
+            s.add_pair(name=f"post{j}-seg{i}", geomname1=f"seg{i}", geomname2=f"post{j}", condim=3,
+                       friction=[POST_FRICTION, POST_FRICTION, 0.005, 0.0001, 0.0001])
+    return s.compile()

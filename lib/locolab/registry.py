@@ -24,7 +24,9 @@ PLUGINS = (
     "locolab.exp_rl",
     "locolab.exp_rl_friction",
     "locolab.exp_rl_joints",
+    "locolab.exp_rl_obstacles",
     "locolab.exp_elm",
+    "locolab.exp_elm_stop",
 )
 
 

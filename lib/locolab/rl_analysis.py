@@ -44,17 +44,18 @@ def _need(path: Path) -> Path:
 # -- evaluation rollouts --------------------------------------------------------------------------------
 
 def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True,
-            friction: tuple[float, float] = (1.0, 1.0)) -> pd.DataFrame:
+            friction: tuple[float, float] = (1.0, 1.0), obstacles=None) -> pd.DataFrame:
     """Run controller `act(obs) -> action` on trajectory `spec` from reset; one row per control step
     (row 0 = the reset state). Columns eval_columns(n) (EVAL_COLUMNS for the paper's 8 joints); q1..qn in
     the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
     MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, else the paper's),
-    of the robot it drives (its n_joints, else the paper's 8)."""
+    of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
+    (SnakeTrackingEnv(obstacles=...)); None: the open ground."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
-                           n_joints=n)
+                           n_joints=n, obstacles=obstacles)
     env.set_friction(*friction)
     obs, _ = env.reset(seed=0)
     rows = []
@@ -90,6 +91,36 @@ class policy_controller:
 
     def __call__(self, obs):
         return self.model.predict(obs, deterministic=True)[0]
+
+
+class zero_controller:
+    """act(obs) -> the zero action: the serpenoid parameters stay at their reset values, so the robot runs
+    the reset wave open loop (a diagnosis of what eq. 6 pays for, `reward_margin`)."""
+
+    def __init__(self, n_joints: int = sp.N_JOINTS):
+        self.n_joints = n_joints
+
+    def __call__(self, obs):
+        return np.zeros(dims(self.n_joints)[1])
+
+
+def reward_margin(controller: str = "ppo-s0", data_dir: Path = DATA) -> pd.DataFrame:
+    """What eq. 6 pays for tracking: per test trajectory, `controller`'s committed evaluation rollout beside
+    the zero action's (simulated here, deterministic): steps, how it ended, return (sum of the rewards),
+    mean speed (m/s), maximum x and y errors (m), and the return's gain over the zero action."""
+    from .exp_rl_friction import summarize
+    rows = []
+    for traj, spec in TEST_TRAJECTORIES.items():
+        for name, df in ((controller, load_eval(controller, traj, data_dir)),
+                         ("zero action", rollout(zero_controller(), spec))):
+            sm = summarize(df, traj)
+            rows.append({"trajectory": traj, "controller": name, "steps": sm["steps"], "cause": sm["cause"],
+                         "return": float(df["reward"].sum()), "speed_m_s": sm["speed_m_s"],
+                         "max_err_x_m": sm["max_err_x_m"], "max_err_y_m": sm["max_err_y_m"]})
+    out = pd.DataFrame(rows)
+    zero = out[out["controller"] == "zero action"].set_index("trajectory")["return"]
+    out["gain_over_zero"] = out["return"] - out["trajectory"].map(zero)
+    return out
 
 
 def controller(name: str, models_dir: Path = MODELS):

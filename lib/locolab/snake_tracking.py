@@ -134,6 +134,11 @@ class Polyline:
         return np.array(self.start_xy + [self.point(self.total)])
 
 
+def tracking_reward(e_d_m: float, e_theta_rad: float) -> float:
+    """Eq. 6's reward for a step that does not fail: -((e_d C)^2 / B + 0.2 (e_theta C)^2 / B), C = 1e3, B = 1e6."""
+    return -((e_d_m * C) ** 2 / B + 0.2 * (e_theta_rad * C) ** 2 / B)
+
+
 def wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -168,14 +173,16 @@ class SnakeTrackingEnv(gym.Env):
     randomisation): at every reset the ground friction along and across the segments is multiplied by
     two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's. speed_obs=True
     (beyond the paper) adds the measured velocity to the state (module docstring). n_joints (beyond the
-    paper) builds the robot with that many joints (locolab.planar_snake; `xml_file` is then not read)."""
+    paper) builds the robot with that many joints (locolab.planar_snake; `xml_file` is then not read).
+    obstacles (beyond the paper): ((x, y), ...) m, fixed vertical posts on the ground
+    (planar_snake.with_posts; `xml_file` is then not read); None: the paper's open ground."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
     def __init__(self, trajectory=None, xml_file: str | Path = XML, frame_skip: int = FRAME_SKIP,
                  render_mode: str | None = None, end_on_pass: bool = True,
                  friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
-                 n_joints: int = sp.N_JOINTS):
+                 n_joints: int = sp.N_JOINTS, obstacles=None):
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
         self.n_joints = n = planar_snake.check_n_joints(n_joints)
@@ -188,8 +195,12 @@ class SnakeTrackingEnv(gym.Env):
             friction_range = (lo, hi)
         self.friction_range = friction_range
         self.fixed = check_trajectory(trajectory) if trajectory is not None else None
-        self.model = (mujoco.MjModel.from_xml_path(str(xml_file)) if n == sp.N_JOINTS
-                      else planar_snake.model(n))
+        self.obstacles = planar_snake.check_posts(obstacles) if obstacles is not None else None
+        if self.obstacles is not None:
+            self.model = planar_snake.with_posts(self.obstacles, n)
+        else:
+            self.model = (mujoco.MjModel.from_xml_path(str(xml_file)) if n == sp.N_JOINTS
+                          else planar_snake.model(n))
         self.data = mujoco.MjData(self.model)
         self.frame_skip = int(frame_skip)
         self.dt = self.model.opt.timestep * self.frame_skip
@@ -332,7 +343,7 @@ class SnakeTrackingEnv(gym.Env):
         if terminated:
             reward = FAIL_REWARD
         else:
-            reward = -((ed * C) ** 2 / B + 0.2 * (eth * C) ** 2 / B)
+            reward = tracking_reward(ed, eth)
         truncated = (not terminated) and err[6] >= self.path.total
         return self._obs(err), reward, terminated, truncated, self._info(err)
 
@@ -343,8 +354,9 @@ class SnakeTrackingEnv(gym.Env):
         """Ground friction of every segment-floor pair = the MJCF's times `along` (the sliding coefficient
         along the segment, 0.1) and `across` (across it, 1.0); factors in FRICTION_FACTOR_RANGE."""
         along, across = check_friction_factor("along", along), check_friction_factor("across", across)
-        self.model.pair_friction[:, 0] = self._friction0[:, 0] * along
-        self.model.pair_friction[:, 1] = self._friction0[:, 1] * across
+        g = self.n_joints + 1              # the ground pairs come first (posts' pairs after them)
+        self.model.pair_friction[:g, 0] = self._friction0[:g, 0] * along
+        self.model.pair_friction[:g, 1] = self._friction0[:g, 1] * across
         self.friction_scale = (along, across)
 
     # -- checkpoints (exact resume) ---------------------------------------------------------------

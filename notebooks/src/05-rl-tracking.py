@@ -14,8 +14,8 @@
 # `locolab/SnakeTracking-v0` in `locolab.snake_tracking`), stable-baselines3 training
 # (`locolab.rl_training`, hyperparameters in `lib/locolab/hyperparams/*.yml`), runs through
 # `python -m locolab regenerate rl`. This notebook loads `data/rl/` and `models/rl/` (and, beyond the
-# paper, `data/rl-friction/` for other grounds and `data/rl-joints/` for other numbers of joints); the few
-# rollouts it re-runs are diagnoses.
+# paper, `data/rl-friction/` for other grounds, `data/rl-obstacles/` among posts and `data/rl-joints/`
+# for other numbers of joints); the few rollouts it re-runs are diagnoses.
 
 # %% tags=["parameters"]
 REGENERATE = False
@@ -33,6 +33,7 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     from locolab import runner
     runner.regenerate("rl", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-friction", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-obstacles", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -483,6 +484,35 @@ print(ra.under_paper(runs, whole_path=whole).to_string())
 # 0.213 m). The pass rule ends these rollouts; it does not hide a tracker that
 # meets the paper's numbers.
 # %% [markdown]
+# ## Does eq. 6 pay for tracking closer?
+# Eq. 6 with C = 10³ and B = 10⁶ is −(e_d² + 0.2 e_θ²) per step, in m and rad. What does a tighter track
+# earn? Beside `ppo-s0`'s committed test rollouts, the *zero action*: the serpenoid parameters stay at their
+# reset values, so the robot runs the reset wave open loop (`ra.reward_margin`; simulated here, a diagnosis).
+# `return` is the sum of the rewards over the rollout, `gain_over_zero` what the policy earns beyond doing
+# nothing.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+margin = ra.reward_margin("ppo-s0")
+print(margin.round(3).to_string(index=False))
+per_step = st.tracking_reward(0.05, 0.0) - st.tracking_reward(0.10, 0.0)
+print(f"halving e_d from 0.10 to 0.05 m earns {per_step:.4f} per step, {per_step * 305:.2f} over the "
+      f"305 steps of the 0° path; failing costs {-st.FAIL_REWARD:.0f} at once")
+
+# %% [markdown]
+# On 0° the reset wave alone ends the path with maximum errors of 0.115 / 0.041 m, a centimetre or two
+# from `ppo-s0`'s 0.111 / 0.045 m and the paper's 0.093 / 0.040 m, and the policy earns only 0.7 over it
+# on a return of about −3. On the ±22.5° paths the zero action loses the reference (−100 and the episode
+# ends), and there the policy's gain is over 150. On the combined path the zero action keeps its
+# straight line to the end while `ppo-s0` passes the reference point at a turn, so doing nothing scores
+# better there. So eq. 6 pays for steering and for not failing. Closing the last few centimetres is worth
+# about 2 per episode against 100 for one failure, and `ppo-s0` ends close to the reset gait's error on
+# 0°: the reward pulls only weakly toward the paper's maxima.
+# The paper's policy tracked closer with the same reward; its simulator, its robot and the interface
+# details the paper leaves open (the set-up above) differ from ours, and we cannot say which of them made
+# the difference.
+
+# %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
 # The paper's closing section names "environments with variable friction coefficients" as future work,
 # and its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
@@ -585,6 +615,47 @@ fig = rf.plot(("ppor-s0", "ppor-s1", "ppor-s2", "los"))
 # So with this state (errors, heading and the serpenoid coefficients, no measure of the ground) PPO trades
 # accuracy for robustness much as the classical controller does; it does not find a policy that is both.
 # A state that lets the policy see how the body actually moves might; the next section tries one.
+
+# %% [markdown]
+# ## Beyond the paper: posts the policies never saw
+# The paper's closing section proposes testing the method "under more complex conditions, such as ...
+# scenarios involving obstacles", and its introduction argues that LOS is "insufficient for snake-like
+# robots moving in complex environments" where a learned policy adapts. Experiment `rl-obstacles` puts
+# fixed vertical posts on the ground (`planar_snake.with_posts`: radius 0.03 m, body-on-post friction 0.3;
+# the ground contacts are unchanged). The posts stand at random in a corridor 0.4 m either side of each test
+# path, from 0.5 m ahead of the start to 0.2 m past the end: 4, 8 and 16 per m² (about 5, 11 and 22 posts
+# along a straight path), 10 seeded fields per density and path, the same fields for every controller.
+# The controllers are the paper's settings (`ppo-s0..s2`), those trained on random grounds (`ppor-s0..s2`)
+# and LOS. None of them saw a post in training, and none can sense one; the body meets the posts only
+# through its errors. The evaluation is the error table's (eq. 6 ends a rollout). Density 0 is the open
+# ground, the error table's own rollouts. `touched`: rollouts in which the body touched a post.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_obstacles as ro
+obst = ro.obstacles_table()
+tables.save(obst, "rl-obstacles")
+print(obst.round(3).to_string(index=False))
+
+# %%
+fig = ro.plot()
+figures.save(fig, "rl-obstacles");
+
+# %% [markdown]
+# The posts slow every controller, and most failures are the robot falling 0.5 m behind the reference
+# point (`lost`). With 16 posts per m² the mean speed drops from about 0.1 to 0.07–0.09 m/s, and 7–15 of
+# the 40 rollouts of each controller reach the end. The body presses against a post on about a third to a
+# half of the steps.
+# * LOS copes best with sparse posts: 38 and 32 of 40 reach the end at 4 and 8 per m². The paper's PPO
+#   reaches 35 and 25 (`ppo-s0`) and 33 and 24 (`ppo-s2`). `ppo-s1` is the fast seed that passes the reference point on
+#   the open ground, and it passes it among posts too (26 of 40 at 4 per m²).
+# * With dense posts PPO and LOS are alike: 10–15 against 12 of 40.
+# * Training on random grounds (`ppor`) does not carry over to posts. At 16 per m² it reaches the end no
+#   more often than the paper's PPO (7–12 of 40 against 10–15), with larger y errors.
+#
+# So on this test the learned tracker is not more robust than the classical one. A policy that never met
+# an obstacle, reading only its tracking errors, has nothing to adapt with. The paper's suggestion would
+# need posts in training, and probably their positions or contact forces in the state; neither is done here.
 
 # %% [markdown]
 # ## Beyond the paper: a state that shows how the body moves

@@ -17,9 +17,10 @@
 REGENERATE = False
 
 # %%
-from locolab import elm_figures, exp_elm, figures, paper, runner, tables
+from locolab import elm_figures, exp_elm, exp_elm_stop, figures, paper, runner, tables
 if REGENERATE:
     runner.regenerate("elm")
+    runner.regenerate("elm-stop", workers=2)
 summary = exp_elm.load_summary()
 
 # %% [markdown]
@@ -235,6 +236,61 @@ for exp, p in (("minB", "B"), ("minH", "H"), ("minT", "train_s")):
     print(exp, ", ".join(f"{p}={k:g}: {int(r['sum'])}/{int(r['count'])}" for k, r in g.iterrows()))
     print("   descending search per seed:", exp_elm.minimal_per_seed(sel, p).round(2).tolist())
     print("   first stable value per seed:", exp_elm.first_stable_per_seed(sel, p).round(2).tolist())
+
+# %% [markdown]
+# ## Beyond the paper: the training MSE as a stopping criterion
+# The paper (Sec. VI): "when the MSE is too high during training, the system fails to find a stable
+# attractor. This implies that we can use the MSE as a dynamic stopping criterion for training." The
+# experiment `elm-stop` tries it. Stage 1 ends at the first controller step, at least one gait period into
+# it, at which the mean squared RLS error of its last gait period of updates is below a threshold τ (rad²),
+# and after the paper's 10 s at the latest. Stage 2 then lasts as long as stage 1 did (the paper's equal
+# stages; its share schedule needs a length fixed in advance). Against the rule, the same seeds train with
+# fixed stage lengths from the paper's minimal 1.18 s to its 10 s. Two controllers: the paper's trot
+# (H = 50, B = 5) and its minimal-training-time one (H = 250, B = 0). Seeds 600-639 are used by no other
+# sweep. `capped`: runs whose rule never fired, so that they trained the full 10 s.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+stop = exp_elm_stop.load_summary()
+tables.save(exp_elm_stop.elm_stop_table(), "elm-stop")
+print(exp_elm_stop.rates(stop).to_string(index=False))
+
+# %%
+fig = exp_elm_stop.plot(stop)
+figures.save(fig, "elm_stop");
+
+# %% [markdown]
+# Seed by seed, each threshold against the fixed length nearest its mean stage length. `only_rule` and
+# `only_fixed` count the seeds stable under one of the two only; `p_mcnemar` is McNemar's exact test on
+# those seeds.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(exp_elm_stop.paired(stop).to_string(index=False))
+
+# %% [markdown]
+# Trained a fixed time, the memoryless controller is stable on 12 of 40 seeds with the paper's 1.18 s
+# per stage and on 27 with 10 s. So the paper's minimum is where about a third of the seeds already work,
+# not where most do (our `minT` sweep above, on 5 seeds, says the same).
+# The rule finds a good length for many seeds, but only at the right threshold, and that threshold differs
+# between the two controllers:
+# * At τ = 10⁻⁴ it stops too early: after about 1.06 s for H = 250 and 1.33 s for H = 50. Neither does
+#   better than the shortest fixed length. For H = 250 none of the 40 seeds is stable, against 12 with
+#   fixed 1.18 s, only 0.12 s longer, so the stable fraction rises steeply there. The MSE falls below
+#   10⁻⁴ before the readout can drive the body alone.
+# * For H = 250, τ = 5·10⁻⁵ trains 1.62 s on average and is stable on 21 seeds. That is as many as fixed
+#   2.36 s (22) gets, with a third less training; against fixed 1.18 s it wins on 15 seeds and loses on 6 (p = 0.08).
+# * For H = 50, B = 5 the same τ is no better than fixed stages of its length. τ = 2.5·10⁻⁵ trains 4.5 s
+#   and is stable on 27 seeds against fixed 4.72 s's 21 (p = 0.15). Matching fixed 10 s (32) takes
+#   τ = 1.25·10⁻⁵, where 25 of the 40 runs never reach the threshold and train the full 10 s.
+#
+# So the MSE works as the paper suggests in one sense: a rule on it adapts the training time per seed and,
+# at a well-chosen threshold, is never clearly worse than a fixed time of the same mean length, sometimes
+# better. None of the differences is significant at 40 seeds, and the threshold has to be
+# tuned per controller, which is what a stopping criterion was meant to avoid. The error the RLS makes
+# while the teacher drives does not measure what fails later: whether the closed loop, with the
+# controller's own errors fed back through the body, stays on the cycle. That is the paper's own argument
+# for why a high MSE predicts failure; a low one does not guarantee success.
 
 # %% [markdown]
 # ## Does N = (B+1)H+1 alone decide? The stability map

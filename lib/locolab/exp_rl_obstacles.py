@@ -1,0 +1,228 @@
+"""Plugin: beyond the RL tracking paper -> experiment "rl-obstacles", table "rl-obstacles". Notebook 05.
+
+The paper's abstract and closing section: the method "can be evaluated under more complex conditions, such
+as scenarios involving obstacles". Here the committed policies (the paper's settings, ppo-s0..s2; trained
+on random grounds, ppor-s0..s2) and the LOS baseline, none of which saw an obstacle in training, run the
+four test trajectories among fixed vertical posts (planar_snake.with_posts: radius 0.03 m, body-on-post
+friction 0.3). The posts stand at random, seeded, in a corridor 0.4 m either side of the path, from 0.5 m
+ahead of the robot's start to 0.2 m past the path's end, at 0 (the open ground), 4, 8 and 16 posts per m²,
+10 fields per density and path; every controller meets the same fields. Same evaluation as the error
+table: deterministic actions, eq. 6's failure rule ends a rollout. `touch_frac`: the fraction of control
+steps at which the body touches a post (a segment's axis within the two radii of a post's axis, 1 mm
+slack), from the logged poses.
+One task per controller; data/rl-obstacles/<controller>.parquet (one row per density, field and path) and
+eval-<controller>-d16-f0-<path>.parquet (the full rollouts drawn in the notebook).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import logs, paths, planar_snake, registry
+from .errors import DataMissing, UsageError
+from .registry import Experiment
+
+NAME = "rl-obstacles"
+DATA = paths.DATA / NAME
+CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "ppor-s0", "ppor-s1", "ppor-s2", "los")
+DENSITIES = (0.0, 4.0, 8.0, 16.0)          # posts per m^2 of the corridor
+FIELDS = 10                                 # seeded fields per density (> 0) and path
+CORRIDOR_M = 0.4                            # half-width of the corridor around the path
+START_CLEAR_M = 0.5                         # no post closer to the start (arc length from the start, m)
+END_M = 0.2                                 # the corridor goes this far past the path's end
+BODY_CLEAR_M = 0.05                         # no post within this gap of the robot's initial body
+SPACING_M = 2 * planar_snake.POST_RADIUS_M + 0.02   # least distance between two post centres
+FIELD_SEED = 2027
+FULL = ((16.0, 0),)                         # (density, field) whose rollouts are kept whole, every path
+BODY_RADIUS_M = 0.02
+COLUMNS = ["controller", "trajectory", "density_per_m2", "field", "posts", "steps", "cause", "max_err_x_m",
+           "max_err_y_m", "mean_e_d_m", "speed_m_s", "touch_frac"]
+
+
+def _start(trajectory: str):
+    """The environment right after reset on a test trajectory: its path (from the robot's centre of mass)
+    and the robot's initial body points (m)."""
+    from .rl_analysis import body_xy
+    from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
+    env = SnakeTrackingEnv(trajectory=TEST_TRAJECTORIES[trajectory])
+    env.reset(seed=0)
+    return env.path, body_xy(env.data.qpos.copy())
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance (m) from points p (k, 2) to the segments a[i]-b[i] (n, 2) -> (k, n)."""
+    ab = b - a
+    t = np.clip(((p[:, None, :] - a[None]) * ab[None]).sum(-1) / (ab * ab).sum(-1)[None], 0.0, 1.0)
+    closest = a[None] + t[..., None] * ab[None]
+    return np.linalg.norm(p[:, None, :] - closest, axis=-1)
+
+
+def field(trajectory: str, density: float, index: int) -> tuple[tuple[float, float], ...]:
+    """Post centres ((x, y), m) of field `index` at `density` posts per m^2 around a test trajectory, in the
+    environment's frame; the same for every controller (seeded by the path, density and index)."""
+    from .snake_tracking import TEST_TRAJECTORIES
+    if trajectory not in TEST_TRAJECTORIES:
+        raise UsageError(f"trajectory={trajectory!r}: expected one of {list(TEST_TRAJECTORIES)}")
+    if not (np.isfinite(density) and density >= 0):
+        raise UsageError(f"density={density!r}: expected posts per m^2 >= 0")
+    if density == 0:
+        return ()
+    path, body = _start(trajectory)
+    s_hi = path.total + END_M
+    k = int(round(density * (s_hi - START_CLEAR_M) * 2 * CORRIDOR_M))
+    rng = np.random.default_rng([FIELD_SEED, int(round(density * 100)), int(index),
+                                 list(TEST_TRAJECTORIES).index(trajectory)])
+    posts: list[tuple[float, float]] = []
+    for _ in range(1000 * max(k, 1)):
+        if len(posts) == k:
+            break
+        s, d = rng.uniform(START_CLEAR_M, s_hi), rng.uniform(-CORRIDOR_M, CORRIDOR_M)
+        i = path.piece(min(s, path.total))
+        x0, y0 = path.point(min(s, path.total))
+        over = max(0.0, s - path.total)
+        c, si = path.cos[i], path.sin[i]
+        p = np.array([x0 + c * over - si * d, y0 + si * over + c * d])
+        if _segment_distance(p[None], body[:-1], body[1:]).min() < planar_snake.POST_RADIUS_M + BODY_RADIUS_M + BODY_CLEAR_M:
+            continue
+        if posts and np.min(np.linalg.norm(np.array(posts) - p, axis=1)) < SPACING_M:
+            continue
+        posts.append((float(p[0]), float(p[1])))
+    if len(posts) < k:
+        raise UsageError(f"could not place {k} posts around {trajectory!r} at density {density}")
+    return tuple(posts)
+
+
+def touch_frac(df: pd.DataFrame, posts) -> float:
+    """Fraction of a rollout's control steps (rows after the reset) at which the body touches a post."""
+    from .rl_analysis import body_xy
+    if not len(posts) or len(df) < 2:
+        return 0.0
+    q = df[[f"qpos{i}" for i in range(15)]].to_numpy(np.float64)[1:]
+    p = np.asarray(posts, dtype=np.float64)
+    reach = planar_snake.POST_RADIUS_M + BODY_RADIUS_M + 1e-3
+    touched = [(_segment_distance(p, b[:-1], b[1:]) <= reach).any() for b in (body_xy(x) for x in q)]
+    return float(np.mean(touched))
+
+
+def cases() -> list[tuple[float, int, str]]:
+    """(density, field, trajectory) of every rollout of a controller: the open ground once per path, then
+    FIELDS fields per density and path."""
+    from .snake_tracking import TEST_TRAJECTORIES
+    return [(d, f, t) for d in DENSITIES for f in (range(1) if d == 0 else range(FIELDS)) for t in TEST_TRAJECTORIES]
+
+
+def tasks(quick: bool) -> list[dict]:
+    if quick:
+        return [{"id": "ppo-s0", "controller": "ppo-s0", "cases": [[16.0, 0, "0"]]}]
+    return [{"id": c, "controller": c, "cases": [list(x) for x in cases()]} for c in CONTROLLERS]
+
+
+def run(task: dict, out) -> dict:
+    import torch
+    from . import rl_analysis
+    from .exp_rl_friction import summarize
+    from .snake_tracking import TEST_TRAJECTORIES
+    torch.set_num_threads(1)
+    c = task["controller"]
+    act = rl_analysis.controller(c)
+    rows, files = [], []
+    for density, index, traj in task["cases"]:
+        posts = field(traj, density, index)
+        df = rl_analysis.rollout(act, TEST_TRAJECTORIES[traj], obstacles=posts or None)   # 0: the open ground
+        sm = summarize(df, traj)
+        rows.append({"controller": c, "trajectory": traj, "density_per_m2": float(density), "field": int(index),
+                     "posts": len(posts), "steps": sm["steps"], "cause": sm["cause"],
+                     "max_err_x_m": sm["max_err_x_m"], "max_err_y_m": sm["max_err_y_m"],
+                     "mean_e_d_m": sm["mean_e_d_m"], "speed_m_s": sm["speed_m_s"], "touch_frac": touch_frac(df, posts)})
+        if (float(density), int(index)) in FULL:
+            p = out.data / f"eval-{c}-d{density:g}-f{index}-{traj}.parquet"
+            logs.write_table(df, p, {"controller": c, "trajectory": traj, "density_per_m2": float(density),
+                                     "field": int(index), "posts": [list(x) for x in posts]})
+            files.append(p)
+    path = out.data / f"{c}.parquet"
+    logs.write_table(pd.DataFrame(rows, columns=COLUMNS), path,
+                     {"controller": c, "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions",
+                      "post_radius_m": planar_snake.POST_RADIUS_M, "post_friction": planar_snake.POST_FRICTION})
+    return {"files": [path, *files], "rollouts": len(rows), "reached_end": int(sum(r["cause"] == "end" for r in rows))}
+
+
+registry.experiment(Experiment(
+    NAME, "beyond the RL paper: the committed PPO policies and LOS among posts they never saw", tasks, run,
+    config={"controllers": list(CONTROLLERS), "densities_per_m2": list(DENSITIES), "fields": FIELDS,
+            "corridor_m": CORRIDOR_M, "start_clear_m": START_CLEAR_M, "end_m": END_M, "seed": FIELD_SEED,
+            "post_radius_m": planar_snake.POST_RADIUS_M, "post_friction": planar_snake.POST_FRICTION},
+    notebook="05-rl-tracking"))
+
+
+def load(data_dir: Path = DATA) -> pd.DataFrame:
+    """Every committed rollout summary of the experiment, controllers in CONTROLLERS order."""
+    files = [Path(data_dir) / f"{c}.parquet" for c in CONTROLLERS if (Path(data_dir) / f"{c}.parquet").exists()]
+    if not files:
+        raise DataMissing(f"{data_dir} has no rollouts: run `python -m locolab regenerate {NAME}`")
+    return pd.concat([logs.read_table(f, COLUMNS) for f in files], ignore_index=True)
+
+
+def load_full(controller: str, trajectory: str, density: float = 16.0, index: int = 0, data_dir: Path = DATA):
+    """A kept rollout (rl_analysis.rollout frame) and its posts ((x, y) m)."""
+    p = Path(data_dir) / f"eval-{controller}-d{density:g}-f{index}-{trajectory}.parquet"
+    if not p.exists():
+        raise DataMissing(f"{p} is missing: run `python -m locolab regenerate {NAME} --only {controller}`")
+    from .rl_analysis import EVAL_COLUMNS
+    return logs.read_table(p, EVAL_COLUMNS), [tuple(x) for x in logs.read_metadata(p)["posts"]]
+
+
+@registry.table(NAME, "Beyond the RL paper: per controller and post density, test rollouts reaching the end, "
+                "touching a post, and their errors", experiment=NAME)
+def obstacles_table(data_dir: Path = DATA) -> pd.DataFrame:
+    """One row per controller and density (posts per m^2): rollouts (fields x 4 paths), how many reached the
+    end of the path, were ended by a pass or lost the reference (e_d >= 0.5 m), how many touched a post;
+    the median maximum |e_x|, |e_y| (m) of those reaching the end, and the mean speed (m/s)."""
+    df = load(data_dir)
+    rows = []
+    for (c, d), g in df.groupby(["controller", "density_per_m2"], sort=False):
+        end = g[g["cause"] == "end"]
+        rows.append({"controller": c, "density_per_m2": d, "rollouts": len(g), "reached_end": len(end),
+                     "passed": int((g["cause"] == "passed").sum()), "lost": int((g["cause"] == "lost").sum()),
+                     "touched": int((g["touch_frac"] > 0).sum()),
+                     "median_max_err_x_m": float(end["max_err_x_m"].median()) if len(end) else np.nan,
+                     "median_max_err_y_m": float(end["max_err_y_m"].median()) if len(end) else np.nan,
+                     "speed_m_s": float(g["speed_m_s"].mean())})
+    return pd.DataFrame(rows)
+
+
+def plot(data_dir: Path = DATA, controllers=("ppo-s0", "los")):
+    """(a, b) the kept rollouts of `controllers` on the 0° and combined paths among the 16 per m^2 posts of
+    field 0 (centre-of-mass paths, x where a rollout ended, the reference path dashed); (c) the fraction
+    of rollouts reaching the end against the post density, per controller."""
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4), gridspec_kw={"width_ratios": [1.3, 1.3, 1]})
+    colors = dict(zip(controllers, ("tab:blue", "tab:orange", "tab:green")))
+    for ax, traj in zip(axes[:2], ("0", "combined")):
+        posts = None
+        for c in controllers:
+            df, posts = load_full(c, traj, data_dir=data_dir)
+            ax.plot(df["x_m"], df["y_m"], color=colors[c], lw=1.2, label=f"{c}: {len(df) - 1} steps")
+            ax.plot(df["x_m"].iloc[-1], df["y_m"].iloc[-1], "x", color=colors[c])
+        ref = _start(traj)[0].as_xy()
+        ax.plot(ref[:, 0], ref[:, 1], "k--", lw=0.8, label="reference path")
+        for x, y in posts:
+            ax.add_patch(Circle((x, y), planar_snake.POST_RADIUS_M, color="0.4"))
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_title(f"{traj} path, 16 posts per m², field 0", fontsize=9)
+        ax.legend(fontsize=7, loc="best")
+    ax = axes[2]
+    t = obstacles_table(data_dir)
+    for c, g in t.groupby("controller", sort=False):
+        style = dict(ls="-", marker="o") if c == "los" else dict(ls="--" if c.startswith("ppor") else ":", marker=".")
+        ax.plot(g["density_per_m2"], g["reached_end"] / g["rollouts"], label=c, lw=1, **style)
+    ax.set_xlabel("posts per m²")
+    ax.set_ylabel("fraction of test rollouts reaching the end")
+    ax.set_ylim(-0.02, 1.02)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    return fig
