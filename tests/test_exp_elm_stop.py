@@ -32,7 +32,7 @@ def test_rule_never_met_trains_for_the_cap_and_no_rule_is_the_papers_episode():
     assert EpisodeConfig(stop_mse=1e-4).to_dict()["stop_mse"] == 1e-4
 
 
-@pytest.mark.parametrize("bad", [0.0, -1e-4, float("nan"), float("inf")])
+@pytest.mark.parametrize("bad", [0.0, -1e-4, float("nan"), float("inf"), "1e-4", True])
 def test_bad_threshold_is_a_clear_error(bad):
     with pytest.raises(errors.UsageError, match="stop_mse"):
         run_episode(EpisodeConfig(H=12, B=0, stop_mse=bad, **SHORT))

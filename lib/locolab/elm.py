@@ -190,7 +190,8 @@ def run_episode(cfg: EpisodeConfig):
     teacher_share(0.0, cfg.mix)                     # an unknown schedule fails before the episode
     if not 0.0 <= cfg.jitter < 1.0 or not cfg.noise2_sd >= 0.0:
         raise UsageError(f"ELM: need 0 <= jitter < 1 and noise2_sd >= 0, got {cfg.jitter!r}, {cfg.noise2_sd!r}")
-    if cfg.stop_mse is not None and not (np.isfinite(cfg.stop_mse) and cfg.stop_mse > 0):
+    if cfg.stop_mse is not None and not (isinstance(cfg.stop_mse, (int, float)) and not isinstance(cfg.stop_mse, bool)
+                                         and np.isfinite(cfg.stop_mse) and cfg.stop_mse > 0):
         raise UsageError(f"ELM: stop_mse must be a positive number of rad^2 (or None), got {cfg.stop_mse!r}")
     period_steps = int(round(gait.period_s / PERIOD_S))      # one gait period of controller steps (72)
     stage1_mse: list[float] = []

@@ -154,8 +154,9 @@ def summary_frame(data_dir) -> pd.DataFrame:
     return df.sort_values("id").reset_index(drop=True)
 
 
-def finalize(summaries, out) -> list:
-    df = summary_frame(out.data)
+def finalize(summaries, out, frame=None) -> list:
+    """Write out.data/summary.parquet from the run files; `frame`: the summary builder (summary_frame)."""
+    df = (frame or summary_frame)(out.data)
     if df.empty:
         return []
     path = out.data / "summary.parquet"

@@ -79,12 +79,7 @@ def summary_frame(data_dir) -> pd.DataFrame:
 
 
 def finalize(summaries, out) -> list:
-    df = summary_frame(out.data)
-    if df.empty:
-        return []
-    path = out.data / "summary.parquet"
-    logs.write_table(df, path)
-    return [path]
+    return exp_elm.finalize(summaries, out, frame=summary_frame)
 
 
 registry.experiment(Experiment(

@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 
 from . import logs, paths, planar_snake, registry
+from .planar_snake import N_JOINTS
 from .errors import DataMissing, UsageError
 from .registry import Experiment
 
@@ -99,7 +100,7 @@ def touch_frac(df: pd.DataFrame, posts) -> float:
     from .rl_analysis import body_xy
     if not len(posts) or len(df) < 2:
         return 0.0
-    q = df[[f"qpos{i}" for i in range(15)]].to_numpy(np.float64)[1:]
+    q = df[[f"qpos{i}" for i in range(7 + N_JOINTS)]].to_numpy(np.float64)[1:]   # the paper's 8-joint robot
     p = np.asarray(posts, dtype=np.float64)
     reach = planar_snake.POST_RADIUS_M + BODY_RADIUS_M + 1e-3
     touched = [(_segment_distance(p, b[:-1], b[1:]) <= reach).any() for b in (body_xy(x) for x in q)]

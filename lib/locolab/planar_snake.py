@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import locolab  # noqa: F401  (selects the GL backend before mujoco)
 import mujoco
+import numpy as np
 
 from . import paths
 from .errors import UsageError
@@ -75,7 +76,6 @@ MAX_POSTS = 64
 
 def check_posts(posts, where: str = "obstacles") -> tuple[tuple[float, float], ...]:
     """Post centres as ((x, y), ...) in m, finite, at most MAX_POSTS; else a UsageError naming `where`."""
-    import numpy as np
     try:
         a = np.asarray(posts, dtype=np.float64)
     except (TypeError, ValueError):

@@ -274,10 +274,10 @@ print(exp_elm_stop.paired(stop).to_string(index=False))
 # not where most do (our `minT` sweep above, on 5 seeds, says the same).
 # The rule finds a good length for many seeds, but only at the right threshold, and that threshold differs
 # between the two controllers:
-# * At τ = 10⁻⁴ it stops too early: after about 1.06 s for H = 250 and 1.33 s for H = 50. Neither does
-#   better than the shortest fixed length. For H = 250 none of the 40 seeds is stable, against 12 with
-#   fixed 1.18 s, only 0.12 s longer, so the stable fraction rises steeply there. The MSE falls below
-#   10⁻⁴ before the readout can drive the body alone.
+# * At τ = 10⁻⁴ it stops too early: after about 1.06 s for H = 250 and 1.33 s for H = 50. For H = 50 it
+#   does no better than the shortest fixed length (8 of 40 stable against 7). For H = 250 none of the 40
+#   seeds is stable, against 12 with fixed 1.18 s, only 0.12 s longer, so the stable fraction rises
+#   steeply there. The MSE falls below 10⁻⁴ before the readout can drive the body alone.
 # * For H = 250, τ = 5·10⁻⁵ trains 1.62 s on average and is stable on 21 seeds. That is as many as fixed
 #   2.36 s (22) gets, with a third less training; against fixed 1.18 s it wins on 15 seeds and loses on 6 (p = 0.08).
 # * For H = 50, B = 5 the same τ is no better than fixed stages of its length. τ = 2.5·10⁻⁵ trains 4.5 s
