@@ -154,3 +154,18 @@ def test_quick_run_through_the_runner(tmp_path):
     df = ra.load_eval("ppoj4-s0", "0", out.data, n_joints=4)
     assert "q4_rad" in df and "q5_rad" not in df and "a8" in df and "a9" not in df
     assert manifest.load() == before                       # a quick run records nothing
+
+
+def test_bodies_are_drawn_from_each_sizes_logged_poses():
+    import matplotlib
+    matplotlib.use("Agg")
+    need(rj.DATA / "eval-ppoj4-s0-0.parquet")
+    fig = rj.plot_bodies("0", every=50)
+    assert len(fig.axes) == len(rj.JOINTS) + 1
+    for ax, n in zip(fig.axes, sorted((*rj.JOINTS, 8))):
+        c = rj.REFERENCE[0] if n == 8 else rj.task_id(n, 0)
+        df = ra.load_eval(c, "0", rj._eval_dir(n, rj.DATA), n_joints=n)
+        bodies = [l for l in ax.lines if len(l.get_xdata()) == n + 2]
+        assert len(bodies) == len(range(0, len(df), 50))
+        first = ra.body_xy(df[[f"qpos{i}" for i in range(7 + n)]].to_numpy(np.float64)[0])
+        assert np.allclose(bodies[0].get_xydata(), first)

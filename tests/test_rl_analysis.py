@@ -25,6 +25,19 @@ def test_body_points_match_the_environment():
     assert (w @ centres) / w.sum() == pytest.approx(env.com_xy())
 
 
+@pytest.mark.parametrize("n", [4, 12])
+def test_body_points_of_other_snakes_match_the_environment(n):
+    env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], n_joints=n)
+    env.reset(seed=0)
+    for _ in range(20):
+        env.step(np.zeros(2 * n + 1))
+    b = ra.body_xy(env.data.qpos.copy())
+    assert len(b) == n + 2 and b[0] == pytest.approx(env.head_xy())
+    assert np.linalg.norm(np.diff(b, axis=0), axis=1) == pytest.approx([0.1] * (n + 1))
+    w = np.array([0.5] + [0.1] * n)
+    assert (w @ ((b[:-1] + b[1:]) / 2)) / w.sum() == pytest.approx(env.com_xy())
+
+
 def test_los_controller_follows_the_straight_trajectory():
     df = ra.rollout(los.action, st.TEST_TRAJECTORIES["0"])
     assert df["terminated"].iloc[-1] == 0                  # reached the end, no failure

@@ -231,6 +231,32 @@ def plot(data_dir: Path = DATA):
     return fig
 
 
+def plot_bodies(trajectory: str = "0", seed: int = 0, every: int = 20, data_dir: Path = DATA):
+    """Fig 4 for every size: the body of PPO seed `seed` (8 joints: ppof-s<seed>) every `every` control steps
+    of its committed rollout on `trajectory`, drawn from the logged qpos, one panel per number of joints,
+    with the reference point's path."""
+    import matplotlib.pyplot as plt
+    from . import rl_analysis as ra
+    sizes = sorted((*JOINTS, 8))
+    fig, axes = plt.subplots(len(sizes), 1, figsize=(10, 1.9 * len(sizes)), sharex=True)
+    for ax, n in zip(axes, sizes):
+        c = REFERENCE[seed] if n == 8 else task_id(n, seed)
+        df = ra.load_eval(c, trajectory, _eval_dir(n, data_dir), n_joints=n)
+        q = df[[f"qpos{i}" for i in range(7 + n)]].to_numpy(np.float64)
+        ks = list(range(0, len(df), every))
+        for i, k in enumerate(ks):
+            b = ra.body_xy(q[k])
+            ax.plot(b[:, 0], b[:, 1], "-", color=plt.cm.viridis(i / max(1, len(ks) - 1)), lw=1.8)
+            ax.plot(b[0, 0], b[0, 1], "o", color="tab:red", ms=2.5)
+        ax.plot(df["ref_x_m"], df["ref_y_m"], "k--", lw=0.8)
+        ax.set_aspect("equal")
+        ax.set_ylabel("y (m)")
+        ax.set_title(f"{n} joints ({c}): {len(df) - 1} steps, every {every}", fontsize=9)
+    axes[-1].set_xlabel("x (m)")
+    fig.tight_layout()
+    return fig
+
+
 def open_loop_speed(joints: int, alpha: float | None = None, beta: float | None = None, steps: int = 250,
                     settle: int = 63) -> float:
     """Speed (m/s) of the centre of mass under a fixed serpenoid (no action; every joint's alpha and beta,

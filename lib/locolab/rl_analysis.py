@@ -522,11 +522,12 @@ COLORS = {"PPO": "tab:blue", "SAC": "tab:orange", "TD3": "tab:green", "DDPG": "t
 
 
 def body_xy(qpos: np.ndarray, half_m: float = 0.05) -> np.ndarray:
-    """Joint and end points (10 x 2, m) of the 9 segments for a planar-snake qpos (15 values), head first."""
+    """Joint and end points (n + 2 x 2, m) of the n + 1 segments for a planar-snake qpos (7 + n values; the
+    paper's 8 joints: 10 points from 15 values), head first."""
     yaw = 2.0 * np.arctan2(qpos[6], qpos[3])
     c = np.array(qpos[:2], dtype=float)
     pts = [c + half_m * np.array([np.cos(yaw), np.sin(yaw)])]
-    for j in range(9):
+    for j in range(len(qpos) - 6):
         if j > 0:
             yaw += qpos[6 + j]
         u = np.array([np.cos(yaw), np.sin(yaw)])

@@ -759,6 +759,14 @@ fig = rj.plot()
 figures.save(fig, "rl-joints")
 
 # %% [markdown]
+# Fig 4 for every size: seed 0's body every 20 control steps on the 0° path (8 joints: `ppof-s0`, the
+# same update), drawn from the logged poses, the reference point's path dashed (`rj.plot_bodies`).
+
+# %%
+fig = rj.plot_bodies("0")
+figures.save(fig, "rl-joints-bodies");
+
+# %% [markdown]
 # What the number of joints does, with everything else the paper's:
 # - **4 joints cannot keep up.** Under the reset wave the 0.5 m robot crawls at 0.04 m/s, and no uniform
 #   wave on the grid gets it past 0.076 m/s; the reference point moves at 0.10. Every rollout of every
