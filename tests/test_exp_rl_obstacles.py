@@ -6,7 +6,7 @@ import pytest
 import locolab  # noqa: F401
 import mujoco
 
-from locolab import exp_rl_obstacles as eo, logs, planar_snake as ps, rl_analysis as ra
+from locolab import exp_rl_obstacles as eo, logs, planar_snake as ps, rl_analysis as ra, snake_tracking as st
 from locolab.errors import DataMissing, UsageError
 from locolab.runner import outputs_for
 from locolab.snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
@@ -56,15 +56,15 @@ def test_fields_are_seeded_and_keep_their_rules():
         assert posts == eo.field(traj, 8.0, 3) and posts != eo.field(traj, 8.0, 4)
         path, body = eo._start(traj)
         p = np.array(posts)
-        area = (path.total + eo.END_M - eo.START_CLEAR_M) * 2 * eo.CORRIDOR_M
+        area = (path.total + ps.END_M - ps.START_CLEAR_M) * 2 * ps.CORRIDOR_M
         assert len(p) == round(8.0 * area)
         gaps = np.linalg.norm(p[:, None] - p[None], axis=-1) + np.eye(len(p)) * 9
-        assert gaps.min() >= eo.SPACING_M
-        near = eo._segment_distance(p, body[:-1], body[1:]).min()
-        assert near >= ps.POST_RADIUS_M + eo.BODY_RADIUS_M + eo.BODY_CLEAR_M
+        assert gaps.min() >= ps.SPACING_M
+        near = ps.segment_distance(p, body[:-1], body[1:]).min()
+        assert near >= ps.POST_RADIUS_M + ps.BODY_RADIUS_M + ps.BODY_CLEAR_M
         ref = np.array([path.point(s) for s in np.linspace(0, path.total, 400)])
         lateral = np.min(np.linalg.norm(p[:, None] - ref[None], axis=-1), axis=1)
-        assert lateral.max() <= eo.CORRIDOR_M + eo.END_M + 1e-9
+        assert lateral.max() <= ps.CORRIDOR_M + ps.END_M + 1e-9
     assert eo.field("0", 0.0, 0) == ()
     with pytest.raises(UsageError, match="trajectory"):
         eo.field("+10", 8.0, 0)
@@ -75,7 +75,7 @@ def test_touch_is_the_body_within_the_two_radii_of_a_post():
     env.reset(seed=0)
     q = np.tile(env.data.qpos.copy(), (3, 1))           # the straight body along x at y = 0, three rows
     df = pd.DataFrame(q, columns=[f"qpos{i}" for i in range(15)])
-    reach = ps.POST_RADIUS_M + eo.BODY_RADIUS_M
+    reach = ps.POST_RADIUS_M + ps.BODY_RADIUS_M
     assert eo.touch_frac(df, [(-0.3, reach + 0.0005)]) == 1.0
     assert eo.touch_frac(df, [(-0.3, reach + 0.002)]) == 0.0
     assert eo.touch_frac(df, []) == 0.0
@@ -101,7 +101,7 @@ def test_open_ground_rows_are_the_committed_evaluation():
     need(eo.DATA / "los.parquet")
     df = eo.load()
     done = ra.completion_table().set_index(["controller", "trajectory"])
-    open_ = df[df.density_per_m2 == 0]
+    open_ = df[(df.density_per_m2 == 0) & df.controller.isin(eo.CONTROLLERS)]      # experiment rl's policies, LOS
     assert len(open_) == len(eo.CONTROLLERS) * len(TEST_TRAJECTORIES) and (open_.posts == 0).all()
     for r in open_.itertuples():
         ex, ey = ra.max_errors(ra.load_eval(r.controller, r.trajectory))
@@ -113,9 +113,10 @@ def test_open_ground_rows_are_the_committed_evaluation():
 def test_table_counts_every_committed_rollout():
     need(eo.DATA / "los.parquet")
     df = eo.load()
-    assert len(df) == len(eo.CONTROLLERS) * len(eo.cases())
+    names = (*eo.CONTROLLERS, *eo.TRAINED)
+    assert list(dict.fromkeys(df.controller)) == list(names) and len(df) == len(names) * len(eo.cases())
     t = eo.obstacles_table()
-    assert len(t) == len(eo.CONTROLLERS) * len(eo.DENSITIES)
+    assert len(t) == len(names) * len(eo.DENSITIES)
     for r in t.itertuples():
         g = df[(df.controller == r.controller) & (df.density_per_m2 == r.density_per_m2)]
         assert r.rollouts == len(g) == r.reached_end + r.passed + r.lost
@@ -128,3 +129,90 @@ def test_missing_data_names_the_command(tmp_path):
         eo.load(tmp_path)
     with pytest.raises(DataMissing, match="--only los"):
         eo.load_full("los", "0", data_dir=tmp_path)
+
+
+def test_training_posts_are_drawn_anew_each_episode_by_the_fields_rules():
+    env = SnakeTrackingEnv(obstacle_density=eo.TRAIN_DENSITY)
+    seen = []
+    env.reset(seed=11)
+    for _ in range(3):
+        posts, path = env.posts, env.path
+        assert len(posts) == ps.n_posts(path, eo.TRAIN_DENSITY) <= len(env._post_ids)
+        gid = env._post_ids
+        placed = env.model.geom_pos[gid[:len(posts)], :2]
+        assert np.array_equal(placed, np.array(posts))
+        assert (env.model.geom_pos[gid[len(posts):], :2] >= st.POST_PARK_M).all()   # the rest parked far off
+        body = ps.body_xy(env.data.qpos.copy())
+        assert ps.segment_distance(np.array(posts), body[:-1], body[1:]).min() >= (
+            ps.POST_RADIUS_M + ps.BODY_RADIUS_M + ps.BODY_CLEAR_M)
+        seen.append(posts)
+        env.reset()
+    assert seen[0] != seen[1] != seen[2]
+    again = SnakeTrackingEnv(obstacle_density=eo.TRAIN_DENSITY)
+    again.reset(seed=11)
+    assert again.posts == seen[0]                                   # seeded by the environment's np_random
+
+
+def test_training_posts_state_round_trip_is_exact():
+    acts = np.random.default_rng(2).uniform(-1, 1, (70, 17))
+    a = SnakeTrackingEnv(obstacle_density=eo.TRAIN_DENSITY)
+    a.reset(seed=4)
+    for x in acts[:30]:
+        a.step(x)
+    state = a.get_state()
+    ya = [a.step(x)[0] for x in acts[30:]]
+    b = SnakeTrackingEnv(obstacle_density=eo.TRAIN_DENSITY)
+    b.reset(seed=99)                                                 # other posts, until set_state
+    b.set_state(state)
+    assert b.posts == a.posts
+    yb = [b.step(x)[0] for x in acts[30:]]
+    assert np.array_equal(np.array(ya), np.array(yb))
+
+
+@pytest.mark.parametrize("kw, match", [({"obstacle_density": 0.0}, "obstacle_density"),
+                                       ({"obstacle_density": "8"}, "obstacle_density"),
+                                       ({"obstacle_density": 1e3}, "at most"),
+                                       ({"obstacle_density": 8.0, "obstacles": [(1.0, 0.0)]}, "not both")])
+def test_bad_training_density_is_refused_by_name(kw, match):
+    with pytest.raises(UsageError, match=match):
+        SnakeTrackingEnv(**kw)
+    with pytest.raises(UsageError, match="set_posts"):
+        SnakeTrackingEnv().set_posts([(1.0, 0.0)])
+
+
+def test_fingerprint_covers_the_post_builder_for_training_among_posts():
+    from locolab import rl_training as rt
+    assert rt.fingerprint("ppo", eo.train_hp()) != rt.fingerprint("ppo", {"update": "numpy"})
+
+
+@pytest.mark.parametrize("task", list(eo.TRAINED))
+def test_trained_slice_matches_committed_run(tmp_path, task):
+    """The first 4096 steps of a committed run among posts, regenerated: the same logged values and episodes."""
+    from locolab import rl_training as rt
+    from _close import assert_close
+    committed = need(eo.DATA / f"{task}-curve.parquet")
+    rt.train("ppo", int(task.split("-s")[1]), task_id=task, data_dir=tmp_path / "data", models_dir=tmp_path / "models",
+             scratch=tmp_path / "scratch", tensorboard=False, stop_at=4096, hp_overrides=eo.train_hp())
+    ours, full = logs.read_table(tmp_path / "data" / f"{task}-curve.parquet"), logs.read_table(committed)
+    eo_, ef = logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet"), logs.read_table(eo.DATA / f"{task}-episodes.parquet")
+    ef = ef[ef["step"] <= 4096].reset_index(drop=True)
+    assert len(ours) >= 1 and len(eo_) > 0
+    if ours.equals(full.iloc[:len(ours)].reset_index(drop=True)) and eo_.equals(ef.iloc[:len(eo_)]):
+        return
+    assert_close(ours[ours["step"] <= 2048], full.iloc[:len(ours)][full["step"].iloc[:len(ours)] <= 2048])
+    eo_, ef = eo_[eo_["step"] <= 2048], ef[ef["step"] <= 2048]
+    assert len(eo_) == len(ef) > 0
+    assert_close(eo_, ef)
+
+
+def test_quick_run_through_the_runner(tmp_path):
+    from locolab import manifest, runner
+    before = manifest.load()
+    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
+        runner.regenerate(eo.NAME, quick=True, root=tmp_path)
+    out = runner.outputs_for(eo.NAME, True, tmp_path)
+    assert sorted(p.name for p in out.data.glob("*.parquet") if not p.name.startswith("ppoo-s0-")) == [
+        "eval-ppo-s0-d16-f0-0.parquet", "eval-ppoo-s0-d16-f0-0.parquet", "ppo-s0.parquet", "ppoo-s0.parquet"]
+    rows = eo.load(out.data)
+    assert set(rows.controller) == {"ppo-s0", "ppoo-s0"} and (rows.posts == 22).all()
+    assert manifest.load() == before                       # a quick run records nothing

@@ -1,17 +1,22 @@
 """Plugin: beyond the RL tracking paper -> experiment "rl-obstacles", table "rl-obstacles". Notebook 05.
 
 The paper's abstract and closing section: the method "can be evaluated under more complex conditions, such
-as scenarios involving obstacles". Here the committed policies (the paper's settings, ppo-s0..s2; trained
-on random grounds, ppor-s0..s2) and the LOS baseline, none of which saw an obstacle in training, run the
-four test trajectories among fixed vertical posts (planar_snake.with_posts: radius 0.03 m, body-on-post
-friction 0.3). The posts stand at random, seeded, in a corridor 0.4 m either side of the path, from 0.5 m
-ahead of the robot's start to 0.2 m past the path's end, at 0 (the open ground), 4, 8 and 16 posts per m²,
-10 fields per density and path; every controller meets the same fields. Same evaluation as the error
-table: deterministic actions, eq. 6's failure rule ends a rollout. `touch_frac`: the fraction of control
-steps at which the body touches a post (a segment's axis within the two radii of a post's axis, 1 mm
-slack), from the logged poses.
-One task per controller; data/rl-obstacles/<controller>.parquet (one row per density, field and path) and
-eval-<controller>-d16-f0-<path>.parquet (the full rollouts drawn in the notebook).
+as scenarios involving obstacles". Here experiment rl's committed policies (the paper's settings, ppo-s0..s2;
+trained on random grounds, ppor-s0..s2; the numpy update, ppof-s0..s2) and the LOS baseline, none of which
+saw an obstacle in training, run the four test trajectories among fixed vertical posts
+(planar_snake.with_posts: radius 0.03 m, body-on-post friction 0.3). The posts stand at random, seeded, in a
+corridor 0.4 m either side of the path, from 0.5 m ahead of the robot's start to 0.2 m past the path's end
+(planar_snake.place_posts), at 0 (the open ground), 4, 8 and 16 posts per m², 10 fields per density and
+path; every controller meets the same fields. Then the obvious next step: PPO trained among posts
+(ppoo-s0, s1: ppof's settings, with posts at 8 per m² drawn anew around every training episode's path,
+SnakeTrackingEnv(obstacle_density=8)), evaluated on the same fields; its state is still the paper's, so it
+meets the posts only through its errors. Same evaluation as the error table: deterministic actions, eq. 6's
+failure rule ends a rollout. `touch_frac`: the fraction of control steps at which the body touches a post (a
+segment's axis within the two radii of a post's axis, 1 mm slack), from the logged poses.
+Tasks: one per evaluated controller (data/rl-obstacles/<controller>.parquet, one row per density, field and
+path, and eval-<controller>-d16-f0-<path>.parquet, the full rollouts drawn in the notebook); ppoo-s<seed>
+trains (data/rl-obstacles/ppoo-s<seed>-{curve,episodes,run}.parquet, models/rl-obstacles/), and finalize
+evaluates every ppoo model the same way.
 """
 from __future__ import annotations
 
@@ -21,23 +26,23 @@ import numpy as np
 import pandas as pd
 
 from . import logs, paths, planar_snake, registry
-from .planar_snake import N_JOINTS
+from .planar_snake import N_JOINTS, body_xy, segment_distance
 from .errors import DataMissing, UsageError
 from .registry import Experiment
 
 NAME = "rl-obstacles"
 DATA = paths.DATA / NAME
-CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "ppor-s0", "ppor-s1", "ppor-s2", "los")
+# evaluated here: experiment rl's policies (the paper's settings; trained on random grounds; the numpy update) and
+# LOS; TRAINED: this experiment's own PPO trained among posts (evaluated by finalize), read the same way
+CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "ppor-s0", "ppor-s1", "ppor-s2", "ppof-s0", "ppof-s1", "ppof-s2", "los")
+TRAIN_SEEDS = (0, 1)
+TRAINED = tuple(f"ppoo-s{s}" for s in TRAIN_SEEDS)
+TRAIN_DENSITY = 8.0                          # posts per m^2 around every training path
+QUICK_STEPS = 4096
 DENSITIES = (0.0, 4.0, 8.0, 16.0)          # posts per m^2 of the corridor
 FIELDS = 10                                 # seeded fields per density (> 0) and path
-CORRIDOR_M = 0.4                            # half-width of the corridor around the path
-START_CLEAR_M = 0.5                         # no post closer to the start (arc length from the start, m)
-END_M = 0.2                                 # the corridor goes this far past the path's end
-BODY_CLEAR_M = 0.05                         # no post within this gap of the robot's initial body
-SPACING_M = 2 * planar_snake.POST_RADIUS_M + 0.02   # least distance between two post centres
 FIELD_SEED = 2027
 FULL = ((16.0, 0),)                         # (density, field) whose rollouts are kept whole, every path
-BODY_RADIUS_M = 0.02
 COLUMNS = ["controller", "trajectory", "density_per_m2", "field", "posts", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "speed_m_s", "touch_frac"]
 
@@ -45,19 +50,10 @@ COLUMNS = ["controller", "trajectory", "density_per_m2", "field", "posts", "step
 def _start(trajectory: str):
     """The environment right after reset on a test trajectory: its path (from the robot's centre of mass)
     and the robot's initial body points (m)."""
-    from .rl_analysis import body_xy
     from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
     env = SnakeTrackingEnv(trajectory=TEST_TRAJECTORIES[trajectory])
     env.reset(seed=0)
     return env.path, body_xy(env.data.qpos.copy())
-
-
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distance (m) from points p (k, 2) to the segments a[i]-b[i] (n, 2) -> (k, n)."""
-    ab = b - a
-    t = np.clip(((p[:, None, :] - a[None]) * ab[None]).sum(-1) / (ab * ab).sum(-1)[None], 0.0, 1.0)
-    closest = a[None] + t[..., None] * ab[None]
-    return np.linalg.norm(p[:, None, :] - closest, axis=-1)
 
 
 def field(trajectory: str, density: float, index: int) -> tuple[tuple[float, float], ...]:
@@ -71,39 +67,19 @@ def field(trajectory: str, density: float, index: int) -> tuple[tuple[float, flo
     if density == 0:
         return ()
     path, body = _start(trajectory)
-    s_hi = path.total + END_M
-    k = int(round(density * (s_hi - START_CLEAR_M) * 2 * CORRIDOR_M))
     rng = np.random.default_rng([FIELD_SEED, int(round(density * 100)), int(index),
                                  list(TEST_TRAJECTORIES).index(trajectory)])
-    posts: list[tuple[float, float]] = []
-    for _ in range(1000 * max(k, 1)):
-        if len(posts) == k:
-            break
-        s, d = rng.uniform(START_CLEAR_M, s_hi), rng.uniform(-CORRIDOR_M, CORRIDOR_M)
-        i = path.piece(min(s, path.total))
-        x0, y0 = path.point(min(s, path.total))
-        over = max(0.0, s - path.total)
-        c, si = path.cos[i], path.sin[i]
-        p = np.array([x0 + c * over - si * d, y0 + si * over + c * d])
-        if _segment_distance(p[None], body[:-1], body[1:]).min() < planar_snake.POST_RADIUS_M + BODY_RADIUS_M + BODY_CLEAR_M:
-            continue
-        if posts and np.min(np.linalg.norm(np.array(posts) - p, axis=1)) < SPACING_M:
-            continue
-        posts.append((float(p[0]), float(p[1])))
-    if len(posts) < k:
-        raise UsageError(f"could not place {k} posts around {trajectory!r} at density {density}")
-    return tuple(posts)
+    return planar_snake.place_posts(path, body, density, rng, where=f"field {index} around {trajectory!r}")
 
 
 def touch_frac(df: pd.DataFrame, posts) -> float:
     """Fraction of a rollout's control steps (rows after the reset) at which the body touches a post."""
-    from .rl_analysis import body_xy
     if not len(posts) or len(df) < 2:
         return 0.0
     q = df[[f"qpos{i}" for i in range(7 + N_JOINTS)]].to_numpy(np.float64)[1:]   # the paper's 8-joint robot
     p = np.asarray(posts, dtype=np.float64)
-    reach = planar_snake.POST_RADIUS_M + BODY_RADIUS_M + 1e-3
-    touched = [(_segment_distance(p, b[:-1], b[1:]) <= reach).any() for b in (body_xy(x) for x in q)]
+    reach = planar_snake.POST_RADIUS_M + planar_snake.BODY_RADIUS_M + 1e-3
+    touched = [(segment_distance(p, b[:-1], b[1:]) <= reach).any() for b in (body_xy(x) for x in q)]
     return float(np.mean(touched))
 
 
@@ -114,22 +90,56 @@ def cases() -> list[tuple[float, int, str]]:
     return [(d, f, t) for d in DENSITIES for f in (range(1) if d == 0 else range(FIELDS)) for t in TEST_TRAJECTORIES]
 
 
+def train_hp() -> dict:
+    """The overrides of ppo.yml for PPO trained among posts: the numpy update (as ppof), posts drawn anew
+    around every training episode's path at TRAIN_DENSITY."""
+    return {"update": "numpy", "env_kwargs": {"obstacle_density": TRAIN_DENSITY}}
+
+
 def tasks(quick: bool) -> list[dict]:
     if quick:
-        return [{"id": "ppo-s0", "controller": "ppo-s0", "cases": [[16.0, 0, "0"]]}]
-    return [{"id": c, "controller": c, "cases": [list(x) for x in cases()]} for c in CONTROLLERS]
+        return [{"id": "ppo-s0", "controller": "ppo-s0", "cases": [[16.0, 0, "0"]]},
+                {"id": "ppoo-s0", "algo": "ppo", "seed": 0, "hp": train_hp(), "steps": QUICK_STEPS}]
+    return ([{"id": c, "controller": c, "cases": [list(x) for x in cases()]} for c in CONTROLLERS]
+            + [{"id": f"ppoo-s{s}", "algo": "ppo", "seed": s, "hp": train_hp(), "steps": 1_000_000}
+               for s in TRAIN_SEEDS])
 
 
 def run(task: dict, out) -> dict:
+    if "algo" in task:              # PPO trained among posts; finalize evaluates it
+        import os
+        from . import rl_training
+        quick = task["steps"] < 1_000_000
+        return rl_training.train(
+            "ppo", task["seed"], task_id=task["id"], data_dir=out.data, models_dir=out.models,
+            scratch=out.scratch, total_timesteps=task["steps"] if quick else None,
+            checkpoint_every=1000 if quick else 50_000, hp_overrides=task["hp"],
+            resume=os.environ.get("LOCOLAB_RL_FRESH") != "1")
+    from . import rl_analysis
+    return evaluate(task["controller"], rl_analysis.controller(task["controller"]), task["cases"], out.data)
+
+
+def finalize(summaries: list[dict], out) -> list:
+    """Evaluate every policy trained among posts (models/rl-obstacles/ppoo-*.zip) on every case."""
+    from . import rl_analysis, rl_training
+    files = []
+    for p in sorted(Path(out.models).glob("ppoo-s*.zip")):
+        act = rl_analysis.policy_controller(rl_training.load_model(p, algo="ppo"))
+        files += evaluate(p.stem, act, [[16.0, 0, "0"]] if out.quick else [list(x) for x in cases()], out.data)["files"]
+    return files
+
+
+def evaluate(c: str, act, cases_: list, data_dir: Path) -> dict:
+    """Controller `act` (named `c`) on every (density, field, trajectory) case: data_dir/<c>.parquet and the
+    kept full rollouts (FULL)."""
     import torch
     from . import rl_analysis
     from .exp_rl_friction import summarize
     from .snake_tracking import TEST_TRAJECTORIES
     torch.set_num_threads(1)
-    c = task["controller"]
-    act = rl_analysis.controller(c)
+    out_data = Path(data_dir)
     rows, files = [], []
-    for density, index, traj in task["cases"]:
+    for density, index, traj in cases_:
         posts = field(traj, density, index)
         df = rl_analysis.rollout(act, TEST_TRAJECTORIES[traj], obstacles=posts or None)   # 0: the open ground
         sm = summarize(df, traj)
@@ -138,11 +148,11 @@ def run(task: dict, out) -> dict:
                      "max_err_x_m": sm["max_err_x_m"], "max_err_y_m": sm["max_err_y_m"],
                      "mean_e_d_m": sm["mean_e_d_m"], "speed_m_s": sm["speed_m_s"], "touch_frac": touch_frac(df, posts)})
         if (float(density), int(index)) in FULL:
-            p = out.data / f"eval-{c}-d{density:g}-f{index}-{traj}.parquet"
+            p = out_data / f"eval-{c}-d{density:g}-f{index}-{traj}.parquet"
             logs.write_table(df, p, {"controller": c, "trajectory": traj, "density_per_m2": float(density),
                                      "field": int(index), "posts": [list(x) for x in posts]})
             files.append(p)
-    path = out.data / f"{c}.parquet"
+    path = out_data / f"{c}.parquet"
     logs.write_table(pd.DataFrame(rows, columns=COLUMNS), path,
                      {"controller": c, "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions",
                       "post_radius_m": planar_snake.POST_RADIUS_M, "post_friction": planar_snake.POST_FRICTION})
@@ -150,16 +160,19 @@ def run(task: dict, out) -> dict:
 
 
 registry.experiment(Experiment(
-    NAME, "beyond the RL paper: the committed PPO policies and LOS among posts they never saw", tasks, run,
-    config={"controllers": list(CONTROLLERS), "densities_per_m2": list(DENSITIES), "fields": FIELDS,
-            "corridor_m": CORRIDOR_M, "start_clear_m": START_CLEAR_M, "end_m": END_M, "seed": FIELD_SEED,
+    NAME, "beyond the RL paper: the committed PPO policies and LOS among posts they never saw; PPO trained among posts",
+    tasks, run, finalize,
+    config={"controllers": list(CONTROLLERS), "trained": list(TRAINED), "train_density_per_m2": TRAIN_DENSITY,
+            "densities_per_m2": list(DENSITIES), "fields": FIELDS,
+            "corridor_m": planar_snake.CORRIDOR_M, "start_clear_m": planar_snake.START_CLEAR_M,
+            "end_m": planar_snake.END_M, "seed": FIELD_SEED,
             "post_radius_m": planar_snake.POST_RADIUS_M, "post_friction": planar_snake.POST_FRICTION},
     notebook="05-rl-tracking"))
 
 
 def load(data_dir: Path = DATA) -> pd.DataFrame:
     """Every committed rollout summary of the experiment, controllers in CONTROLLERS order."""
-    files = [Path(data_dir) / f"{c}.parquet" for c in CONTROLLERS if (Path(data_dir) / f"{c}.parquet").exists()]
+    files = [Path(data_dir) / f"{c}.parquet" for c in (*CONTROLLERS, *TRAINED) if (Path(data_dir) / f"{c}.parquet").exists()]
     if not files:
         raise DataMissing(f"{data_dir} has no rollouts: run `python -m locolab regenerate {NAME}`")
     return pd.concat([logs.read_table(f, COLUMNS) for f in files], ignore_index=True)
@@ -193,7 +206,7 @@ def obstacles_table(data_dir: Path = DATA) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def plot(data_dir: Path = DATA, controllers=("ppo-s0", "los")):
+def plot(data_dir: Path = DATA, controllers=("ppo-s0", "ppoo-s0", "los")):
     """(a, b) the kept rollouts of `controllers` on the 0° and combined paths among the 16 per m^2 posts of
     field 0 (centre-of-mass paths, x where a rollout ended, the reference path dashed); (c) the fraction
     of rollouts reaching the end against the post density, per controller."""
@@ -219,11 +232,27 @@ def plot(data_dir: Path = DATA, controllers=("ppo-s0", "los")):
     ax = axes[2]
     t = obstacles_table(data_dir)
     for c, g in t.groupby("controller", sort=False):
-        style = dict(ls="-", marker="o") if c == "los" else dict(ls="--" if c.startswith("ppor") else ":", marker=".")
-        ax.plot(g["density_per_m2"], g["reached_end"] / g["rollouts"], label=c, lw=1, **style)
+        prefix = c.split("-")[0]
+        style = {"los": dict(ls="-", marker="o", lw=1.2), "ppoo": dict(ls="-", marker="s", lw=1.8),
+                 "ppor": dict(ls="--", marker=".", lw=1), "ppof": dict(ls="-.", marker=".", lw=1)}.get(
+            prefix, dict(ls=":", marker=".", lw=1))
+        ax.plot(g["density_per_m2"], g["reached_end"] / g["rollouts"], label=c, **style)
     ax.set_xlabel("posts per m²")
     ax.set_ylabel("fraction of test rollouts reaching the end")
     ax.set_ylim(-0.02, 1.02)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=6, ncol=3)
     fig.tight_layout()
+    return fig
+
+
+def plot_training(data_dir: Path = DATA, reference=("ppof-s0", "ppof-s1")):
+    """The logged mean episodic training reward of the runs trained among posts (TRAINED) beside the same
+    settings' runs on the open ground (`reference`, experiment rl's), against training steps."""
+    import matplotlib.pyplot as plt
+    from . import rl_analysis as ra
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for run, folder, ls in [*((r, ra.DATA, ":") for r in reference), *((r, Path(data_dir), "-") for r in TRAINED)]:
+        c = ra.load_curve(run, folder)
+        ax.plot(c["step"], c["ep_rew_mean"], ls=ls, lw=1.0, label=f"{run} ({'among posts' if folder != ra.DATA else 'open ground'})")
+    ra._reward_axes(ax)
     return fig

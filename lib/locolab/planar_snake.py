@@ -105,3 +105,67 @@ def with_posts(posts, n_joints: int = N_JOINTS) -> mujoco.MjModel:
             s.add_pair(name=f"post{j}-seg{i}", geomname1=f"seg{i}", geomname2=f"post{j}", condim=3,
                        friction=[POST_FRICTION, POST_FRICTION, 0.005, 0.0001, 0.0001])
     return s.compile()
+
+
+# Where posts stand: a corridor either side of a path, clear of the robot's start (exp_rl_obstacles' fields,
+# SnakeTrackingEnv(obstacle_density=...)'s per-episode ones).
+BODY_RADIUS_M = 0.02           # the committed model's capsules
+CORRIDOR_M = 0.4               # half-width of the corridor around the path
+START_CLEAR_M = 0.5            # no post closer to the start (arc length along the path, m)
+END_M = 0.2                    # the corridor goes this far past the path's end
+BODY_CLEAR_M = 0.05            # no post within this gap of the robot's initial body
+SPACING_M = 2 * POST_RADIUS_M + 0.02   # least distance between two post centres
+
+
+def body_xy(qpos: np.ndarray, half_m: float = 0.05) -> np.ndarray:
+    """Joint and end points (n + 2 x 2, m) of the n + 1 segments for a planar-snake qpos (7 + n values; the
+    paper's 8 joints: 10 points from 15 values), head first."""
+    yaw = 2.0 * np.arctan2(qpos[6], qpos[3])
+    c = np.array(qpos[:2], dtype=float)
+    pts = [c + half_m * np.array([np.cos(yaw), np.sin(yaw)])]
+    for j in range(len(qpos) - 6):
+        if j > 0:
+            yaw += qpos[6 + j]
+        u = np.array([np.cos(yaw), np.sin(yaw)])
+        pts.append(pts[-1] - 2 * half_m * u)
+    return np.array(pts)
+
+
+def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance (m) from points p (k, 2) to the segments a[i]-b[i] (n, 2) -> (k, n)."""
+    ab = b - a
+    t = np.clip(((p[:, None, :] - a[None]) * ab[None]).sum(-1) / (ab * ab).sum(-1)[None], 0.0, 1.0)
+    closest = a[None] + t[..., None] * ab[None]
+    return np.linalg.norm(p[:, None, :] - closest, axis=-1)
+
+
+def n_posts(path, density: float) -> int:
+    """How many posts `density` (per m^2) puts in the corridor of `path` (snake_tracking.Polyline)."""
+    return int(round(density * (path.total + END_M - START_CLEAR_M) * 2 * CORRIDOR_M))
+
+
+def place_posts(path, body: np.ndarray, density: float, rng: np.random.Generator, where: str = "posts"):
+    """Post centres ((x, y), m) uniform in the corridor of `path` (the path's frame: arc length from
+    START_CLEAR_M to its end plus END_M, lateral offset within CORRIDOR_M), none within BODY_CLEAR_M of
+    `body` (body_xy points) or closer than SPACING_M to another; n_posts(path, density) of them, drawn from
+    `rng`. A UsageError naming `where` if they do not fit."""
+    s_hi = path.total + END_M
+    k = n_posts(path, density)
+    posts: list[tuple[float, float]] = []
+    for _ in range(1000 * max(k, 1)):
+        if len(posts) == k:
+            break
+        s, d = rng.uniform(START_CLEAR_M, s_hi), rng.uniform(-CORRIDOR_M, CORRIDOR_M)
+        i = path.piece(min(s, path.total))
+        x0, y0 = path.point(min(s, path.total))
+        over = max(0.0, s - path.total)
+        c, si = path.cos[i], path.sin[i]
+        p = np.array([x0 + c * over - si * d, y0 + si * over + c * d])
+        if segment_distance(p[None], body[:-1], body[1:]).min() < POST_RADIUS_M + BODY_RADIUS_M + BODY_CLEAR_M:
+            continue
+        if posts and np.min(np.linalg.norm(np.array(posts) - p, axis=1)) < SPACING_M:
+            continue
+        posts.append((float(p[0]), float(p[1])))
+    if len(posts) < k:
+        raise UsageError(f"{where}: could not place {k} posts at density {density} per m^2")
+    return tuple(posts)

@@ -13,6 +13,7 @@ import pandas as pd
 from . import logs, paper, paths, serpenoid as sp
 from .errors import DataMissing, LogError
 from .rl_training import VARIANTS, algo_of
+from .planar_snake import body_xy  # noqa: F401  (drawn bodies: re-exported here)
 from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv, dims, failure_kind, n_joints_of
 
 DATA = paths.DATA / "rl"
@@ -519,20 +520,6 @@ def bench() -> list:
 # -- figures ------------------------------------------------------------------------------------------------
 
 COLORS = {"PPO": "tab:blue", "SAC": "tab:orange", "TD3": "tab:green", "DDPG": "tab:red"}
-
-
-def body_xy(qpos: np.ndarray, half_m: float = 0.05) -> np.ndarray:
-    """Joint and end points (n + 2 x 2, m) of the n + 1 segments for a planar-snake qpos (7 + n values; the
-    paper's 8 joints: 10 points from 15 values), head first."""
-    yaw = 2.0 * np.arctan2(qpos[6], qpos[3])
-    c = np.array(qpos[:2], dtype=float)
-    pts = [c + half_m * np.array([np.cos(yaw), np.sin(yaw)])]
-    for j in range(len(qpos) - 6):
-        if j > 0:
-            yaw += qpos[6 + j]
-        u = np.array([np.cos(yaw), np.sin(yaw)])
-        pts.append(pts[-1] - 2 * half_m * u)
-    return np.array(pts)
 
 
 def _reward_axes(ax, ncol: int = 1) -> None:

@@ -66,7 +66,8 @@ def fingerprint(algo: str, hp: dict | None = None) -> str:
     here = Path(__file__).parent
     files = [here / "snake_tracking.py", here / "serpenoid.py", paths.MJCF / "planar_snake.xml",
              HYPERPARAMS / f"{algo}.yml"]
-    if (hp or {}).get("env_kwargs", {}).get("n_joints", 8) != 8:
+    kw = (hp or {}).get("env_kwargs", {})
+    if kw.get("n_joints", 8) != 8 or kw.get("obstacle_density") is not None:
         files.append(here / "planar_snake.py")
     if (hp or {}).get("update") == "numpy":
         files.append(here / "numpy_ppo.py")

@@ -48,6 +48,7 @@ LOOKAHEAD_M = 0.3                     # LOS look-ahead distance
 C, B = 1e3, 1e6                       # eq. 6
 FAIL_ERR_M = 0.5
 FAIL_REWARD = -100.0
+POST_PARK_M = 100.0                    # obstacle_density: where the posts not in use stand (x and y, m)
 TRAIN_ANGLES_DEG = (-45.0, -30.0, -15.0, 0.0, 15.0, 30.0, 45.0)
 TRAIN_LENGTHS_M = (1.0, 1.25, 1.5, 1.75, 2.0)
 ANGLE_LIMIT_DEG = 45.0                # supported range of a piece's angle
@@ -175,14 +176,16 @@ class SnakeTrackingEnv(gym.Env):
     (beyond the paper) adds the measured velocity to the state (module docstring). n_joints (beyond the
     paper) builds the robot with that many joints (locolab.planar_snake; `xml_file` is then not read).
     obstacles (beyond the paper): ((x, y), ...) m, fixed vertical posts on the ground
-    (planar_snake.with_posts; `xml_file` is then not read); None: the paper's open ground."""
+    (planar_snake.with_posts; `xml_file` is then not read); None: the paper's open ground.
+    obstacle_density (beyond the paper, training among posts): posts per m^2, drawn anew at every reset
+    around the episode's path (planar_snake.place_posts, from the environment's np_random); None: none."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
     def __init__(self, trajectory=None, xml_file: str | Path = XML, frame_skip: int = FRAME_SKIP,
                  render_mode: str | None = None, end_on_pass: bool = True,
                  friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
-                 n_joints: int = sp.N_JOINTS, obstacles=None):
+                 n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None):
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
         self.n_joints = n = planar_snake.check_n_joints(n_joints)
@@ -196,8 +199,22 @@ class SnakeTrackingEnv(gym.Env):
         self.friction_range = friction_range
         self.fixed = check_trajectory(trajectory) if trajectory is not None else None
         self.obstacles = planar_snake.check_posts(obstacles) if obstacles is not None else None
+        self.obstacle_density = None
+        if obstacle_density is not None:
+            if self.obstacles is not None:
+                raise UsageError("SnakeTrackingEnv: give obstacles (fixed posts) or obstacle_density, not both")
+            d = float(obstacle_density) if isinstance(obstacle_density, (int, float)) else float("nan")
+            longest = Polyline(self.fixed or [(0.0, max(TRAIN_LENGTHS_M))])
+            if not (math.isfinite(d) and d > 0 and planar_snake.n_posts(longest, d) <= planar_snake.MAX_POSTS):
+                raise UsageError(f"obstacle_density={obstacle_density!r}: expected posts per m^2 > 0, at most "
+                                 f"{planar_snake.MAX_POSTS} posts on the longest path")
+            self.obstacle_density = d
+            k = planar_snake.n_posts(longest, d)
+            self.obstacles = tuple((POST_PARK_M + 0.2 * j, POST_PARK_M) for j in range(k))   # off the ground used
         if self.obstacles is not None:
             self.model = planar_snake.with_posts(self.obstacles, n)
+            self._post_ids = [self.model.geom(f"post{j}").id for j in range(len(self.obstacles))]
+            self._post_park = self.model.geom_pos[self._post_ids].copy()
         else:
             self.model = (mujoco.MjModel.from_xml_path(str(xml_file)) if n == sp.N_JOINTS
                           else planar_snake.model(n))
@@ -319,6 +336,10 @@ class SnakeTrackingEnv(gym.Env):
         mujoco.mj_forward(self.model, self.data)
         com = self.com_xy()
         self.path = Polyline(spec, origin=com)
+        if self.obstacle_density is not None:
+            self.set_posts(planar_snake.place_posts(self.path, planar_snake.body_xy(self._qpos.copy()),
+                                                    self.obstacle_density, self.np_random,
+                                                    where="SnakeTrackingEnv(obstacle_density)"))
         self.params = self._params0.copy()
         self.k = 0
         self._ctrl[:] = sp.joint_angles(self.params, 0)[::-1]
@@ -359,13 +380,26 @@ class SnakeTrackingEnv(gym.Env):
         self.model.pair_friction[:g, 1] = self._friction0[:g, 1] * across
         self.friction_scale = (along, across)
 
+    def set_posts(self, posts) -> None:
+        """Move the posts (obstacle_density) to `posts` ((x, y) m, at most as many as the model has); the
+        others stay parked far off."""
+        posts = planar_snake.check_posts(posts, "set_posts")
+        if self.obstacle_density is None or len(posts) > len(self._post_ids):
+            raise UsageError(f"set_posts: {len(posts)} posts for an environment built with "
+                             f"{len(self._post_ids) if self.obstacle_density is not None else 'no'} movable ones")
+        self.model.geom_pos[self._post_ids] = self._post_park
+        for gid, (x, y) in zip(self._post_ids, posts):
+            self.model.geom_pos[gid, :2] = (x, y)
+        self.posts = posts
+
     # -- checkpoints (exact resume) ---------------------------------------------------------------
     def get_state(self) -> dict:
         st = np.empty(mujoco.mj_stateSize(self.model, self._spec))
         mujoco.mj_getState(self.model, self.data, st, self._spec)
         return {"mj": st, "params": self.params.copy(), "k": self.k, "pieces": self.path.pieces,
                 "origin": self.path.start_xy[0], "rng": self.np_random.bit_generator.state,
-                "friction": self.friction_scale, "com_hist": list(self._com_hist)}
+                "friction": self.friction_scale, "com_hist": list(self._com_hist),
+                **({"posts": [list(p) for p in self.posts]} if self.obstacle_density is not None else {})}
 
     def set_state(self, state: dict) -> None:
         mujoco.mj_setState(self.model, self.data, np.asarray(state["mj"]), self._spec)
@@ -375,6 +409,8 @@ class SnakeTrackingEnv(gym.Env):
         self.np_random.bit_generator.state = state["rng"]
         self.set_friction(*state.get("friction", (1.0, 1.0)))
         self._com_hist = deque((tuple(p) for p in state.get("com_hist", [])), maxlen=SPEED_WINDOW_STEPS + 1)
+        if "posts" in state:
+            self.set_posts(state["posts"])
 
     def render(self):
         from . import render

@@ -625,9 +625,10 @@ fig = rf.plot(("ppor-s0", "ppor-s1", "ppor-s2", "los"))
 # the ground contacts are unchanged). The posts stand at random in a corridor 0.4 m either side of each test
 # path, from 0.5 m ahead of the start to 0.2 m past the end: 4, 8 and 16 per m² (about 5, 11 and 22 posts
 # along a straight path), 10 seeded fields per density and path, the same fields for every controller.
-# The controllers are the paper's settings (`ppo-s0..s2`), those trained on random grounds (`ppor-s0..s2`)
-# and LOS. None of them saw a post in training, and none can sense one; the body meets the posts only
-# through its errors. The evaluation is the error table's (eq. 6 ends a rollout). Density 0 is the open
+# The controllers are the paper's settings (`ppo-s0..s2`), those trained on random grounds (`ppor-s0..s2`),
+# the numpy update (`ppof-s0..s2`) and LOS. None of them saw a post in training, and none can sense one;
+# the body meets the posts only through its errors. The last two rows, `ppoo-s0..s1`, are PPO trained
+# among posts (below). The evaluation is the error table's (eq. 6 ends a rollout). Density 0 is the open
 # ground, the error table's own rollouts. `touched`: rollouts in which the body touched a post.
 
 # %%
@@ -643,9 +644,10 @@ figures.save(fig, "rl-obstacles");
 
 # %% [markdown]
 # The posts slow every controller, and most failures are the robot falling 0.5 m behind the reference
-# point (`lost`). With 16 posts per m² the mean speed drops from about 0.1 to 0.07–0.09 m/s, and 7–15 of
-# the 40 rollouts of each controller reach the end. The body presses against a post on about a third to a
-# half of the steps.
+# point (`lost`). With 16 posts per m² the mean speed drops from about 0.1 to 0.07–0.08 m/s (the fast
+# seeds `ppo-s1` and `ppof-s1`, which pass the reference point, 0.09–0.10), and 7–15 of the 40 rollouts
+# of each controller trained on the open ground reach the end. The body presses against a post on a
+# quarter to a half of the steps.
 # * LOS copes best with sparse posts: 38 and 32 of 40 reach the end at 4 and 8 per m². The paper's PPO
 #   reaches 35 and 25 (`ppo-s0`) and 33 and 24 (`ppo-s2`). `ppo-s1` is the fast seed that passes the reference point on
 #   the open ground, and it passes it among posts too (26 of 40 at 4 per m²).
@@ -653,9 +655,36 @@ figures.save(fig, "rl-obstacles");
 # * Training on random grounds (`ppor`) does not carry over to posts. At 16 per m² it reaches the end no
 #   more often than the paper's PPO (7–12 of 40 against 10–15), with larger y errors.
 #
-# So on this test the learned tracker is not more robust than the classical one. A policy that never met
-# an obstacle, reading only its tracking errors, has nothing to adapt with. The paper's suggestion would
-# need posts in training, and probably their positions or contact forces in the state; neither is done here.
+# So a tracker trained on the open ground is not more robust among posts than the classical one. A
+# policy that never met an obstacle has nothing to adapt with.
+#
+# ### PPO trained among posts
+# The next step, then: `ppoo-s0` and `ppoo-s1` are `ppof`'s settings (the numpy update, seeds 0 and 1,
+# 10⁶ steps), trained with 8 posts per m² drawn anew around every training episode's path, by the same
+# corridor rule (`SnakeTrackingEnv(obstacle_density=8)`; 13–14 min a run here, the posts' contacts make the
+# physics about a third slower). Their state is still the paper's 23 values: they cannot see a post, only
+# learn how the errors behave where posts are. Two seeds: a probe, not a spread.
+
+# %%
+fig = ro.plot_training()
+figures.save(fig, "rl-obstacles-training");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print("rollouts reaching the end, of 4 (open ground) or 40:")
+print(obst.pivot(index="controller", columns="density_per_m2", values="reached_end")
+      .loc[[*ro.CONTROLLERS, *ro.TRAINED]].to_string())
+
+# %% [markdown]
+# Trained among posts, PPO keeps going where the others stop. At 16 posts per m² `ppoo-s0` and `ppoo-s1`
+# reach the end in 19 and 25 of 40 rollouts, against at most 15 for any policy trained on the open ground
+# and 12 for LOS. At 8 per m² they reach it in 26 and 35 (the others at most 30, LOS 32), at 4 per m² in
+# 37 and 40 (LOS 38). They rarely pass the reference point (0–3 of 40).
+# They pay for it on the open ground. Both reach the end of all four test paths, but with larger maximum
+# y errors (medians 0.091 and 0.145 m against 0.053–0.084 m for `ppof-s0..s2`), and their training reward
+# stays lower (the curves above): a post costs reward that no policy can win back. Like training on random
+# grounds, training among posts buys robustness with accuracy. This is two seeds with a state that cannot
+# see a post. Whether post positions or contacts in the state would give both is the next question.
 
 # %% [markdown]
 # ## Beyond the paper: a state that shows how the body moves
