@@ -30,3 +30,18 @@ def need(path):
     if not path.exists():
         pytest.skip(f"{path} not regenerated yet")
     return path
+
+
+def assert_training_slice(ours: pd.DataFrame, full: pd.DataFrame, eps_ours: pd.DataFrame, eps_full: pd.DataFrame,
+                          upto: int = 4096, close_upto: int = 2048):
+    """A PPO run's regenerated first `upto` steps (curve `ours`, episodes `eps_ours`) against the committed
+    run's: the same logged values on the machine that wrote it; elsewhere within ATOL / RTOL up to the first
+    policy update (`close_upto` steps)."""
+    eps_full = eps_full[eps_full["step"] <= upto].reset_index(drop=True)
+    assert len(ours) >= 1 and len(eps_ours) > 0
+    if ours.equals(full.iloc[:len(ours)].reset_index(drop=True)) and eps_ours.equals(eps_full.iloc[:len(eps_ours)]):
+        return
+    assert_close(ours[ours["step"] <= close_upto], full.iloc[:len(ours)][full["step"].iloc[:len(ours)] <= close_upto])
+    eps_ours, eps_full = eps_ours[eps_ours["step"] <= close_upto], eps_full[eps_full["step"] <= close_upto]
+    assert len(eps_ours) == len(eps_full) > 0
+    assert_close(eps_ours, eps_full)

@@ -5,7 +5,7 @@ import pytest
 from locolab import exp_rl_joints as rj, logs, los_guidance as los, paths, rl_analysis as ra, rl_training as rt
 from locolab import serpenoid as sp, snake_tracking as st
 from locolab.errors import DataMissing, LogError, UsageError
-from _close import assert_close, need, sha
+from _close import assert_close, assert_training_slice, need, sha
 
 DATA = paths.DATA / rj.NAME
 MODELS = paths.MODELS / rj.NAME
@@ -39,18 +39,9 @@ def test_slice_matches_committed_run(tmp_path, task):
     n = int(task[len("ppoj"):].split("-")[0])
     rt.train("ppo", 0, task_id=task, data_dir=tmp_path / "data", models_dir=tmp_path / "models",
              scratch=tmp_path / "scratch", tensorboard=False, stop_at=4096, hp_overrides=rj.hp(n))
-    ours = logs.read_table(tmp_path / "data" / f"{task}-curve.parquet")
-    full = logs.read_table(committed)
-    eo = logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet")
-    ef = logs.read_table(DATA / f"{task}-episodes.parquet")
-    ef = ef[ef["step"] <= 4096].reset_index(drop=True)
-    assert len(ours) >= 1 and len(eo) > 0
-    if ours.equals(full.iloc[:len(ours)].reset_index(drop=True)) and eo.equals(ef.iloc[:len(eo)]):
-        return
-    assert_close(ours[ours["step"] <= 2048], full.iloc[:len(ours)][full["step"].iloc[:len(ours)] <= 2048])
-    eo, ef = eo[eo["step"] <= 2048], ef[ef["step"] <= 2048]
-    assert len(eo) == len(ef) > 0
-    assert_close(eo, ef)
+    assert_training_slice(logs.read_table(tmp_path / "data" / f"{task}-curve.parquet"), logs.read_table(committed),
+                          logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet"),
+                          logs.read_table(DATA / f"{task}-episodes.parquet"))
 
 
 @pytest.mark.parametrize("controller, traj", [("los-j4", "+22.5"), ("los-j12", "combined"), ("ppoj6-s0", "0")])

@@ -189,20 +189,13 @@ def test_fingerprint_covers_the_post_builder_for_training_among_posts():
 def test_trained_slice_matches_committed_run(tmp_path, task):
     """The first 4096 steps of a committed run among posts, regenerated: the same logged values and episodes."""
     from locolab import rl_training as rt
-    from _close import assert_close
+    from _close import assert_training_slice
     committed = need(eo.DATA / f"{task}-curve.parquet")
     rt.train("ppo", int(task.split("-s")[1]), task_id=task, data_dir=tmp_path / "data", models_dir=tmp_path / "models",
              scratch=tmp_path / "scratch", tensorboard=False, stop_at=4096, hp_overrides=eo.train_hp())
-    ours, full = logs.read_table(tmp_path / "data" / f"{task}-curve.parquet"), logs.read_table(committed)
-    eo_, ef = logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet"), logs.read_table(eo.DATA / f"{task}-episodes.parquet")
-    ef = ef[ef["step"] <= 4096].reset_index(drop=True)
-    assert len(ours) >= 1 and len(eo_) > 0
-    if ours.equals(full.iloc[:len(ours)].reset_index(drop=True)) and eo_.equals(ef.iloc[:len(eo_)]):
-        return
-    assert_close(ours[ours["step"] <= 2048], full.iloc[:len(ours)][full["step"].iloc[:len(ours)] <= 2048])
-    eo_, ef = eo_[eo_["step"] <= 2048], ef[ef["step"] <= 2048]
-    assert len(eo_) == len(ef) > 0
-    assert_close(eo_, ef)
+    assert_training_slice(logs.read_table(tmp_path / "data" / f"{task}-curve.parquet"), logs.read_table(committed),
+                          logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet"),
+                          logs.read_table(eo.DATA / f"{task}-episodes.parquet"))
 
 
 def test_quick_run_through_the_runner(tmp_path):

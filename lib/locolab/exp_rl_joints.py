@@ -12,7 +12,6 @@ eval-<controller>-<trajectory>.parquet (controllers ppoj<n>-s<seed> and los-j<n>
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -51,12 +50,7 @@ def tasks(quick: bool) -> list[dict]:
 
 def run(task: dict, out) -> dict:
     from . import rl_training
-    quick = task["steps"] < 1_000_000
-    return rl_training.train(
-        "ppo", task["seed"], task_id=task["id"], data_dir=out.data, models_dir=out.models,
-        scratch=out.scratch, total_timesteps=task["steps"] if quick else None,
-        checkpoint_every=1000 if quick else 50_000, hp_overrides=task["hp"],
-        resume=os.environ.get("LOCOLAB_RL_FRESH") != "1")
+    return rl_training.train_ppo_task(task, out)
 
 
 def controller(name: str, models_dir: Path):

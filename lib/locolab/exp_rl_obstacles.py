@@ -107,14 +107,8 @@ def tasks(quick: bool) -> list[dict]:
 
 def run(task: dict, out) -> dict:
     if "algo" in task:              # PPO trained among posts; finalize evaluates it
-        import os
         from . import rl_training
-        quick = task["steps"] < 1_000_000
-        return rl_training.train(
-            "ppo", task["seed"], task_id=task["id"], data_dir=out.data, models_dir=out.models,
-            scratch=out.scratch, total_timesteps=task["steps"] if quick else None,
-            checkpoint_every=1000 if quick else 50_000, hp_overrides=task["hp"],
-            resume=os.environ.get("LOCOLAB_RL_FRESH") != "1")
+        return rl_training.train_ppo_task(task, out)
     from . import rl_analysis
     return evaluate(task["controller"], rl_analysis.controller(task["controller"]), task["cases"], out.data)
 

@@ -416,6 +416,18 @@ def _callback(hp, ckpt: Path, checkpoint_every: int, extra: dict, stop_at: int |
     return Track()
 
 
+def train_ppo_task(task: dict, out) -> dict:
+    """A runner task {"id", "seed", "steps", "hp"} of an experiment that trains PPO beyond experiment rl
+    (rl-joints, rl-obstacles): `train` into its Outputs, checkpoints every 50k steps (a quick run's, under
+    10^6 steps, every 1000); resumed unless LOCOLAB_RL_FRESH=1."""
+    import os
+    quick = task["steps"] < 1_000_000
+    return train("ppo", task["seed"], task_id=task["id"], data_dir=out.data, models_dir=out.models,
+                 scratch=out.scratch, total_timesteps=task["steps"] if quick else None,
+                 checkpoint_every=1000 if quick else 50_000, hp_overrides=task["hp"],
+                 resume=os.environ.get("LOCOLAB_RL_FRESH") != "1")
+
+
 def train(algo: str, seed: int, *, task_id: str, data_dir: Path, models_dir: Path, scratch: Path,
           total_timesteps: int | None = None, stop_at: int | None = None, checkpoint_every: int = 50_000,
           kill_after_checkpoint: int | None = None, wall_budget_s: float | None = None,
