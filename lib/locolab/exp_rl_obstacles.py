@@ -20,6 +20,7 @@ evaluates every ppoo model the same way.
 """
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -43,19 +44,22 @@ DENSITIES = (0.0, 4.0, 8.0, 16.0)          # posts per m^2 of the corridor
 FIELDS = 10                                 # seeded fields per density (> 0) and path
 FIELD_SEED = 2027
 FULL = ((16.0, 0),)                         # (density, field) whose rollouts are kept whole, every path
+QUICK_CASES = [[16.0, 0, "0"]]               # --quick: one dense field on the 0° path
 COLUMNS = ["controller", "trajectory", "density_per_m2", "field", "posts", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "speed_m_s", "touch_frac"]
 
 
+@functools.lru_cache(maxsize=None)
 def _start(trajectory: str):
     """The environment right after reset on a test trajectory: its path (from the robot's centre of mass)
-    and the robot's initial body points (m)."""
+    and the robot's initial body points (m). Built once per trajectory (every field of it starts there)."""
     from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
     env = SnakeTrackingEnv(trajectory=TEST_TRAJECTORIES[trajectory])
     env.reset(seed=0)
     return env.path, body_xy(env.data.qpos.copy())
 
 
+@functools.lru_cache(maxsize=None)
 def field(trajectory: str, density: float, index: int) -> tuple[tuple[float, float], ...]:
     """Post centres ((x, y), m) of field `index` at `density` posts per m^2 around a test trajectory, in the
     environment's frame; the same for every controller (seeded by the path, density and index)."""
@@ -98,7 +102,7 @@ def train_hp() -> dict:
 
 def tasks(quick: bool) -> list[dict]:
     if quick:
-        return [{"id": "ppo-s0", "controller": "ppo-s0", "cases": [[16.0, 0, "0"]]},
+        return [{"id": "ppo-s0", "controller": "ppo-s0", "cases": QUICK_CASES},
                 {"id": "ppoo-s0", "algo": "ppo", "seed": 0, "hp": train_hp(), "steps": QUICK_STEPS}]
     return ([{"id": c, "controller": c, "cases": [list(x) for x in cases()]} for c in CONTROLLERS]
             + [{"id": f"ppoo-s{s}", "algo": "ppo", "seed": s, "hp": train_hp(), "steps": 1_000_000}
@@ -119,7 +123,7 @@ def finalize(summaries: list[dict], out) -> list:
     files = []
     for p in sorted(Path(out.models).glob("ppoo-s*.zip")):
         act = rl_analysis.policy_controller(rl_training.load_model(p, algo="ppo"))
-        files += evaluate(p.stem, act, [[16.0, 0, "0"]] if out.quick else [list(x) for x in cases()], out.data)["files"]
+        files += evaluate(p.stem, act, QUICK_CASES if out.quick else [list(x) for x in cases()], out.data)["files"]
     return files
 
 
