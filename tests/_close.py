@@ -45,3 +45,34 @@ def assert_training_slice(ours: pd.DataFrame, full: pd.DataFrame, eps_ours: pd.D
     eps_ours, eps_full = eps_ours[eps_ours["step"] <= close_upto], eps_full[eps_full["step"] <= close_upto]
     assert len(eps_ours) == len(eps_full) > 0
     assert_close(eps_ours, eps_full)
+
+
+def check_trained_slice(tmp_path, task: str, hp: dict, data_dir, seed: int) -> None:
+    """Regenerate the first 4096 steps of committed PPO run `task` (ppo.yml with `hp`) of data_dir and compare
+    its curve and episodes with the committed ones (assert_training_slice)."""
+    from pathlib import Path
+    from locolab import logs, rl_training
+    data_dir = Path(data_dir)
+    committed = need(data_dir / f"{task}-curve.parquet")
+    rl_training.train("ppo", seed, task_id=task, data_dir=tmp_path / "data", models_dir=tmp_path / "models",
+                      scratch=tmp_path / "scratch", tensorboard=False, stop_at=4096, hp_overrides=hp)
+    assert_training_slice(logs.read_table(tmp_path / "data" / f"{task}-curve.parquet"), logs.read_table(committed),
+                          logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet"),
+                          logs.read_table(data_dir / f"{task}-episodes.parquet"))
+
+
+def check_elm_run(tmp_path, experiment: str, task_id: str, data_dir):
+    """Regenerate one ELM run of `experiment` and compare it with the committed one of data_dir/runs: the
+    same bytes on the machine that wrote it; elsewhere the same through normalisation and both training
+    phases (the closed-loop run after them may drift). Returns (new, committed) paths."""
+    from pathlib import Path
+    from locolab import logs, runner
+    committed = need(Path(data_dir) / "runs" / f"{task_id}.parquet")
+    runner.regenerate(experiment, only=[task_id], root=tmp_path)
+    new = tmp_path / "data" / experiment / "runs" / f"{task_id}.parquet"
+    if new.read_bytes() != committed.read_bytes():
+        ours, theirs = logs.read_table(new, finite=False), logs.read_table(committed, finite=False)
+        train = theirs["phase"] <= 2
+        assert train.sum() > 0
+        assert_close(ours[train], theirs[train])
+    return new, committed

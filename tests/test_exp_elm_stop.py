@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from locolab import errors, exp_elm_stop as es, logs, runner
+from locolab import errors, exp_elm_stop as es
 from locolab.elm import EpisodeConfig, run_episode
-from _close import assert_close, need
+from _close import check_elm_run, need
 
 SHORT = dict(run_s=0.3, cut_s=0.1, recover_s=0.1, qpos_every=0)
 
@@ -51,15 +51,7 @@ def test_task_list():
 
 @pytest.mark.parametrize("task_id", ["H50-B5-mse5e-05-s601", "H250-B0-T2.36-s602"])
 def test_regenerated_task_matches_committed(tmp_path, task_id):
-    committed = need(es.DATA / "runs" / f"{task_id}.parquet")
-    runner.regenerate(es.NAME, only=[task_id], root=tmp_path)
-    new = tmp_path / "data" / es.NAME / "runs" / f"{task_id}.parquet"
-    if new.read_bytes() == committed.read_bytes():
-        return
-    # another CPU (tests/_close.py): the same training; the closed-loop run after it may drift
-    ours, theirs = logs.read_table(new, finite=False), logs.read_table(committed, finite=False)
-    train = theirs["phase"] <= 2
-    assert_close(ours[train], theirs[train])
+    check_elm_run(tmp_path, es.NAME, task_id, es.DATA)
 
 
 def test_summary_and_rates_are_the_runs():

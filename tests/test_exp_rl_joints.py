@@ -5,7 +5,7 @@ import pytest
 from locolab import exp_rl_joints as rj, logs, los_guidance as los, paths, rl_analysis as ra, rl_training as rt
 from locolab import serpenoid as sp, snake_tracking as st
 from locolab.errors import DataMissing, LogError, UsageError
-from _close import assert_close, assert_training_slice, need, sha
+from _close import assert_close, check_trained_slice, need, sha
 
 DATA = paths.DATA / rj.NAME
 MODELS = paths.MODELS / rj.NAME
@@ -35,13 +35,8 @@ def test_fingerprint_covers_the_module_builder_only_for_other_sizes():
 @pytest.mark.parametrize("task", ["ppoj4-s0", "ppoj12-s0"])
 def test_slice_matches_committed_run(tmp_path, task):
     """The first 4096 steps of the committed run, regenerated: the same logged values and episodes."""
-    committed = need(DATA / f"{task}-curve.parquet")
     n = int(task[len("ppoj"):].split("-")[0])
-    rt.train("ppo", 0, task_id=task, data_dir=tmp_path / "data", models_dir=tmp_path / "models",
-             scratch=tmp_path / "scratch", tensorboard=False, stop_at=4096, hp_overrides=rj.hp(n))
-    assert_training_slice(logs.read_table(tmp_path / "data" / f"{task}-curve.parquet"), logs.read_table(committed),
-                          logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet"),
-                          logs.read_table(DATA / f"{task}-episodes.parquet"))
+    check_trained_slice(tmp_path, task, rj.hp(n), DATA, seed=0)
 
 
 @pytest.mark.parametrize("controller, traj", [("los-j4", "+22.5"), ("los-j12", "combined"), ("ppoj6-s0", "0")])

@@ -188,14 +188,8 @@ def test_fingerprint_covers_the_post_builder_for_training_among_posts():
 @pytest.mark.parametrize("task", list(eo.TRAINED))
 def test_trained_slice_matches_committed_run(tmp_path, task):
     """The first 4096 steps of a committed run among posts, regenerated: the same logged values and episodes."""
-    from locolab import rl_training as rt
-    from _close import assert_training_slice
-    committed = need(eo.DATA / f"{task}-curve.parquet")
-    rt.train("ppo", int(task.split("-s")[1]), task_id=task, data_dir=tmp_path / "data", models_dir=tmp_path / "models",
-             scratch=tmp_path / "scratch", tensorboard=False, stop_at=4096, hp_overrides=eo.train_hp())
-    assert_training_slice(logs.read_table(tmp_path / "data" / f"{task}-curve.parquet"), logs.read_table(committed),
-                          logs.read_table(tmp_path / "data" / f"{task}-episodes.parquet"),
-                          logs.read_table(eo.DATA / f"{task}-episodes.parquet"))
+    from _close import check_trained_slice
+    check_trained_slice(tmp_path, task, eo.train_hp(), eo.DATA, seed=int(task.split("-s")[1]))
 
 
 def test_quick_run_through_the_runner(tmp_path):

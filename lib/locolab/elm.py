@@ -163,12 +163,13 @@ class EpisodeConfig:
     knee_stance_rad: float | None = None     # the teacher's stance knee command (rad); None: the gait's (-0.30)
     knee_spring: tuple | None = None         # (rest angle rad, stiffness N m/rad) of the knee springs; None: the MJCF's
     stop_mse: float | None = None            # rad^2: end phase 1 by the MSE rule above (train1_s its cap); None: never
+    hip_kp_nm_rad: float | None = None       # hip flexion servo stiffness (N m/rad); None: the MJCF's 40
 
     def to_dict(self) -> dict:
-        """The fields; servo_speed_rad_s, w_scale, knee_stance_rad, knee_spring and stop_mse only when not the
-        default (they came after the first runs, whose files hold every other field and stay as they were)."""
+        """The fields; servo_speed_rad_s, w_scale, knee_stance_rad, knee_spring, stop_mse and hip_kp_nm_rad only
+        when not the default (they came after the first runs, whose files hold every other field and stay as they were)."""
         d = asdict(self)
-        for k in ("servo_speed_rad_s", "knee_stance_rad", "knee_spring", "stop_mse"):
+        for k in ("servo_speed_rad_s", "knee_stance_rad", "knee_spring", "stop_mse", "hip_kp_nm_rad"):
             if d[k] is None:
                 del d[k]
         if d["w_scale"] == 1.0:
@@ -198,7 +199,8 @@ def run_episode(cfg: EpisodeConfig):
     stop_now = False
     rng = np.random.default_rng(cfg.seed)
     ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]), w_scale=cfg.w_scale)
-    robot = Quadruped(servo_speed_rad_s=cfg.servo_speed_rad_s, knee_spring=cfg.knee_spring)
+    robot = Quadruped(servo_speed_rad_s=cfg.servo_speed_rad_s, knee_spring=cfg.knee_spring,
+                      hip_kp_nm_rad=cfg.hip_kp_nm_rad)
     t1 = NORM_S
     t2 = t1 + cfg.train1_s
     train2_s = cfg.train2_s

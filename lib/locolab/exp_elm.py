@@ -12,6 +12,8 @@ Files (data/elm/):
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 import json
 
 import numpy as np
@@ -92,9 +94,9 @@ def tasks(quick: bool) -> list[dict]:
     return out
 
 
-def compact_log(log: pd.DataFrame) -> pd.DataFrame:
+def compact_log(log: pd.DataFrame, every: int = 4) -> pd.DataFrame:
     """The decimated log kept for sweep tasks: MSE moving average over one gait period, right hind leg
-    encoders, trunk x and up axis, every 4th controller step."""
+    encoders, trunk x and up axis, every `every`-th controller step (4; a task's "compact_every")."""
     from .gait_eval import moving_average
     mse = log["mse"].to_numpy()
     ma = np.full(len(mse), np.nan)
@@ -103,25 +105,26 @@ def compact_log(log: pd.DataFrame) -> pd.DataFrame:
     out = pd.DataFrame({"time_s": log["time_s"], "phase": log["phase"], "mse_ma": ma,
                         "enc_RH_hip": log["enc_RH_hip"], "enc_RH_knee": log["enc_RH_knee"],
                         "trunk_x_m": log["trunk_x_m"], "trunk_up": log["trunk_up"]})
-    return out.iloc[::4].reset_index(drop=True)
+    return out.iloc[::every].reset_index(drop=True)
 
 
-def run(task: dict, out) -> dict:
+def run(task: dict, out, body: dict | None = None) -> dict:
+    """One episode; `body`: further EpisodeConfig fields of the robot (exp_elm_body.body_config)."""
     from .elm import EpisodeConfig, run_episode
     from .gait_eval import evaluate
     cfg = EpisodeConfig(gait=task["gait"], H=task["H"], B=task["B"], train1_s=task["train_s"],
                         train2_s=task["train_s"], run_s=task.get("run_s", 30.0), cut_s=CUT_S,
                         recover_s=task.get("recover_s", 10.0), seed=task["seed"],
                         qpos_every=4 if task["full"] else 0, stop_mse=task.get("stop_mse"),
-                        **SENSITIVITY[task.get("variant", "paper")])
+                        **SENSITIVITY[task.get("variant", "paper")], **(body or {}))
     log, qlog, info = run_episode(cfg)
     ev = evaluate(log, FREQ_HZ)
     meta = {"task": task, "config": cfg.to_dict(), "N": info["N"], "t_phases": info["t_phases"],
             "eval": {k: (None if isinstance(v, float) and not np.isfinite(v) else v) for k, v in ev.items()}}
     files = []
     path = out.data / "runs" / f"{task['id']}.parquet"
-    body = log if task["full"] else compact_log(log)
-    logs.write_table(body, path, metadata=meta)
+    kept = log if task["full"] else compact_log(log, task.get("compact_every", 4))
+    logs.write_table(kept, path, metadata=meta)
     files.append(path)
     if qlog is not None:
         p = out.data / "poses" / f"{task['id']}.parquet"
@@ -137,19 +140,33 @@ SUMMARY_COLS = ["id", "experiment", "gait", "H", "B", "N", "train_s", "seed", "k
                 "run_upright", "rec_upright"]   # gait_eval's upright rule in the run and recovery windows
 
 
+def run_metadata(data_dir) -> list[dict]:
+    """The metadata of every run file of data_dir/runs (task, config, N, t_phases, eval), by file name."""
+    return [logs.read_metadata(p) for p in sorted((Path(data_dir) / "runs").glob("*.parquet"))]
+
+
+def eval_values(ev: dict, columns) -> dict:
+    """The evaluation's values of `columns` as floats, nan where it logged none."""
+    return {c: np.nan if ev.get(c) is None else float(ev[c]) for c in columns}
+
+
+def read_summary(data_dir, columns: list, experiment: str) -> pd.DataFrame:
+    """data_dir/summary.parquet with `columns`; DataMissing naming the command that writes it."""
+    p = Path(data_dir) / "summary.parquet"
+    if not p.exists():
+        raise DataMissing(f"{p} is missing: run `python -m locolab regenerate {experiment}`")
+    return logs.read_table(p, columns, finite=False)
+
+
 def summary_frame(data_dir) -> pd.DataFrame:
     rows = []
-    for p in sorted((data_dir / "runs").glob("*.parquet")):
-        meta = logs.read_metadata(p)
+    for meta in run_metadata(data_dir):
         t, ev = meta["task"], meta["eval"]
-        row = {"id": t["id"], "experiment": t["experiment"], "gait": t["gait"], "H": t["H"], "B": t["B"],
-               "N": meta["N"], "train_s": float(t["train_s"]), "seed": t["seed"], "kind": ev["kind"],
-               "stable": bool(ev["stable"]), "variant": t.get("variant", "paper"),
-               "run_upright": bool(ev["run_upright"]), "rec_upright": bool(ev["rec_upright"])}
-        for c in EVAL_COLS:
-            v = ev.get(c)
-            row[c] = np.nan if v is None else float(v)
-        rows.append(row)
+        rows.append({"id": t["id"], "experiment": t["experiment"], "gait": t["gait"], "H": t["H"], "B": t["B"],
+                     "N": meta["N"], "train_s": float(t["train_s"]), "seed": t["seed"], "kind": ev["kind"],
+                     "stable": bool(ev["stable"]), "variant": t.get("variant", "paper"),
+                     "run_upright": bool(ev["run_upright"]), "rec_upright": bool(ev["rec_upright"]),
+                     **eval_values(ev, EVAL_COLS)})
     df = pd.DataFrame(rows, columns=SUMMARY_COLS)
     return df.sort_values("id").reset_index(drop=True)
 
@@ -184,11 +201,7 @@ registry.experiment(Experiment(
 # ------------------------------------------------------------------------------------------ loading
 def load_summary(data_dir=None) -> pd.DataFrame:
     from . import paths
-    data_dir = data_dir or paths.DATA / "elm"
-    p = data_dir / "summary.parquet"
-    if not p.exists():
-        raise DataMissing(f"{p} is missing: run `python -m locolab regenerate elm`")
-    return logs.read_table(p, SUMMARY_COLS, finite=False)
+    return read_summary(data_dir or paths.DATA / "elm", SUMMARY_COLS, "elm")
 
 
 def load_run(task_id: str, data_dir=None) -> tuple[pd.DataFrame, dict]:

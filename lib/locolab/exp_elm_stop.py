@@ -65,16 +65,14 @@ def run(task: dict, out) -> dict:
 def summary_frame(data_dir) -> pd.DataFrame:
     """One row per run: its rule, the stage length it trained for (s; the rule's is measured), outcome."""
     rows = []
-    for p in sorted((data_dir / "runs").glob("*.parquet")):
-        meta = logs.read_metadata(p)
+    for meta in exp_elm.run_metadata(data_dir):
         t, ev, ph = meta["task"], meta["eval"], meta["t_phases"]
         tau = t.get("stop_mse")
         stage = float(ph[1] - ph[0])            # stage 1 (stage 2 is as long)
         rows.append({"id": t["id"], "H": t["H"], "B": t["B"], "N": meta["N"], "rule": rule_name(tau, stage),
                      "stop_mse": np.nan if tau is None else float(tau), "stage_s": stage, "seed": t["seed"],
                      "kind": ev["kind"], "stable": bool(ev["stable"]),
-                     **{c: np.nan if ev.get(c) is None else float(ev[c])
-                        for c in ("train_mse_last_period", "run_shape_corr", "run_speed_m_s")}})
+                     **exp_elm.eval_values(ev, ("train_mse_last_period", "run_shape_corr", "run_speed_m_s"))})
     return pd.DataFrame(rows, columns=SUMMARY_COLS).sort_values("id").reset_index(drop=True)
 
 
@@ -93,11 +91,7 @@ registry.experiment(Experiment(
 
 # ------------------------------------------------------------------------------------------ loading
 def load_summary(data_dir=None) -> pd.DataFrame:
-    data_dir = data_dir or DATA
-    p = data_dir / "summary.parquet"
-    if not p.exists():
-        raise DataMissing(f"{p} is missing: run `python -m locolab regenerate {NAME}`")
-    return logs.read_table(p, SUMMARY_COLS, finite=False)
+    return exp_elm.read_summary(data_dir or DATA, SUMMARY_COLS, NAME)
 
 
 def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:

@@ -69,25 +69,52 @@ def summarize(df: pd.DataFrame, trajectory: str) -> dict:
             "below_paper": below_paper(trajectory, ex, ey, cause == "end")}
 
 
+def first_and_whole(act, trajectory: str, **ground) -> dict:
+    """`summarize` of `act`'s rollout on a test trajectory under eq. 6, and as whole_* the same let go on past
+    the reference point where eq. 6 ended it by a pass (else the same rollout's); `ground`: rollout's
+    friction= or slope=."""
+    from . import rl_analysis
+    from .snake_tracking import TEST_TRAJECTORIES
+    spec = TEST_TRAJECTORIES[trajectory]
+    first = summarize(rl_analysis.rollout(act, spec, **ground), trajectory)
+    whole = first
+    if first["cause"] == "passed":
+        whole = summarize(rl_analysis.rollout(act, spec, end_on_pass=False, **ground), trajectory)
+    return {**first, **{f"whole_{k}": whole[k] for k in ("steps", "cause", "max_err_x_m", "max_err_y_m", "below_paper")}}
+
+
+def outcome_counts(g) -> pd.DataFrame:
+    """Per group of rollout rows (a groupby of first_and_whole rows): of its test trajectories, those that
+    reached the end, that eq. 6 ended by a pass and by losing the reference point, that reached the end
+    under the paper's maxima; the same two counts let past the reference point; the worst maximum |e_x|,
+    |e_y| (m) of the eq. 6 rollouts and of the whole ones; the mean speed (m/s); how many."""
+    t = g.agg(reached_end=("cause", lambda c: int((c == "end").sum())),
+              passed=("cause", lambda c: int((c == "passed").sum())),
+              lost=("cause", lambda c: int((c == "lost").sum())),
+              below_paper=("below_paper", "sum"),
+              whole_reached_end=("whole_cause", lambda c: int((c == "end").sum())),
+              whole_below_paper=("whole_below_paper", "sum"), worst_err_x_m=("max_err_x_m", "max"),
+              worst_err_y_m=("max_err_y_m", "max"), whole_worst_err_x_m=("whole_max_err_x_m", "max"),
+              whole_worst_err_y_m=("whole_max_err_y_m", "max"), speed_m_s=("speed_m_s", "mean"),
+              trajectories=("trajectory", "count")).reset_index()
+    for c in ("below_paper", "whole_below_paper"):
+        t[c] = t[c].astype(int)
+    return t
+
+
 def run(task: dict, out) -> dict:
     import torch
     from . import rl_analysis
-    from .snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
+    from .snake_tracking import SnakeTrackingEnv
     torch.set_num_threads(1)
     act = rl_analysis.controller(task["controller"])
     base = SnakeTrackingEnv().model.pair_friction[0, :2].copy()
     rows = []
     for along, across in task["grounds"]:
         for traj in task["trajectories"]:
-            spec = TEST_TRAJECTORIES[traj]
-            first = summarize(rl_analysis.rollout(act, spec, friction=(along, across)), traj)
-            whole = first
-            if first["cause"] == "passed":
-                whole = summarize(rl_analysis.rollout(act, spec, end_on_pass=False, friction=(along, across)), traj)
             rows.append({"controller": task["controller"], "trajectory": traj, "scale_along": along,
                          "scale_across": across, "mu_along": base[0] * along, "mu_across": base[1] * across,
-                         **first, **{f"whole_{k}": whole[k] for k in ("steps", "cause", "max_err_x_m",
-                                                                     "max_err_y_m", "below_paper")}})
+                         **first_and_whole(act, traj, friction=(along, across))})
     path = out.data / f"{task['controller']}.parquet"
     logs.write_table(pd.DataFrame(rows, columns=COLUMNS), path,
                      {"controller": task["controller"], "grounds": task["grounds"],
@@ -121,20 +148,10 @@ def friction_table(root: Path | None = None) -> pd.DataFrame:
     over the four, of the eq. 6 rollouts and of the whole-path ones; the eq. 6 rollouts' mean speed (m/s;
     the reference point moves at 0.10)."""
     df = load(root)
-    g = df.groupby(["controller", "scale_along", "scale_across"], sort=False)
-    t = g.agg(mu_along=("mu_along", "first"), mu_across=("mu_across", "first"),
-              reached_end=("cause", lambda c: int((c == "end").sum())),
-              passed=("cause", lambda c: int((c == "passed").sum())),
-              lost=("cause", lambda c: int((c == "lost").sum())),
-              below_paper=("below_paper", "sum"),
-              whole_reached_end=("whole_cause", lambda c: int((c == "end").sum())),
-              whole_below_paper=("whole_below_paper", "sum"), worst_err_x_m=("max_err_x_m", "max"),
-              worst_err_y_m=("max_err_y_m", "max"), whole_worst_err_x_m=("whole_max_err_x_m", "max"),
-              whole_worst_err_y_m=("whole_max_err_y_m", "max"), speed_m_s=("speed_m_s", "mean"),
-              trajectories=("trajectory", "count")).reset_index()
-    for c in ("below_paper", "whole_below_paper"):
-        t[c] = t[c].astype(int)
-    return t
+    keys = ["controller", "scale_along", "scale_across"]
+    mu = df.groupby(keys, sort=False).agg(mu_along=("mu_along", "first"), mu_across=("mu_across", "first")).reset_index()
+    t = outcome_counts(df.groupby(keys, sort=False))
+    return pd.concat([t[keys], mu[["mu_along", "mu_across"]], t.drop(columns=keys)], axis=1)
 
 
 def summary(root: Path | None = None) -> pd.DataFrame:

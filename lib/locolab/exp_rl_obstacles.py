@@ -246,11 +246,5 @@ def plot(data_dir: Path = DATA, controllers=("ppo-s0", "ppoo-s0", "los")):
 def plot_training(data_dir: Path = DATA, reference=("ppof-s0", "ppof-s1")):
     """The logged mean episodic training reward of the runs trained among posts (TRAINED) beside the same
     settings' runs on the open ground (`reference`, experiment rl's), against training steps."""
-    import matplotlib.pyplot as plt
     from . import rl_analysis as ra
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for run, folder, ls in [*((r, ra.DATA, ":") for r in reference), *((r, Path(data_dir), "-") for r in TRAINED)]:
-        c = ra.load_curve(run, folder)
-        ax.plot(c["step"], c["ep_rew_mean"], ls=ls, lw=1.0, label=f"{run} ({'among posts' if folder != ra.DATA else 'open ground'})")
-    ra._reward_axes(ax)
-    return fig
+    return ra.plot_training_beside(TRAINED, data_dir, "among posts", reference, "open ground")

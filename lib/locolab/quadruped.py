@@ -52,6 +52,14 @@ def set_knee_spring(model, rest_rad: float, stiffness_nm_rad: float) -> None:
         model.jnt_stiffness[j.id] = stiffness_nm_rad
 
 
+def set_hip_kp(model, kp_nm_rad: float) -> None:
+    """Give every hip flexion position servo this stiffness (N m/rad, > 0); its damping and force limit stay."""
+    if not (np.isfinite(kp_nm_rad) and kp_nm_rad > 0):
+        raise ValueError(f"hip servo: need a stiffness kp > 0 N m/rad, got {kp_nm_rad!r}")
+    model.actuator_gainprm[HIP_ACT, 0] = kp_nm_rad
+    model.actuator_biasprm[HIP_ACT, 1] = -kp_nm_rad
+
+
 class Quadruped:
     """A MuJoCo model + data with the initial pose, power on/off, and exact-instant stepping.
 
@@ -60,16 +68,19 @@ class Quadruped:
     to the command in one step. The sensitivity sweep's servo-6 variant (exp_elm.SENSITIVITY) uses
     6 rad/s; the teacher gaits need at most 3.2 rad/s at the hips and 5.2 at the knees.
     knee_spring (rest angle rad, stiffness N m/rad): other knee springs than the MJCF's (`set_knee_spring`;
-    the sweep's knee-pretension variant)."""
+    the sweep's knee-pretension variant). hip_kp_nm_rad: another hip flexion servo stiffness than the
+    MJCF's 40 N m/rad (`set_hip_kp`; experiment elm-body)."""
 
     def __init__(self, knee0_rad: float = -0.3, servo_speed_rad_s: float | None = None,
-                 knee_spring: tuple | None = None):
+                 knee_spring: tuple | None = None, hip_kp_nm_rad: float | None = None):
         import mujoco
         self._mj = mujoco
         self.model = load_model()
         m = self.model
         if knee_spring is not None:
             set_knee_spring(m, *knee_spring)
+        if hip_kp_nm_rad is not None:
+            set_hip_kp(m, hip_kp_nm_rad)
         self.data = mujoco.MjData(self.model)
         self._gain = m.actuator_gainprm[:, 0].copy()
         self._bias = m.actuator_biasprm[:, :3].copy()

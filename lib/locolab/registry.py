@@ -25,8 +25,10 @@ PLUGINS = (
     "locolab.exp_rl_friction",
     "locolab.exp_rl_joints",
     "locolab.exp_rl_obstacles",
+    "locolab.exp_rl_slopes",
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
+    "locolab.exp_elm_body",
 )
 
 

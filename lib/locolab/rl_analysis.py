@@ -45,7 +45,8 @@ def _need(path: Path) -> Path:
 # -- evaluation rollouts --------------------------------------------------------------------------------
 
 def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True,
-            friction: tuple[float, float] = (1.0, 1.0), obstacles=None) -> pd.DataFrame:
+            friction: tuple[float, float] = (1.0, 1.0), obstacles=None,
+            slope: tuple[float, float] = (0.0, 0.0)) -> pd.DataFrame:
     """Run controller `act(obs) -> action` on trajectory `spec` from reset; one row per control step
     (row 0 = the reset state). Columns eval_columns(n) (EVAL_COLUMNS for the paper's 8 joints); q1..qn in
     the paper's numbering (1 = tail).
@@ -53,11 +54,14 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
     MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, else the paper's),
     of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
-    (SnakeTrackingEnv(obstacles=...)); None: the open ground."""
+    (SnakeTrackingEnv(obstacles=...)); None: the open ground. slope: the ground's rise toward +x and +y, deg
+    (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
                            n_joints=n, obstacles=obstacles)
     env.set_friction(*friction)
+    if tuple(slope) != (0.0, 0.0):
+        env.set_slope(*slope)
     obs, _ = env.reset(seed=0)
     rows = []
 
@@ -557,6 +561,18 @@ def plot_run_curves(runs: tuple[str, ...], data_dir: Path = DATA, paper_median: 
         ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, label=task)
     if paper_median:
         ax.axhline(paper.RL["table2"]["PPO"]["median"], color="k", ls="--", lw=0.8, label="paper: PPO median")
+    _reward_axes(ax)
+    return fig
+
+
+def plot_training_beside(runs: tuple, data_dir: Path, where: str, reference: tuple, reference_where: str):
+    """The logged mean episodic training reward of `runs` (data_dir's, trained `where`) beside `reference`
+    (experiment rl's runs, trained `reference_where`), against training steps."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for run, folder, ls in [*((r, DATA, ":") for r in reference), *((r, Path(data_dir), "-") for r in runs)]:
+        c = load_curve(run, folder)
+        ax.plot(c["step"], c["ep_rew_mean"], ls=ls, lw=1.0, label=f"{run} ({reference_where if folder == DATA else where})")
     _reward_axes(ax)
     return fig
 

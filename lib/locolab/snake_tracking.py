@@ -55,6 +55,7 @@ ANGLE_LIMIT_DEG = 45.0                # supported range of a piece's angle
 LENGTH_RANGE_M = (0.2, 5.0)           # supported range of a piece's length
 MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
+SLOPE_LIMIT_DEG = 30.0                # supported ground inclines (set_slope), each direction
 
 
 def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False) -> tuple[int, int]:
@@ -178,14 +179,17 @@ class SnakeTrackingEnv(gym.Env):
     obstacles (beyond the paper): ((x, y), ...) m, fixed vertical posts on the ground
     (planar_snake.with_posts; `xml_file` is then not read); None: the paper's open ground.
     obstacle_density (beyond the paper, training among posts): posts per m^2, drawn anew at every reset
-    around the episode's path (planar_snake.place_posts, from the environment's np_random); None: none."""
+    around the episode's path (planar_snake.place_posts, from the environment's np_random); None: none.
+    slope_range=(x, y) deg (beyond the paper, training on inclines): at every reset the ground's rise toward +x
+    and +y are drawn uniformly from [-x, x] and [-y, y] (set_slope); None keeps the flat ground."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
     def __init__(self, trajectory=None, xml_file: str | Path = XML, frame_skip: int = FRAME_SKIP,
                  render_mode: str | None = None, end_on_pass: bool = True,
                  friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
-                 n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None):
+                 n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
+                 slope_range: tuple[float, float] | None = None):
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
         self.n_joints = n = planar_snake.check_n_joints(n_joints)
@@ -197,6 +201,16 @@ class SnakeTrackingEnv(gym.Env):
                 raise UsageError(f"friction_range {tuple(friction_range)!r}: low above high")
             friction_range = (lo, hi)
         self.friction_range = friction_range
+        if slope_range is not None:
+            try:
+                sx, sy = (float(v) for v in slope_range)
+            except (TypeError, ValueError):
+                sx = sy = float("nan")
+            if not all(math.isfinite(v) and 0.0 <= v <= SLOPE_LIMIT_DEG for v in (sx, sy)):
+                raise UsageError(f"slope_range={slope_range!r}: expected two largest inclines (deg) in "
+                                 f"[0, {SLOPE_LIMIT_DEG:g}], toward x and y")
+            slope_range = (sx, sy)
+        self.slope_range = slope_range
         self.fixed = check_trajectory(trajectory) if trajectory is not None else None
         self.obstacles = planar_snake.check_posts(obstacles) if obstacles is not None else None
         self.obstacle_density = None
@@ -238,6 +252,8 @@ class SnakeTrackingEnv(gym.Env):
         self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self._friction0 = self.model.pair_friction[:, :2].copy()
         self.friction_scale = (1.0, 1.0)
+        self._gravity0 = self.model.opt.gravity.copy()
+        self.slope_deg = (0.0, 0.0)
         self.params = self._params0.copy()
         self.k = 0
         self.path = Polyline(self.fixed or [(0.0, 1.0)])
@@ -332,6 +348,9 @@ class SnakeTrackingEnv(gym.Env):
         if self.friction_range is not None:
             lo, hi = np.log(self.friction_range)
             self.set_friction(*np.exp(self.np_random.uniform(lo, hi, size=2)))
+        if self.slope_range is not None:
+            sx, sy = self.slope_range
+            self.set_slope(float(self.np_random.uniform(-sx, sx)), float(self.np_random.uniform(-sy, sy)))
         mujoco.mj_resetData(self.model, self.data)
         mujoco.mj_forward(self.model, self.data)
         com = self.com_xy()
@@ -380,6 +399,28 @@ class SnakeTrackingEnv(gym.Env):
         self.model.pair_friction[:g, 1] = self._friction0[:g, 1] * across
         self.friction_scale = (along, across)
 
+    def set_slope(self, rise_x_deg: float, rise_y_deg: float) -> None:
+        """Incline the ground (beyond the paper): it rises by rise_x_deg toward world +x and, across that,
+        by rise_y_deg toward +y (deg, each within +-SLOPE_LIMIT_DEG; (0, 0) is flat). Done by turning gravity
+        in the world frame, which then is the ground's frame: for a robot on one infinite plane the same
+        dynamics as tilting the plane, and the capsule-plane contact frames, which carry the anisotropic
+        friction, stay those of the flat ground. Gravity in that frame:
+        -g (sin a, cos a sin b, cos a cos b), a = rise_x_deg, b = rise_y_deg."""
+        vals = []
+        for name, v in (("rise_x_deg", rise_x_deg), ("rise_y_deg", rise_y_deg)):
+            try:
+                f = float(v)
+            except (TypeError, ValueError):
+                f = float("nan")
+            if not (math.isfinite(f) and abs(f) <= SLOPE_LIMIT_DEG):
+                raise UsageError(f"ground slope {name}={v!r}: expected a finite angle within +-{SLOPE_LIMIT_DEG:g} deg")
+            vals.append(f)
+        a, b = (math.radians(v) for v in vals)
+        g = float(np.linalg.norm(self._gravity0))
+        self.model.opt.gravity[:] = (self._gravity0 if vals == [0.0, 0.0] else
+                                     (-g * math.sin(a), -g * math.cos(a) * math.sin(b), -g * math.cos(a) * math.cos(b)))
+        self.slope_deg = (vals[0], vals[1])
+
     def set_posts(self, posts) -> None:
         """Move the posts (obstacle_density) to `posts` ((x, y) m, at most as many as the model has); the
         others stay parked far off."""
@@ -399,7 +440,8 @@ class SnakeTrackingEnv(gym.Env):
         return {"mj": st, "params": self.params.copy(), "k": self.k, "pieces": self.path.pieces,
                 "origin": self.path.start_xy[0], "rng": self.np_random.bit_generator.state,
                 "friction": self.friction_scale, "com_hist": list(self._com_hist),
-                **({"posts": [list(p) for p in self.posts]} if self.obstacle_density is not None else {})}
+                **({"posts": [list(p) for p in self.posts]} if self.obstacle_density is not None else {}),
+                **({"slope": list(self.slope_deg)} if self.slope_deg != (0.0, 0.0) else {})}
 
     def set_state(self, state: dict) -> None:
         mujoco.mj_setState(self.model, self.data, np.asarray(state["mj"]), self._spec)
@@ -411,6 +453,7 @@ class SnakeTrackingEnv(gym.Env):
         self._com_hist = deque((tuple(p) for p in state.get("com_hist", [])), maxlen=SPEED_WINDOW_STEPS + 1)
         if "posts" in state:
             self.set_posts(state["posts"])
+        self.set_slope(*state.get("slope", (0.0, 0.0)))
 
     def render(self):
         from . import render

@@ -34,6 +34,7 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     runner.regenerate("rl", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-friction", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-obstacles", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-slopes", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -685,6 +686,94 @@ print(obst.pivot(index="controller", columns="density_per_m2", values="reached_e
 # stays lower (the curves above): a post costs reward that no policy can win back. Like training on random
 # grounds, training among posts buys robustness with accuracy. This is two seeds with a state that cannot
 # see a post. Whether post positions or contacts in the state would give both is the next question.
+
+# %% [markdown]
+# ## Beyond the paper: inclined ground
+# The paper's closing section also names "uneven terrain". A heightfield would give each capsule a general
+# convex contact, whose frame does not follow the segment's axis. That would lose the anisotropic friction
+# that propels this snake, so the terrain would test a robot without scales. What can be simulated
+# faithfully is the simplest uneven ground, an incline. Experiment `rl-slopes` tilts the ground
+# (`SnakeTrackingEnv.set_slope`: gravity turned in the ground's frame, which for a robot on one plane is
+# the same dynamics as tilting the plane; a test checks that a straight body slides down a 20° slope along
+# its axis at Coulomb's rate, μ = 0.1, and that a bent one holds on a 20° side slope, μ = 1.0). The ground
+# rises toward +x, the 0° path's direction, by −10 to +10° (uphill when positive), and toward +y, to the
+# robot's left, by 0, 5 or 10°: 21 grounds. The controllers are the paper's settings (`ppo-s0..s2`),
+# random grounds (`ppor-s0..s2`), the numpy update (`ppof-s0..s2`) and LOS. All of them trained or were
+# tuned on the flat ground. The evaluation is the friction experiment's: eq. 6's rule, and
+# each passed rollout again let go on past the reference point. The flat rows are the error table's own
+# rollouts (a test checks it). Rollouts reaching the end of the path, over each kind's seeds (eq. 6 | let past):
+
+# %%
+from locolab import exp_rl_slopes as rsl
+fig = rsl.plot()
+figures.save(fig, "rl-slopes");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+tables.save(rsl.slopes_table(), "rl-slopes")
+print(rsl.summary().to_string(index=False))
+print("\nmean speed of the centre of mass (m/s; the reference point moves at 0.10):")
+print(rsl.by_kind().pivot_table(index=["kind", "rise_y_deg"], columns="rise_x_deg", values="speed_m_s",
+                                sort=False).round(3).to_string())
+
+# %% [markdown]
+# A few degrees of slope change the robot's speed more than any policy corrects, and eq. 6's timed
+# reference point turns that into failures in both directions:
+# * **Uphill** the robot slows: at +5° to 0.06–0.09 m/s. At +10° every controller nearly stalls
+#   (0.015–0.05 m/s) and no rollout of 120 reaches the end. The friction along the body is 0.1, so beyond
+#   5.7° a straight body would slide back down its axis. A gentle +2.5° helps PPO: all 12 of its
+#   rollouts reach the end there, against 6 of 12 on the flat. The slope holds back the fast seeds
+#   that pass the reference point on the flat ground.
+# * **Downhill** it speeds up: 0.11–0.13 m/s at −2.5°, and 0.2–0.3 m/s at −10°. Eq. 6 then ends most
+#   rollouts by a pass. Let go on past the reference point, they still reach the end of 39 of 40 paths at
+#   −2.5° without a side slope and, at −5°, of half or more (LOS all four): they steer but do not brake.
+#   Nothing in eq. 6's state gives a policy its speed, and LOS's speed law (the phase shift β) cannot slow
+#   the wave enough.
+# * **Side slopes** cost PPO trained on random friction (`ppor`) everything: at 10° none of its 84
+#   rollouts reaches the end, against 6–11 of 28 per seed for the paper's settings and the numpy update and 13 for LOS.
+#   Its random grounds changed how the ground grips along and across the body, never which way the world
+#   pulls. A side slope is a constant sideways pull that no friction draw produces.
+# * Over the 21 grounds LOS reaches the end most often: 40 of 84, against 22–30 (`ppo`), 20–33 (`ppof`)
+#   and 15–23 (`ppor`). No rollout on any slope, the flat one included, is under the paper's maxima.
+#
+# This is the friction experiment's lesson again. A policy trained on one ground learns that ground's speed, and the
+# timed reference point makes speed the first thing a new ground changes. The slope is a disturbance the
+# policy cannot observe. Training on random slopes is the obvious next step.
+#
+# ### PPO trained on inclines
+# `ppos-s0` and `ppos-s1` are `ppof`'s settings (the numpy update, seeds 0 and 1, 10⁶ steps), trained with the
+# ground drawn anew at every episode. Its rise toward x is uniform in ±5° and toward y in ±10°
+# (`SnakeTrackingEnv(slope_range=(5, 10))`). Their state is still the paper's 23 values, so they meet the
+# slope only through their errors. Two seeds: a probe, not a spread. The first rows repeat the summary above.
+
+# %%
+fig = rsl.plot_training()
+figures.save(fig, "rl-slopes-training");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rsl.summary().to_string(index=False))
+flat = rsl.load().query("rise_x_deg == 0 and rise_y_deg == 0")
+print("\nflat ground, maximum errors (m):")
+print(flat.pivot(index="controller", columns="trajectory", values=["max_err_x_m", "max_err_y_m"])
+      .loc[["ppof-s0", "ppof-s1", "ppof-s2", *rsl.TRAINED]].round(3).to_string())
+
+# %% [markdown]
+# Trained on inclines, PPO keeps its speed where the others lose it. `ppos-s0` reaches the end in 71 of the
+# 84 rollouts and `ppos-s1` in 46. Every policy trained on the flat ground reaches at most 33, and LOS 40.
+# `ppos-s0` holds 0.09–0.10 m/s from −5° to +5° on side slopes up to 5°. It also reaches the end on grounds
+# steeper than any it trained on: 4 of 12 at +10° and 9 of 12 at −10°. On the
+# 10° side slope it reaches 21 of 28 (the flat-trained policies 0–11, LOS 13). `ppos-s1` runs faster
+# (0.10–0.12 m/s), and eq. 6 ends 24 of its 36 downhill rollouts early (16 by losing the reference point,
+# 8 by passing it). It still reaches the end of all four paths on every ground from 0 to +2.5°.
+#
+# The price is the price paid for every robustness we trained for. On the flat ground both reach the end of
+# all four test paths, but with maximum errors of 0.14–0.36 m in x and 0.09–0.18 m in y, against
+# 0.06–0.16 and 0.04–0.09 m for `ppof-s0..s2`. Their training reward ends far lower (−25 and −47 against
+# −6 and −13 for `ppof-s0` and `ppof-s1`, the curves above): a slope costs reward that no policy can win back.
+# Like training on random grounds (`ppor`) and among posts
+# (`ppoo`), training on inclines buys the robot a wider range of ground and costs it the accuracy the
+# paper's error table measures. Two seeds differ by 25 rollouts, so this is a direction, not a size.
 
 # %% [markdown]
 # ## Beyond the paper: a state that shows how the body moves

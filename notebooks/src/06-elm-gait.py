@@ -17,10 +17,11 @@
 REGENERATE = False
 
 # %%
-from locolab import elm_figures, exp_elm, exp_elm_stop, figures, paper, runner, tables
+from locolab import elm_figures, exp_elm, exp_elm_body, exp_elm_stop, figures, paper, runner, tables
 if REGENERATE:
     runner.regenerate("elm")
     runner.regenerate("elm-stop", workers=2)
+    runner.regenerate("elm-body", workers=2)
 summary = exp_elm.load_summary()
 
 # %% [markdown]
@@ -345,6 +346,64 @@ print(elm_figures.equal_n_pooled(summary).to_string(index=False))
 
 # %%
 elm_figures.map_widget(summary)
+
+# %% [markdown]
+# ## Beyond the paper: what part does the body play?
+# The paper (Sec. VI) says the controller "does not eliminate the existence of morphological computation"
+# and that the authors are working "to show more clearly that morphological computing plays an essential
+# role". The experiment `elm-body` keeps the controller and changes the body. The same teacher, the same
+# seeds (so the same W_hidden, w_bias, period jitter and noise), and the paper's 10 s stages, on five
+# bodies. Each differs from the MJCF's in one compliance: knee springs half or twice as stiff (25 N m/rad
+# in the MJCF), or hip flexion servos half or twice as stiff (kp 40 N m/rad). Controllers: memoryless
+# (B = 0, H = 100 to 300, around the paper's minimal H) and the paper's trot controller (H = 50, B = 5).
+# Seeds 700-719 are used by no other sweep. `teacher_speed_m_s` is the open-loop trot's speed on that body.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+body = exp_elm_body.load_summary()
+tables.save(exp_elm_body.elm_body_table(), "elm-body")
+print(exp_elm_body.rates(body).drop(columns=["knee_spring_nm_rad", "hip_kp_nm_rad"]).to_string(index=False))
+
+# %%
+fig = exp_elm_body.plot(body)
+figures.save(fig, "elm_body");
+
+# %% [markdown]
+# Each body against the MJCF's, run by run on the same seed and controller. `only_body` and `only_mjcf`
+# count runs stable on one of the two only; `p_mcnemar` is McNemar's exact test on them. Then, per body,
+# the N at which half of the memoryless runs are stable (a logistic fit on log N, with a bootstrap over
+# the seeds), where that lies inside the N tried:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(exp_elm_body.paired(body).to_string(index=False, float_format=lambda p: f"{p:.2g}"))
+print(exp_elm_body.n50(body).drop(columns=["knee_spring_nm_rad", "hip_kp_nm_rad"]).to_string(index=False))
+
+# %% [markdown]
+# The body matters as much as the controller's size does:
+# * **Softer knees help.** With knee springs half as stiff, 81 of the 100 memoryless runs are stable,
+#   against 48 on the MJCF's body. Seed by seed, 41 runs work only on the softer body and 8 only on
+#   the MJCF's (p < 10⁻⁴). Even H = 100 works for 15 of 20 seeds there, against 7. Half the seeds are stable
+#   below the smallest N tried (101). On the MJCF's body that takes N ≈ 200.
+# * **Softer hips hurt.** With hip servos half as stiff, only 24 of 100 are stable (33 runs lost, 9 gained,
+#   p = 0.0003), and even at N = 301 it stays under half. Their training MSE is the highest of the five
+#   bodies: the hips follow the readout's commands less closely.
+# * **Stiffer knees or hips** change nothing that 20 seeds can detect (42 and 40 of 100, p = 0.5 and 0.3).
+# * The buffered trot controller (H = 50, B = 5) is stable on 14-19 of 20 seeds on every body. No pair
+#   differs detectably.
+#
+# So "more compliance" is not the rule; where the compliance sits is. One reading, not tested here: a
+# compliant knee lets stance load bend the leg, so the knee encoder reports the ground contact as well as
+# the command, while a compliant hip servo mostly adds lag and error between the readout's command and the
+# leg. The training MSE does not predict
+# the knee's benefit (it is about the same on the softer-knee body), as in `elm-stop` above. So the body
+# changes how reliably the learned loop closes, beyond how well the readout fits the teacher. That
+# is a measurable part of the body in the computation: at B = 0 and H = 100 the softer-knee body is stable on
+# more seeds (15 of 20) than the MJCF's body is at any H up to 300 (at most 13).
+#
+# This is not a proof of the paper's "morphological computation". The softer-knee body also trots faster
+# open loop (0.25 against 0.22 m/s), so its teacher cycle is not the same one. And we change one stiffness
+# at a time, not the body's nonlinearity as such.
 
 # %% [markdown]
 # ## The learned trot and its recovery after the power cut (seed 0)
