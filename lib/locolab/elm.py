@@ -167,7 +167,8 @@ class EpisodeConfig:
 
     def to_dict(self) -> dict:
         """The fields; servo_speed_rad_s, w_scale, knee_stance_rad, knee_spring, stop_mse and hip_kp_nm_rad only
-        when not the default (they came after the first runs, whose files hold every other field and stay as they were)."""
+        when not the default (they came after the first runs, whose files hold every other field and stay as
+        they were)."""
         d = asdict(self)
         for k in ("servo_speed_rad_s", "knee_stance_rad", "knee_spring", "stop_mse", "hip_kp_nm_rad"):
             if d[k] is None:

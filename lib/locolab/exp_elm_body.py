@@ -118,8 +118,9 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
             n, k = len(r), int(r["stable"].sum())
             lo, hi = wilson_interval(k, n)
             kinds = r.loc[~r["stable"], "kind"].value_counts()
-            rows.append({"body": body, "knee_spring_nm_rad": BODY_PARAMS[body][0], "hip_kp_nm_rad": BODY_PARAMS[body][1],
-                         "H": H, "B": B, "N": int(r["N"].iloc[0]), "seeds": n, "stable": k,
+            knee, hip = BODY_PARAMS[body]
+            rows.append({"body": body, "knee_spring_nm_rad": knee, "hip_kp_nm_rad": hip, "H": H, "B": B,
+                         "N": int(r["N"].iloc[0]), "seeds": n, "stable": k,
                          "ci95": f"{max(lo, 0.0):.2f}-{min(hi, 1.0):.2f}",
                          "teacher_speed_m_s": round(float(r["teacher_speed_m_s"].mean()), 3),
                          "train_mse_median": float(r["train_mse_last_period"].median()),
@@ -211,9 +212,7 @@ def elm_body_table() -> pd.DataFrame:
     mean, sd = paper.ELM["min_H_at_B0"]
     pv = np.where(r["B"] == 0, f"minimal H at B = 0: {mean} +- {sd} (the real Oncilla)",
                   "H = 50, B = 5 trots stably (the real Oncilla)")
-    return pd.DataFrame({"body": r["body"], "knee_spring_nm_rad": r["knee_spring_nm_rad"], "hip_kp_nm_rad": r["hip_kp_nm_rad"],
-                         "H": r["H"], "B": r["B"], "N": r["N"], "seeds": r["seeds"], "stable_seeds": r["stable"],
-                         "teacher_speed_m_s": r["teacher_speed_m_s"], "paper_value": pv})[TABLE_COLS]
+    return r.rename(columns={"stable": "stable_seeds"}).assign(paper_value=pv)[TABLE_COLS]
 
 
 STYLE = {"mjcf": dict(color="k", marker="o"), "knee-soft": dict(color="tab:blue", marker="v"),

@@ -80,7 +80,8 @@ def first_and_whole(act, trajectory: str, **ground) -> dict:
     whole = first
     if first["cause"] == "passed":
         whole = summarize(rl_analysis.rollout(act, spec, end_on_pass=False, **ground), trajectory)
-    return {**first, **{f"whole_{k}": whole[k] for k in ("steps", "cause", "max_err_x_m", "max_err_y_m", "below_paper")}}
+    return {**first, **{f"whole_{k}": whole[k]
+                        for k in ("steps", "cause", "max_err_x_m", "max_err_y_m", "below_paper")}}
 
 
 def outcome_counts(g) -> pd.DataFrame:
@@ -131,11 +132,16 @@ registry.experiment(Experiment(
 
 def load(root: Path | None = None) -> pd.DataFrame:
     """Every committed rollout summary of the experiment, controllers in CONTROLLERS order."""
-    folder = (paths.REPO if root is None else Path(root)) / "data" / NAME
-    files = [folder / f"{c}.parquet" for c in CONTROLLERS if (folder / f"{c}.parquet").exists()]
+    return load_rollouts((paths.REPO if root is None else Path(root)) / "data" / NAME, CONTROLLERS, COLUMNS, NAME)
+
+
+def load_rollouts(folder: Path, controllers, columns: list, experiment: str) -> pd.DataFrame:
+    """Every folder/<controller>.parquet there is, in `controllers` order, stacked (checked for `columns`);
+    DataMissing naming the command that writes them where there is none."""
+    files = [Path(folder) / f"{c}.parquet" for c in controllers if (Path(folder) / f"{c}.parquet").exists()]
     if not files:
-        raise DataMissing(f"{folder} has no rollouts: run `python -m locolab regenerate {NAME}`")
-    return pd.concat([logs.read_table(f, COLUMNS) for f in files], ignore_index=True)
+        raise DataMissing(f"{folder} has no rollouts: run `python -m locolab regenerate {experiment}`")
+    return pd.concat([logs.read_table(f, columns) for f in files], ignore_index=True)
 
 
 @registry.table(NAME, "Beyond the RL paper: per controller and ground, test trajectories completed and "
@@ -149,7 +155,8 @@ def friction_table(root: Path | None = None) -> pd.DataFrame:
     the reference point moves at 0.10)."""
     df = load(root)
     keys = ["controller", "scale_along", "scale_across"]
-    mu = df.groupby(keys, sort=False).agg(mu_along=("mu_along", "first"), mu_across=("mu_across", "first")).reset_index()
+    mu = df.groupby(keys, sort=False).agg(mu_along=("mu_along", "first"),
+                                          mu_across=("mu_across", "first")).reset_index()
     t = outcome_counts(df.groupby(keys, sort=False))
     return pd.concat([t[keys], mu[["mu_along", "mu_across"]], t.drop(columns=keys)], axis=1)
 

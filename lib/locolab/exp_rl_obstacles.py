@@ -170,10 +170,8 @@ registry.experiment(Experiment(
 
 def load(data_dir: Path = DATA) -> pd.DataFrame:
     """Every committed rollout summary of the experiment, controllers in CONTROLLERS order."""
-    files = [Path(data_dir) / f"{c}.parquet" for c in (*CONTROLLERS, *TRAINED) if (Path(data_dir) / f"{c}.parquet").exists()]
-    if not files:
-        raise DataMissing(f"{data_dir} has no rollouts: run `python -m locolab regenerate {NAME}`")
-    return pd.concat([logs.read_table(f, COLUMNS) for f in files], ignore_index=True)
+    from .exp_rl_friction import load_rollouts
+    return load_rollouts(data_dir, (*CONTROLLERS, *TRAINED), COLUMNS, NAME)
 
 
 def load_full(controller: str, trajectory: str, density: float = 16.0, index: int = 0, data_dir: Path = DATA):

@@ -6,10 +6,10 @@ shows it), so the anisotropic friction that propels the snake (snake_tracking's 
 lost; what can be simulated faithfully is the simplest uneven ground, an incline. The ground rises toward
 world +x by rise_x (uphill along the 0 deg path: -10, -5, -2.5, 0, 2.5, 5, 10 deg) and toward +y by rise_y
 (a side slope: 0, 5, 10 deg), 21 grounds (SnakeTrackingEnv.set_slope: gravity turned in the ground's frame,
-exactly a tilted plane for this robot). The committed PPO policies (the paper's settings, ppo; trained on random grounds, ppor; the
-numpy update, ppof; three seeds each, all trained on the flat ground) and the LOS baseline run on the four
-test trajectories, evaluated as in the error table, and, where eq. 6 ended a rollout by a pass, again
-going on past the reference point (as in rl-friction). Then the next step: PPO trained on random inclines
+exactly a tilted plane for this robot). The committed PPO policies (the paper's settings, ppo; trained on
+random grounds, ppor; the numpy update, ppof; three seeds each, all trained on the flat ground) and the LOS
+baseline run on the four test trajectories, evaluated as in the error table, and, where eq. 6 ended a
+rollout by a pass, again going on past the reference point (as in rl-friction). Then the next step: PPO trained on random inclines
 (ppos-s0, s1: ppof's settings, every training episode on a ground whose rise toward x and y are drawn
 uniformly from +-TRAIN_SLOPE_DEG, SnakeTrackingEnv(slope_range=...)), evaluated the same way; its state is
 still the paper's, so it meets the slope only through its errors.
@@ -25,7 +25,6 @@ import numpy as np
 import pandas as pd
 
 from . import logs, paths, registry
-from .errors import DataMissing
 from .registry import Experiment
 
 NAME = "rl-slopes"
@@ -59,7 +58,8 @@ def tasks(quick: bool) -> list[dict]:
                 {"id": "ppos-s0", "algo": "ppo", "seed": 0, "hp": train_hp(), "steps": QUICK_STEPS}]
     return ([{"id": c, "controller": c, "grounds": [list(g) for g in GROUNDS], "trajectories": list(TEST_TRAJECTORIES)}
              for c in CONTROLLERS]
-            + [{"id": f"ppos-s{s}", "algo": "ppo", "seed": s, "hp": train_hp(), "steps": 1_000_000} for s in TRAIN_SEEDS])
+            + [{"id": f"ppos-s{s}", "algo": "ppo", "seed": s, "hp": train_hp(), "steps": 1_000_000}
+               for s in TRAIN_SEEDS])
 
 
 def run(task: dict, out) -> dict:
@@ -93,13 +93,15 @@ def evaluate(name: str, act, cases: dict, data_dir: Path) -> dict:
             for rise_x, rise_y in cases["grounds"] for traj in cases["trajectories"]]
     path = Path(data_dir) / f"{name}.parquet"
     logs.write_table(pd.DataFrame(rows, columns=COLUMNS), path,
-                     {"controller": name, "grounds_rise_x_y_deg": cases["grounds"], "trajectories": cases["trajectories"],
+                     {"controller": name, "grounds_rise_x_y_deg": cases["grounds"],
+                      "trajectories": cases["trajectories"],
                       "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions"})
     return {"files": [path], "below_paper": int(sum(r["below_paper"] for r in rows)), "rollouts": len(rows)}
 
 
 registry.experiment(Experiment(
-    NAME, "beyond the RL paper: the committed PPO policies and LOS on inclined ground (21 slopes); PPO trained on inclines",
+    NAME, "beyond the RL paper: the committed PPO policies and LOS on inclined ground (21 slopes); "
+    "PPO trained on inclines",
     tasks, run, finalize,
     config={"controllers": list(CONTROLLERS), "grounds_rise_x_y_deg": [list(g) for g in GROUNDS],
             "trained": list(TRAINED), "train_slope_deg": list(TRAIN_SLOPE_DEG)},
@@ -108,11 +110,9 @@ registry.experiment(Experiment(
 
 def load(root: Path | None = None) -> pd.DataFrame:
     """Every committed rollout summary of the experiment, controllers in CONTROLLERS order."""
-    folder = (paths.REPO if root is None else Path(root)) / "data" / NAME
-    files = [folder / f"{c}.parquet" for c in (*CONTROLLERS, *TRAINED) if (folder / f"{c}.parquet").exists()]
-    if not files:
-        raise DataMissing(f"{folder} has no rollouts: run `python -m locolab regenerate {NAME}`")
-    return pd.concat([logs.read_table(f, COLUMNS) for f in files], ignore_index=True)
+    from .exp_rl_friction import load_rollouts
+    return load_rollouts((paths.REPO if root is None else Path(root)) / "data" / NAME, (*CONTROLLERS, *TRAINED),
+                         COLUMNS, NAME)
 
 
 @registry.table(NAME, "Beyond the RL paper: per controller and ground slope, test trajectories completed and "

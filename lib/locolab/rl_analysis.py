@@ -572,7 +572,8 @@ def plot_training_beside(runs: tuple, data_dir: Path, where: str, reference: tup
     fig, ax = plt.subplots(figsize=(7, 4))
     for run, folder, ls in [*((r, DATA, ":") for r in reference), *((r, Path(data_dir), "-") for r in runs)]:
         c = load_curve(run, folder)
-        ax.plot(c["step"], c["ep_rew_mean"], ls=ls, lw=1.0, label=f"{run} ({reference_where if folder == DATA else where})")
+        ax.plot(c["step"], c["ep_rew_mean"], ls=ls, lw=1.0,
+                label=f"{run} ({reference_where if folder == DATA else where})")
     _reward_axes(ax)
     return fig
 

@@ -689,15 +689,16 @@ print(obst.pivot(index="controller", columns="density_per_m2", values="reached_e
 
 # %% [markdown]
 # ## Beyond the paper: inclined ground
-# The paper's closing section also names "uneven terrain". A heightfield would give each capsule a general
-# convex contact, whose frame does not follow the segment's axis. That would lose the anisotropic friction
-# that propels this snake, so the terrain would test a robot without scales. What can be simulated
+# The paper's closing section also names "uneven terrain". On a MuJoCo heightfield the capsule's contact
+# frame does not follow the segment's axis: its first tangent stays put while the capsule turns (a test
+# shows it). That would lose the anisotropic friction that propels this snake, so the terrain would test a
+# robot without scales. What can be simulated
 # faithfully is the simplest uneven ground, an incline. Experiment `rl-slopes` tilts the ground
 # (`SnakeTrackingEnv.set_slope`: gravity turned in the ground's frame, which for a robot on one plane is
 # the same dynamics as tilting the plane; a test checks that a straight body slides down a 20° slope along
 # its axis at Coulomb's rate, μ = 0.1, and that a bent one holds on a 20° side slope, μ = 1.0). The ground
-# rises toward +x, the 0° path's direction, by −10 to +10° (uphill when positive), and toward +y, to the
-# robot's left, by 0, 5 or 10°: 21 grounds. The controllers are the paper's settings (`ppo-s0..s2`),
+# rises toward +x, the 0° path's direction, by −10, −5, −2.5, 0, 2.5, 5 or 10° (uphill when positive), and
+# toward +y, to the robot's left, by 0, 5 or 10°: 21 grounds. The controllers are the paper's settings (`ppo-s0..s2`),
 # random grounds (`ppor-s0..s2`), the numpy update (`ppof-s0..s2`) and LOS. All of them trained or were
 # tuned on the flat ground. The evaluation is the friction experiment's: eq. 6's rule, and
 # each passed rollout again let go on past the reference point. The flat rows are the error table's own
@@ -727,7 +728,7 @@ print(rsl.by_kind().pivot_table(index=["kind", "rise_y_deg"], columns="rise_x_de
 # * **Downhill** it speeds up: 0.11–0.13 m/s at −2.5°, and 0.2–0.3 m/s at −10°. Eq. 6 then ends most
 #   rollouts by a pass. Let go on past the reference point, they still reach the end of 39 of 40 paths at
 #   −2.5° without a side slope and, at −5°, of half or more (LOS all four): they steer but do not brake.
-#   Nothing in eq. 6's state gives a policy its speed, and LOS's speed law (the phase shift β) cannot slow
+#   Nothing in the paper's state gives a policy its speed, and LOS's speed law (the phase shift β) cannot slow
 #   the wave enough.
 # * **Side slopes** cost PPO trained on random friction (`ppor`) everything: at 10° none of its 84
 #   rollouts reaches the end, against 6–11 of 28 per seed for the paper's settings and the numpy update and 13 for LOS.
@@ -742,7 +743,7 @@ print(rsl.by_kind().pivot_table(index=["kind", "rise_y_deg"], columns="rise_x_de
 #
 # ### PPO trained on inclines
 # `ppos-s0` and `ppos-s1` are `ppof`'s settings (the numpy update, seeds 0 and 1, 10⁶ steps), trained with the
-# ground drawn anew at every episode. Its rise toward x is uniform in ±5° and toward y in ±10°
+# ground drawn anew at every episode: its rise toward x uniform in ±5° and toward y in ±10°
 # (`SnakeTrackingEnv(slope_range=(5, 10))`). Their state is still the paper's 23 values, so they meet the
 # slope only through their errors. Two seeds: a probe, not a spread. The first rows repeat the summary above.
 

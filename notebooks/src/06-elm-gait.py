@@ -387,7 +387,7 @@ print(exp_elm_body.n50(body).drop(columns=["knee_spring_nm_rad", "hip_kp_nm_rad"
 #   below the smallest N tried (101). On the MJCF's body that takes N ≈ 200.
 # * **Softer hips hurt.** With hip servos half as stiff, only 24 of 100 are stable (33 runs lost, 9 gained,
 #   p = 0.0003), and even at N = 301 it stays under half. Their training MSE is the highest of the five
-#   bodies: the hips follow the readout's commands less closely.
+#   bodies: the readout predicts the teacher's commands worst from these encoders.
 # * **Stiffer knees or hips** change nothing that 20 seeds can detect (42 and 40 of 100, p = 0.5 and 0.3).
 # * The buffered trot controller (H = 50, B = 5) is stable on 14-19 of 20 seeds on every body. No pair
 #   differs detectably.
@@ -395,11 +395,11 @@ print(exp_elm_body.n50(body).drop(columns=["knee_spring_nm_rad", "hip_kp_nm_rad"
 # So "more compliance" is not the rule; where the compliance sits is. One reading, not tested here: a
 # compliant knee lets stance load bend the leg, so the knee encoder reports the ground contact as well as
 # the command, while a compliant hip servo mostly adds lag and error between the readout's command and the
-# leg. The training MSE does not predict
-# the knee's benefit (it is about the same on the softer-knee body), as in `elm-stop` above. So the body
-# changes how reliably the learned loop closes, beyond how well the readout fits the teacher. That
-# is a measurable part of the body in the computation: at B = 0 and H = 100 the softer-knee body is stable on
-# more seeds (15 of 20) than the MJCF's body is at any H up to 300 (at most 13).
+# leg. The training MSE does not predict the knee's benefit (it is about the same on the softer-knee
+# body), as in `elm-stop` above. So the body changes how reliably the learned loop closes, beyond how well
+# the readout fits the teacher. That is a measurable part of the body in the computation: at B = 0 and
+# H = 100 the softer-knee body is stable on more seeds (15 of 20) than the MJCF's body is at any H up to
+# 300 (at most 13).
 #
 # This is not a proof of the paper's "morphological computation". The softer-knee body also trots faster
 # open loop (0.25 against 0.22 m/s), so its teacher cycle is not the same one. And we change one stiffness
