@@ -10,7 +10,7 @@ exactly a tilted plane for this robot). The committed PPO policies (the paper's 
 random grounds, ppor; the numpy update, ppof; three seeds each, all trained on the flat ground) and the LOS
 baseline run on the four test trajectories, evaluated as in the error table, and, where eq. 6 ended a
 rollout by a pass, again going on past the reference point (as in rl-friction). Then the next step: PPO trained on random inclines
-(ppos-s0, s1: ppof's settings, every training episode on a ground whose rise toward x and y are drawn
+(ppos-s0..s2: ppof's settings, every training episode on a ground whose rise toward x and y are drawn
 uniformly from +-TRAIN_SLOPE_DEG, SnakeTrackingEnv(slope_range=...)), evaluated the same way; its state is
 still the paper's, so it meets the slope only through its errors.
 Tasks: one per evaluated controller (data/rl-slopes/<controller>.parquet, one row per ground and
@@ -33,7 +33,7 @@ CONTROLLERS = ("ppo-s0", "ppo-s1", "ppo-s2", "ppor-s0", "ppor-s1", "ppor-s2", "p
 RISE_X_DEG = (-10.0, -5.0, -2.5, 0.0, 2.5, 5.0, 10.0)    # uphill toward +x (the 0 deg path's direction) when positive
 RISE_Y_DEG = (0.0, 5.0, 10.0)                 # side slope: the ground rises toward +y (to the left of 0 deg)
 GROUNDS = tuple((x, y) for y in RISE_Y_DEG for x in RISE_X_DEG)
-TRAIN_SEEDS = (0, 1)
+TRAIN_SEEDS = (0, 1, 2)
 TRAINED = tuple(f"ppos-s{s}" for s in TRAIN_SEEDS)
 TRAIN_SLOPE_DEG = (5.0, 10.0)                 # training inclines: rise toward x in +-5 deg, toward y in +-10 deg
 QUICK_STEPS = 4096
@@ -193,7 +193,7 @@ def plot(root: Path | None = None):
     return fig
 
 
-def plot_training(data_dir: Path = DATA, reference=("ppof-s0", "ppof-s1")):
+def plot_training(data_dir: Path = DATA, reference=("ppof-s0", "ppof-s1", "ppof-s2")):
     """The logged mean episodic training reward of the runs trained on inclines (TRAINED) beside the same
     settings' runs on the flat ground (`reference`, experiment rl's), against training steps."""
     from . import rl_analysis as ra

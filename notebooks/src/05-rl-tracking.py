@@ -742,10 +742,10 @@ print(rsl.by_kind().pivot_table(index=["kind", "rise_y_deg"], columns="rise_x_de
 # policy cannot observe. Training on random slopes is the obvious next step.
 #
 # ### PPO trained on inclines
-# `ppos-s0` and `ppos-s1` are `ppof`'s settings (the numpy update, seeds 0 and 1, 10⁶ steps), trained with the
-# ground drawn anew at every episode: its rise toward x uniform in ±5° and toward y in ±10°
+# `ppos-s0..s2` are `ppof`'s settings (the numpy update, seeds 0-2, 10⁶ steps), trained with the ground
+# drawn anew at every episode: its rise toward x uniform in ±5° and toward y in ±10°
 # (`SnakeTrackingEnv(slope_range=(5, 10))`). Their state is still the paper's 23 values, so they meet the
-# slope only through their errors. Two seeds: a probe, not a spread. The first rows repeat the summary above.
+# slope only through their errors. The first rows repeat the summary above.
 
 # %%
 fig = rsl.plot_training()
@@ -760,21 +760,24 @@ print(flat.pivot(index="controller", columns="trajectory", values=["max_err_x_m"
       .loc[["ppof-s0", "ppof-s1", "ppof-s2", *rsl.TRAINED]].round(3).to_string())
 
 # %% [markdown]
-# Trained on inclines, PPO keeps its speed where the others lose it. `ppos-s0` reaches the end in 71 of the
-# 84 rollouts and `ppos-s1` in 46. Every policy trained on the flat ground reaches at most 33, and LOS 40.
-# `ppos-s0` holds 0.09–0.10 m/s from −5° to +5° on side slopes up to 5°. It also reaches the end on grounds
-# steeper than any it trained on: 4 of 12 at +10° and 9 of 12 at −10°. On the
-# 10° side slope it reaches 21 of 28 (the flat-trained policies 0–11, LOS 13). `ppos-s1` runs faster
-# (0.10–0.12 m/s), and eq. 6 ends 24 of its 36 downhill rollouts early (16 by losing the reference point,
-# 8 by passing it). It still reaches the end of all four paths on every ground from 0 to +2.5°.
+# Trained on inclines, PPO keeps its speed where the others lose it. `ppos-s0..s2` reach the end in 71, 46
+# and 47 of the 84 rollouts. Every policy trained on the flat ground reaches at most 33, and LOS 40.
+# * `ppos-s0` holds 0.09–0.10 m/s from −5° to +5° on side slopes up to 5°. It also reaches the end on
+#   grounds steeper than any it trained on: 4 of 12 at +10° and 9 of 12 at −10°.
+# * `ppos-s1` runs faster (0.10–0.12 m/s), and eq. 6 ends 24 of its 36 downhill rollouts early (16 by
+#   losing the reference point, 8 by passing it). It reaches the end of all four paths on every ground from
+#   0 to +2.5°. `ppos-s2` slows uphill (0.07–0.08 m/s at +5°) and reaches the end of all four paths from
+#   −2.5° to +2.5° on side slopes up to 5°.
+# * On the 10° side slope they reach 21, 15 and 12 of 28; the flat-trained policies 0–11, LOS 13.
 #
-# The price is the price paid for every robustness we trained for. On the flat ground both reach the end of
-# all four test paths, but with maximum errors of 0.14–0.36 m in x and 0.09–0.18 m in y, against
-# 0.06–0.16 and 0.04–0.09 m for `ppof-s0..s2`. Their training reward ends far lower (−25 and −47 against
-# −6 and −13 for `ppof-s0` and `ppof-s1`, the curves above): a slope costs reward that no policy can win back.
-# Like training on random grounds (`ppor`) and among posts
-# (`ppoo`), training on inclines buys the robot a wider range of ground and costs it the accuracy the
-# paper's error table measures. Two seeds differ by 25 rollouts, so this is a direction, not a size.
+# The price is the price paid for every robustness we trained for. On the flat ground all three reach the
+# end of all four test paths, but with maximum errors of 0.09–0.36 m in x and 0.09–0.18 m in y, against
+# 0.06–0.16 and 0.04–0.09 m for `ppof-s0..s2`. Their training reward ends far lower (−25, −47 and −48
+# against −6, −13 and −5 for `ppof-s0..s2`, the curves above): a slope costs reward that no policy can win
+# back. Like training on random grounds (`ppor`) and among posts (`ppoo`), training on inclines buys the
+# robot a wider range of ground and costs it the accuracy the paper's error table measures. The three seeds
+# span 46 to 71 rollouts: the direction is clear (each beats every flat-trained policy and LOS), its size
+# is not.
 
 # %% [markdown]
 # ## Beyond the paper: a state that shows how the body moves
