@@ -9,10 +9,10 @@ world +x by rise_x (uphill along the 0 deg path: -10, -5, -2.5, 0, 2.5, 5, 10 de
 exactly a tilted plane for this robot). The committed PPO policies (the paper's settings, ppo; trained on
 random grounds, ppor; the numpy update, ppof; three seeds each, all trained on the flat ground) and the LOS
 baseline run on the four test trajectories, evaluated as in the error table, and, where eq. 6 ended a
-rollout by a pass, again going on past the reference point (as in rl-friction). Then the next step: PPO trained on random inclines
-(ppos-s0..s2: ppof's settings, every training episode on a ground whose rise toward x and y are drawn
-uniformly from +-TRAIN_SLOPE_DEG, SnakeTrackingEnv(slope_range=...)), evaluated the same way; its state is
-still the paper's, so it meets the slope only through its errors.
+rollout by a pass, again going on past the reference point (as in rl-friction). Then the next step: PPO
+trained on random inclines (ppos-s0..s2: ppof's settings, every training episode on a ground whose rise
+toward x and y are drawn uniformly from +-TRAIN_SLOPE_DEG, SnakeTrackingEnv(slope_range=...)), evaluated
+the same way; its state is still the paper's, so it meets the slope only through its errors.
 Tasks: one per evaluated controller (data/rl-slopes/<controller>.parquet, one row per ground and
 trajectory); ppos-s<seed> trains (data/rl-slopes/ppos-s<seed>-{curve,episodes,run}.parquet,
 models/rl-slopes/), and finalize evaluates every ppos model the same way.
