@@ -267,6 +267,16 @@ def equal_n_pooled(summary: pd.DataFrame | None = None) -> pd.DataFrame:
                          "fraction": [round(r.k / r.n, 2) for r in g.itertuples()], "fisher_p": round(p, 4)})
 
 
+def stable_counts(runs: pd.DataFrame, **extra) -> dict:
+    """A group of runs: seeds, stable seeds, a 95 % Wilson interval on the stable fraction, `extra` (other
+    columns of the caller's row) and the failures counted by kind ("3 erratic, 1 no_return", or "-")."""
+    n, k = len(runs), int(runs["stable"].sum())
+    lo, hi = wilson_interval(k, n)
+    kinds = runs.loc[~runs["stable"], "kind"].value_counts()
+    return {"seeds": n, "stable": k, "ci95": f"{max(lo, 0.0):.2f}-{min(hi, 1.0):.2f}", **extra,
+            "failures": ", ".join(f"{c} {kind}" for kind, c in kinds.items()) or "-"}
+
+
 def _rates(s: pd.DataFrame, by: str, order=None) -> pd.DataFrame:
     """Per value of `by`: stable / seeds, a 95 % Wilson interval on the stable fraction, the failed seeds
     with their kind."""

@@ -4,7 +4,7 @@ The paper's Sec. VI: "although the controller might seem complex, it does not el
 morphological computation in our setup ... We have undergoing research to show more clearly that
 morphological computing plays an essential role." Here the body is changed and the controller is not: the
 same trot teacher, the same ELM seeds, trained and judged as in exp_elm (10 s stages, 30 s run, 1 s power
-cut, 10 s recovery), on five bodies that differ in one compliance each (BODIES): the MJCF's, knee springs
+cut, 10 s recovery), on five bodies that differ in one compliance each (BODY_PARAMS): the MJCF's, knee springs
 half and twice as stiff (25 N m/rad in the MJCF), hip flexion servos half and twice as stiff (kp 40 N m/rad).
 If the body does part of the computation, how much the controller needs (N = (B+1)H + 1 at B = 0: the
 paper's minimal-H experiment) should depend on it. Controllers: B = 0 with H = 100 ... 300, and the
@@ -18,8 +18,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import exp_elm, logs, paper, paths, registry
-from .errors import DataMissing
+from . import exp_elm, paper, paths, registry
 from .registry import Experiment
 
 NAME = "elm-body"
@@ -107,7 +106,7 @@ def load_summary(data_dir=None) -> pd.DataFrame:
 def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Per body and controller: stable / seeds with a 95 % Wilson interval, the failure kinds, the teacher's
     speed (m/s, mean over the seeds) and the median training MSE of the last gait period (rad^2)."""
-    from .elm_figures import wilson_interval
+    from .elm_figures import stable_counts
     s = load_summary() if summary is None else summary
     rows = []
     for body in BODY_PARAMS:
@@ -115,16 +114,11 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
             r = s[(s["body"] == body) & (s["H"] == H) & (s["B"] == B)]
             if r.empty:
                 continue
-            n, k = len(r), int(r["stable"].sum())
-            lo, hi = wilson_interval(k, n)
-            kinds = r.loc[~r["stable"], "kind"].value_counts()
             knee, hip = BODY_PARAMS[body]
             rows.append({"body": body, "knee_spring_nm_rad": knee, "hip_kp_nm_rad": hip, "H": H, "B": B,
-                         "N": int(r["N"].iloc[0]), "seeds": n, "stable": k,
-                         "ci95": f"{max(lo, 0.0):.2f}-{min(hi, 1.0):.2f}",
-                         "teacher_speed_m_s": round(float(r["teacher_speed_m_s"].mean()), 3),
-                         "train_mse_median": float(r["train_mse_last_period"].median()),
-                         "failures": ", ".join(f"{c} {kind}" for kind, c in kinds.items()) or "-"})
+                         "N": int(r["N"].iloc[0]),
+                         **stable_counts(r, teacher_speed_m_s=round(float(r["teacher_speed_m_s"].mean()), 3),
+                                         train_mse_median=float(r["train_mse_last_period"].median()))})
     return pd.DataFrame(rows)
 
 

@@ -18,8 +18,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import exp_elm, logs, paper, paths, registry
-from .errors import DataMissing
+from . import exp_elm, paper, paths, registry
 from .registry import Experiment
 
 NAME = "elm-stop"
@@ -97,7 +96,7 @@ def load_summary(data_dir=None) -> pd.DataFrame:
 def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Per controller and rule: the stage length trained (s, mean and range over the seeds), stable / seeds
     with a 95 % Wilson interval, and the failure kinds."""
-    from .elm_figures import wilson_interval
+    from .elm_figures import stable_counts
     s = load_summary() if summary is None else summary
     rows = []
     for (H, B), g in s.groupby(["H", "B"], sort=False):
@@ -106,15 +105,11 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
             r = g[g["rule"] == rule]
             if r.empty:
                 continue
-            n, k = len(r), int(r["stable"].sum())
-            lo, hi = wilson_interval(k, n)
-            kinds = r.loc[~r["stable"], "kind"].value_counts()
             rows.append({"H": int(H), "B": int(B), "N": int(r["N"].iloc[0]), "rule": rule,
                          "stage_s_mean": round(float(r["stage_s"].mean()), 2),
                          "stage_s_range": f"{r['stage_s'].min():.2f}-{r['stage_s'].max():.2f}",
                          "capped": int((r["stage_s"] >= CAP_S - 1e-6).sum()) if rule.startswith("mse") else 0,
-                         "seeds": n, "stable": k, "ci95": f"{max(lo, 0.0):.2f}-{min(hi, 1.0):.2f}",
-                         "failures": ", ".join(f"{c} {kind}" for kind, c in kinds.items()) or "-"})
+                         **stable_counts(r)})
     return pd.DataFrame(rows)
 
 

@@ -60,8 +60,7 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
                            n_joints=n, obstacles=obstacles)
     env.set_friction(*friction)
-    if tuple(slope) != (0.0, 0.0):
-        env.set_slope(*slope)
+    env.set_slope(*slope)
     obs, _ = env.reset(seed=0)
     rows = []
 

@@ -155,13 +155,18 @@ def failure_kind(e_d_m: float, e_x_m: float, e_y_m: float) -> str | None:
     return None
 
 
+def _to_float(v) -> float:
+    """float(v), or nan where v is not a number (the callers' range checks then refuse it by name)."""
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
 def check_friction_factor(name: str, factor) -> float:
     """A factor on the ground friction: finite and within FRICTION_FACTOR_RANGE, else a UsageError."""
     lo, hi = FRICTION_FACTOR_RANGE
-    try:
-        f = float(factor)
-    except (TypeError, ValueError):
-        f = float("nan")
+    f = _to_float(factor)
     if not (math.isfinite(f) and lo <= f <= hi):
         raise UsageError(f"friction scale {name}={factor!r}: expected a finite factor in [{lo:g}, {hi:g}]")
     return f
@@ -203,13 +208,13 @@ class SnakeTrackingEnv(gym.Env):
         self.friction_range = friction_range
         if slope_range is not None:
             try:
-                sx, sy = (float(v) for v in slope_range)
-            except (TypeError, ValueError):
-                sx = sy = float("nan")
-            if not all(math.isfinite(v) and 0.0 <= v <= SLOPE_LIMIT_DEG for v in (sx, sy)):
+                vals = [_to_float(v) for v in slope_range]
+            except TypeError:
+                vals = []
+            if len(vals) != 2 or not all(math.isfinite(v) and 0.0 <= v <= SLOPE_LIMIT_DEG for v in vals):
                 raise UsageError(f"slope_range={slope_range!r}: expected two largest inclines (deg) in "
                                  f"[0, {SLOPE_LIMIT_DEG:g}], toward x and y")
-            slope_range = (sx, sy)
+            slope_range = (vals[0], vals[1])
         self.slope_range = slope_range
         self.fixed = check_trajectory(trajectory) if trajectory is not None else None
         self.obstacles = planar_snake.check_posts(obstacles) if obstacles is not None else None
@@ -408,17 +413,16 @@ class SnakeTrackingEnv(gym.Env):
         -g (sin a, cos a sin b, cos a cos b), a = rise_x_deg, b = rise_y_deg."""
         vals = []
         for name, v in (("rise_x_deg", rise_x_deg), ("rise_y_deg", rise_y_deg)):
-            try:
-                f = float(v)
-            except (TypeError, ValueError):
-                f = float("nan")
+            f = _to_float(v)
             if not (math.isfinite(f) and abs(f) <= SLOPE_LIMIT_DEG):
-                raise UsageError(f"ground slope {name}={v!r}: expected a finite angle within +-{SLOPE_LIMIT_DEG:g} deg")
+                raise UsageError(f"ground slope {name}={v!r}: expected a finite angle within "
+                                 f"+-{SLOPE_LIMIT_DEG:g} deg")
             vals.append(f)
         a, b = (math.radians(v) for v in vals)
         g = float(np.linalg.norm(self._gravity0))
         self.model.opt.gravity[:] = (self._gravity0 if vals == [0.0, 0.0] else
-                                     (-g * math.sin(a), -g * math.cos(a) * math.sin(b), -g * math.cos(a) * math.cos(b)))
+                                     (-g * math.sin(a), -g * math.cos(a) * math.sin(b),
+                                      -g * math.cos(a) * math.cos(b)))
         self.slope_deg = (vals[0], vals[1])
 
     def set_posts(self, posts) -> None:
