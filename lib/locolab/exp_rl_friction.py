@@ -69,14 +69,15 @@ def summarize(df: pd.DataFrame, trajectory: str) -> dict:
             "below_paper": below_paper(trajectory, ex, ey, cause == "end")}
 
 
-def first_and_whole(act, trajectory: str, **ground) -> dict:
+def first_and_whole(act, trajectory: str, metrics=None, **ground) -> dict:
     """`summarize` of `act`'s rollout on a test trajectory under eq. 6, and as whole_* the same let go on past
     the reference point where eq. 6 ended it by a pass (else the same rollout's); `ground`: rollout's
-    friction= or slope=."""
+    friction=, slope=, drive= or effort=; metrics(frame) -> dict: more values of the eq. 6 rollout."""
     from . import rl_analysis
     from .snake_tracking import TEST_TRAJECTORIES
     spec = TEST_TRAJECTORIES[trajectory]
-    first = summarize(rl_analysis.rollout(act, spec, **ground), trajectory)
+    df = rl_analysis.rollout(act, spec, **ground)
+    first = {**summarize(df, trajectory), **(metrics(df) if metrics is not None else {})}
     whole = first
     if first["cause"] == "passed":
         whole = summarize(rl_analysis.rollout(act, spec, end_on_pass=False, **ground), trajectory)

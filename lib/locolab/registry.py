@@ -26,6 +26,7 @@ PLUGINS = (
     "locolab.exp_rl_joints",
     "locolab.exp_rl_obstacles",
     "locolab.exp_rl_slopes",
+    "locolab.exp_rl_cpg",
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",

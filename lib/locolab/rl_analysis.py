@@ -24,13 +24,15 @@ TRAJ_FILE = {"0": "0", "+22.5": "p22.5", "-22.5": "m22.5", "combined": "combined
 EVAL_MAX_STEPS = 1000
 
 
-def eval_columns(n_joints: int = sp.N_JOINTS) -> list[str]:
-    """Columns of an evaluation rollout of a snake of n_joints joints (2n + 1 actions and parameters)."""
+def eval_columns(n_joints: int = sp.N_JOINTS, effort: bool = False) -> list[str]:
+    """Columns of an evaluation rollout of a snake of n_joints joints (2n + 1 actions and parameters); with
+    effort, also the commanded joint angles u1..un (rad, paper numbering) and the actuators' power (W)."""
     m = 2 * n_joints + 1
+    extra = [f"u{i}_rad" for i in range(1, n_joints + 1)] + ["power_w"] if effort else []
     return (["k", "t_s", "x_m", "y_m", "head_x_m", "head_y_m", "ref_x_m", "ref_y_m", "e_d_m", "e_x_m",
              "e_y_m", "e_theta_rad", "theta_rad", "vartheta_rad", "reward", "terminated"]
             + [f"a{i}" for i in range(m)] + [f"p{i}" for i in range(m)]
-            + [f"q{i}_rad" for i in range(1, n_joints + 1)] + [f"qpos{i}" for i in range(7 + n_joints)])
+            + [f"q{i}_rad" for i in range(1, n_joints + 1)] + [f"qpos{i}" for i in range(7 + n_joints)] + extra)
 
 
 EVAL_COLUMNS = eval_columns()
@@ -46,7 +48,7 @@ def _need(path: Path) -> Path:
 
 def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True,
             friction: tuple[float, float] = (1.0, 1.0), obstacles=None,
-            slope: tuple[float, float] = (0.0, 0.0)) -> pd.DataFrame:
+            slope: tuple[float, float] = (0.0, 0.0), drive: str = "eq5", effort: bool = False) -> pd.DataFrame:
     """Run controller `act(obs) -> action` on trajectory `spec` from reset; one row per control step
     (row 0 = the reset state). Columns eval_columns(n) (EVAL_COLUMNS for the paper's 8 joints); q1..qn in
     the paper's numbering (1 = tail).
@@ -55,10 +57,13 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, else the paper's),
     of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
     (SnakeTrackingEnv(obstacles=...)); None: the open ground. slope: the ground's rise toward +x and +y, deg
-    (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground."""
+    (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground. drive: SnakeTrackingEnv(drive=...), "eq5" the
+    paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs. effort: eval_columns(effort=True), the commands held over the step that
+    ends on the row (row 0: the reset's) and the actuators' mechanical power sum |force x joint velocity| (W)
+    at its end."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
-                           n_joints=n, obstacles=obstacles)
+                           n_joints=n, obstacles=obstacles, drive=drive, cpg_obs=getattr(act, "cpg_obs", False))
     env.set_friction(*friction)
     env.set_slope(*slope)
     obs, _ = env.reset(seed=0)
@@ -72,6 +77,9 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
         rows.append([k, k * env.dt, cx, cy, hx, hy, err[7][0], err[7][1], err[0], err[1], err[2], err[3],
                      err[4], err[5], r, float(term)] + list(a) + list(env.params)
                     + list(q[7:7 + n][::-1]) + list(q[:7 + n]))
+        if effort:
+            rows[-1] += list(env.data.ctrl[::-1]) + [float(np.abs(env.data.actuator_force
+                                                                   * env.data.qvel[6:6 + n]).sum())]
 
     row(0, obs, np.zeros(env.act_dim), 0.0, False)
     for k in range(1, max_steps + 1):
@@ -80,7 +88,7 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
         row(k, obs, np.clip(a, -1, 1), r, term)
         if term or trunc:
             break
-    return pd.DataFrame(rows, columns=eval_columns(n))
+    return pd.DataFrame(rows, columns=eval_columns(n, effort))
 
 
 class policy_controller:

@@ -71,6 +71,8 @@ def fingerprint(algo: str, hp: dict | None = None) -> str:
         files.append(here / "planar_snake.py")
     if (hp or {}).get("update") == "numpy":
         files.append(here / "numpy_ppo.py")
+    if kw.get("drive", "eq5") != "eq5":
+        files.append(here / "cpg.py")
     for f in files:
         h.update(f.read_bytes())
     return h.hexdigest()

@@ -37,7 +37,7 @@ import numpy as np
 import locolab  # noqa: F401  (selects the GL backend before mujoco)
 import mujoco
 
-from . import paths, planar_snake, serpenoid as sp
+from . import cpg as cpg_mod, paths, planar_snake, serpenoid as sp
 from .errors import LocolabError, UsageError
 
 XML = paths.MJCF / "planar_snake.xml"
@@ -56,6 +56,7 @@ LENGTH_RANGE_M = (0.2, 5.0)           # supported range of a piece's length
 MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
 SLOPE_LIMIT_DEG = 30.0                # supported ground inclines (set_slope), each direction
+DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
 
 
 def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False) -> tuple[int, int]:
@@ -186,7 +187,12 @@ class SnakeTrackingEnv(gym.Env):
     obstacle_density (beyond the paper, training among posts): posts per m^2, drawn anew at every reset
     around the episode's path (planar_snake.place_posts, from the environment's np_random); None: none.
     slope_range=(x, y) deg (beyond the paper, training on inclines): at every reset the ground's rise toward +x
-    and +y are drawn uniformly from [-x, x] and [-y, y] (set_slope); None keeps the flat ground."""
+    and +y are drawn uniformly from [-x, x] and [-y, y] (set_slope); None keeps the flat ground.
+    drive (beyond the paper): "eq5" (the paper's) sets the joints by eq. 5 from the parameters; "cpg" makes the
+    parameters the targets of a central pattern generator (locolab.cpg.SerpenoidCPG), whose output at step k
+    is held over that step; the state still holds the parameters (the targets). cpg_obs=True (beyond the paper)
+    puts in the state's first 2n + 1 values the wave the joints receive instead (wave_params): with the CPG its
+    amplitudes, phase differences and offset; with eq. 5 the parameters themselves."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -194,7 +200,11 @@ class SnakeTrackingEnv(gym.Env):
                  render_mode: str | None = None, end_on_pass: bool = True,
                  friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
                  n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
-                 slope_range: tuple[float, float] | None = None):
+                 slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False):
+        if drive not in DRIVES:
+            raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
+        self.drive = drive
+        self.cpg_obs = bool(cpg_obs)
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
         self.n_joints = n = planar_snake.check_n_joints(n_joints)
@@ -261,6 +271,7 @@ class SnakeTrackingEnv(gym.Env):
         self.slope_deg = (0.0, 0.0)
         self.params = self._params0.copy()
         self.k = 0
+        self.cpg = cpg_mod.SerpenoidCPG(n, self.dt) if drive == "cpg" else None
         self.path = Polyline(self.fixed or [(0.0, 1.0)])
         self._com_hist = deque(maxlen=SPEED_WINDOW_STEPS + 1)   # speed_obs: the last positions, (x, y) m
         self._renderer = None
@@ -333,10 +344,18 @@ class SnakeTrackingEnv(gym.Env):
         c, si = self.path.cos[i], self.path.sin[i]
         return c * dx + si * dy, -si * dx + c * dy
 
+    def wave_params(self) -> np.ndarray:
+        """[alpha_1..n, beta_1..n, gamma] (rad) of the wave the joints receive: the parameters under eq. 5; the
+        CPG's amplitudes, phase differences between neighbours (the first against the clock) and offset."""
+        if self.cpg is None:
+            return self.params
+        c = self.cpg
+        return np.concatenate([c.r, np.diff(c.psi, prepend=0.0), [c.x]])
+
     def _obs(self, err) -> np.ndarray:
         o = np.empty(self.obs_dim, dtype=np.float32)
         m = self.act_dim
-        o[:m] = self.params
+        o[:m] = self.wave_params() if self.cpg_obs else self.params
         o[m:m + 6] = err[:6]
         if self.speed_obs:
             o[m + 6:] = self.velocity()
@@ -366,6 +385,8 @@ class SnakeTrackingEnv(gym.Env):
                                                     where="SnakeTrackingEnv(obstacle_density)"))
         self.params = self._params0.copy()
         self.k = 0
+        if self.cpg is not None:
+            self.cpg.reset(self.params)
         self._ctrl[:] = sp.joint_angles(self.params, 0)[::-1]
         self._com_hist.clear()
         if self.speed_obs:
@@ -375,7 +396,11 @@ class SnakeTrackingEnv(gym.Env):
 
     def step(self, action):
         self.params = sp.update(self.params, action, self._low, self._high, self._delta)
-        self._ctrl[:] = sp.joint_angles(self.params, self.k)[::-1]   # ctrl[0] = joint behind the head = i=8
+        if self.cpg is None:
+            self._ctrl[:] = sp.joint_angles(self.params, self.k)[::-1]   # ctrl[0] = joint behind the head = i=8
+        else:
+            self._ctrl[:] = self.cpg.angles(self.k)[::-1]       # the CPG's output now; it then moves toward params
+            self.cpg.step(self.params)
         mujoco.mj_step(self.model, self.data, self.frame_skip)
         self.k += 1
         com = self.com_xy()
@@ -445,7 +470,8 @@ class SnakeTrackingEnv(gym.Env):
                 "origin": self.path.start_xy[0], "rng": self.np_random.bit_generator.state,
                 "friction": self.friction_scale, "com_hist": list(self._com_hist),
                 **({"posts": [list(p) for p in self.posts]} if self.obstacle_density is not None else {}),
-                **({"slope": list(self.slope_deg)} if self.slope_deg != (0.0, 0.0) else {})}
+                **({"slope": list(self.slope_deg)} if self.slope_deg != (0.0, 0.0) else {}),
+                **({"cpg": self.cpg.get_state()} if self.cpg is not None else {})}
 
     def set_state(self, state: dict) -> None:
         mujoco.mj_setState(self.model, self.data, np.asarray(state["mj"]), self._spec)
@@ -458,6 +484,11 @@ class SnakeTrackingEnv(gym.Env):
         if "posts" in state:
             self.set_posts(state["posts"])
         self.set_slope(*state.get("slope", (0.0, 0.0)))
+        if (self.cpg is None) != ("cpg" not in state):
+            raise UsageError(f"set_state: a state {'with' if 'cpg' in state else 'without'} a CPG for an "
+                             f"environment with drive={self.drive!r}")
+        if self.cpg is not None:
+            self.cpg.set_state(state["cpg"])
 
     def render(self):
         from . import render

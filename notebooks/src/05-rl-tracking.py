@@ -35,6 +35,7 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     runner.regenerate("rl-friction", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-obstacles", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-slopes", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-cpg", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -913,6 +914,101 @@ figures.save(fig, "rl-joints-bodies");
 # enough joints for the serpenoid to travel at the reference's speed at all (more than 4 here), and each
 # pair of joints added makes the policy's problem bigger for the same training budget. The paper's 8
 # joints sit in the middle of that range; 6 do as well on every count but the errors.
+
+# %% [markdown]
+# ## Beyond the paper: a central pattern generator between the policy and the joints
+# The paper's closing section: "future work will focus on integrating CPG-based controllers to enhance
+# locomotion/trajectory tracking and conducting a rigorous comparative study against these classical
+# control paradigms". In eq. 5 the policy's parameters are the wave itself: a change of β moves every
+# joint's phase at once, by the change of the cumulative sum (up to 8 × 0.05 rad per step at the head).
+# Experiment `rl-cpg` puts a CPG between them (`locolab.cpg.SerpenoidCPG`, after Ijspeert et al. 2007):
+# one phase oscillator per joint, each pulled toward its tail-side neighbour's phase plus β_i (the first
+# toward a clock running at ω), and critically damped amplitudes and offset pulled toward α_i and γ.
+# Its fixed point is eq. 5 exactly, so under a constant action the robot moves exactly as under eq. 5
+# (a test checks qpos for qpos); when the parameters change, the phases run on continuously and
+# the wave settles to the new one within a few steps. The CPG's output at step k is held over that step,
+# as eq. 5's is (`SnakeTrackingEnv(drive="cpg")`). State and action stay the paper's. Compared, each on
+# the four test paths under both drives:
+# * the committed policies trained on eq. 5 (`ppo-s0..s2`, the paper's settings; `ppof-s0..s2`, the
+#   numpy update) and LOS, the classical paradigm;
+# * new: `ppoc-s0..s2`, `ppof`'s settings and seeds trained through the CPG (10⁶ steps), with the paper's
+#   state, whose first 17 values are then the CPG's targets; and `ppocs-s0..s2`, the same with the wave
+#   the joints actually receive in those 17 values (the CPG's amplitudes, phase differences and offset,
+#   `SnakeTrackingEnv(cpg_obs=True)`).
+#
+# Beside how each rollout ends and its errors, two measures of the locomotion itself: how fast the commanded
+# joint angles change (RMS and largest rate over joints and steps, rad/s; the reset wave alone: 0.44 rad/s
+# RMS) and the servos' mechanical power, Σ|τ q̇| (W), as a cost of transport P / (m g v).
+# The CPG's constants (`cpg`; 1/s), then the joint behind the head's commands under the two drives, for
+# LOS and for `ppoc-s0` on the combined path's first 12 s. Eq. 5's step near 11.5 s is LOS moving every β
+# at once at the second corner, where the path turns by 45°:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import cpg, exp_rl_cpg as rcp
+print({"W_phase": cpg.W_PHASE_1_S, "A_amplitude": cpg.A_AMP_1_S, "substeps": cpg.SUBSTEPS})
+
+# %%
+fig = rcp.plot_commands(("los", "ppoc-s0"), "combined")
+figures.save(fig, "rl-cpg-commands");
+
+# %% [markdown]
+# Training through the CPG beside the same settings on eq. 5:
+
+# %%
+fig = rcp.plot_training()
+figures.save(fig, "rl-cpg-training");
+
+# %% [markdown]
+# Per kind of controller and drive, its seeds together (`rcp.by_kind`; table `rl-cpg` per run): rollouts
+# reaching the end under eq. 6 and let past the reference point, those under the paper's maxima, the
+# mean over runs of the worst x and y errors (m), speed (m/s), RMS command rate (rad/s) and cost of
+# transport; then every run's maximum errors on each path.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+tables.save(rcp.cpg_table(), "rl-cpg")
+print(rcp.by_kind().round(3).to_string(index=False))
+err = rcp.errors()
+print(err.pivot_table(index=["controller", "drive"], columns="trajectory", values=["max_err_x_m", "max_err_y_m"],
+                      sort=False).round(3).to_string())
+
+# %% [markdown]
+# What the CPG changes, on these four paths:
+# * **For the classical controller it is a pure gain.** LOS reaches the end of all four paths under both
+#   drives, at the same speed and power. Its commands become much smoother: the RMS second difference
+#   falls from 1.05 to 0.73 rad/s² (the steady wave alone: 0.69), and the largest from 36 to 4.8 rad/s². The
+#   36 is eq. 5's phase jump at the combined path's second corner, where LOS's speed law moves every β at once.
+#   The errors grow a little (worst 0.22 / 0.18 m against 0.19 / 0.16 m), because the CPG lags the
+#   parameters by a few steps.
+# * **Policies trained on eq. 5 do not carry over.** Through the CPG the same actions make `ppo` and
+#   `ppof` faster (0.12–0.13 m/s, against 0.10 under eq. 5 and the reference's 0.10). Eq. 6 then ends most
+#   of their rollouts by a pass: 5 and 3 of 12 reach the end, against 6 and 8 under eq. 5. Their commands are
+#   no smoother on average (2.5 against 2.0 rad/s² RMS), though the largest jumps roughly halve (9–18
+#   against 11–30 rad/s² per run). A policy learns the dynamics of its own interface, and the CPG is a different one.
+# * **PPO trained through the CPG (`ppoc`) is the most reliable PPO here, and the least accurate.** All 12
+#   of its rollouts reach the end under either drive. That is every rollout, against 6 for `ppo` and 8 for
+#   `ppof`, and as many as LOS. Its commands are the smoothest of any PPO (1.41–1.51 rad/s² RMS through the
+#   CPG, largest 10–14). But it keeps behind the reference point: 0.094 m/s, worst x errors 0.26–0.37 m,
+#   against 0.13–0.16 m for `ppof`. Its training reward ends lower too (−12, −13, −12 against −6, −13 and −5
+#   for `ppof`). Eq. 6 charges −100 for a pass and only the squared error for lagging, and with a lagging
+#   interface the policy buys safety from passes with distance.
+# * **Showing the policy the CPG's own state (`ppocs`) changes nothing in kind.** All 12 rollouts reach the
+#   end again, at 0.095 m/s, with worst x errors of 0.20–0.27 m through the CPG and y errors up to 0.20 m.
+#   The training reward ends at −8, −14 and −9. With the wave its joints receive in its state the policy
+#   still keeps behind, so the lag is not a state the policy could not see. It is the policy's answer to
+#   eq. 6 when its interface responds late.
+# * **Energy.** Every PPO policy spends 2–3 times LOS's mechanical power per metre (cost of transport
+#   0.43–0.65 per run against 0.20). Its waves bend the body more: on the 0° path the mean β of `ppo-s0..s2`
+#   and `ppof-s0` is 1.0–1.2 rad against LOS's 0.82, with amplitudes of 0.41–0.64 against 0.40 rad. Eq. 6 has no term for
+#   effort, and the CPG does not add one.
+#
+# So the CPG keeps its promise where the paper's future work puts it, as the drive of a classical
+# controller: the same tracking with smooth commands, for free. For the learned controller it is no
+# shortcut to the paper's error table. No rollout of any controller, under either drive, is under the
+# paper's maxima. Trained through it, PPO becomes more reliable and slower, which is eq. 6's trade once
+# more. The paper's "rigorous comparative study" would need a reward that also charges the lag, or a
+# reference that waits for the robot. Both are changes to the task, not to the drive.
 
 # %% [markdown]
 # ## What differs from the paper, and why
