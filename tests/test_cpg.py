@@ -139,3 +139,8 @@ def test_cpg_obs_shows_the_wave_the_joints_receive():
             c = b.cpg
             assert np.allclose(ob[:8], c.r, atol=1e-6) and np.allclose(np.cumsum(ob[8:16]), c.psi, atol=1e-5)
             assert np.array_equal(oa[17:], ob[17:]) and not np.allclose(oa[:17], ob[:17], atol=1e-3)
+
+
+def test_robot_mass_is_the_papers():
+    from locolab import exp_rl_cpg as rc
+    assert rc.robot_mass_kg() == pytest.approx(0.5 + 8 * 0.1)

@@ -11,14 +11,16 @@ Controllers, each on the four test trajectories under both drives (eq. 5 and the
 - new, ppoc-s0..s2: ppof's settings and seeds trained through the CPG (10^6 steps each), the paper's state
   (which holds the CPG's targets); ppocs-s0..s2: the same with the wave the joints receive in the state
   instead (the CPG's amplitudes, phase differences and offset: SnakeTrackingEnv(cpg_obs=True)).
-Per rollout: how it ended and its errors, as in the error table; the commands' smoothness (the rate of
-change of the commanded joint angles, rad/s) and the actuators' mechanical power (W) and cost of transport.
+Per rollout: how it ended and its errors, as in the error table; the commands' smoothness (their rate of
+change, rad/s, and second difference, rad/s^2) and the servos' mechanical power (W) and cost of transport
+(`effort`).
 Tasks: one per committed controller (data/rl-cpg/<controller>.parquet, one row per drive and trajectory);
 ppoc-s<seed> and ppocs-s<seed> train (data/rl-cpg/<id>-{curve,episodes,run}.parquet, models/rl-cpg/), and
 finalize evaluates every such model the same way.
 """
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -36,9 +38,8 @@ TRAINED = (*(f"ppoc-s{s}" for s in TRAIN_SEEDS), *(f"ppocs-s{s}" for s in TRAIN_
 QUICK_STEPS = 4096
 QUICK_CASES = {"drives": ["cpg"], "trajectories": ["0"]}
 COLUMNS = ["controller", "drive", "trajectory", "steps", "cause", "max_err_x_m", "max_err_y_m", "mean_e_d_m",
-           "speed_m_s", "below_paper", "cmd_rate_rms_rad_s", "cmd_accel_rms_rad_s2", "cmd_accel_max_rad_s2", "power_w",
-           "cost_of_transport",
-           "whole_steps", "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
+           "speed_m_s", "below_paper", "cmd_rate_rms_rad_s", "cmd_accel_rms_rad_s2", "cmd_accel_max_rad_s2",
+           "power_w", "cost_of_transport", "whole_steps", "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
 GRAVITY_M_S2 = 9.81
 
 
@@ -103,14 +104,13 @@ def effort(df: pd.DataFrame) -> dict:
     commands change; a steady serpenoid wave of amplitude a: a (omega / dt)^2 / sqrt 2), the mean actuator
     power (W) and the cost of transport, mean power / (m g speed) (dimensionless; inf when the robot did not
     move)."""
-    from .snake_tracking import SnakeTrackingEnv
     u = df[[c for c in df.columns if c.startswith("u") and c.endswith("_rad")]].to_numpy()[1:]
     dt = float(df["t_s"].iloc[1] - df["t_s"].iloc[0]) if len(df) > 1 else 1.0
     rate, accel = np.diff(u, axis=0) / dt, np.diff(u, 2, axis=0) / dt ** 2
     t = float(df["t_s"].iloc[-1])
     dist = float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0], df["y_m"].iloc[-1] - df["y_m"].iloc[0]))
     power = float(df["power_w"].iloc[1:].mean()) if len(df) > 1 else 0.0
-    mass = _mass_kg(SnakeTrackingEnv)
+    mass = robot_mass_kg()
     speed = dist / t if t > 0 else 0.0
     return {"cmd_rate_rms_rad_s": float(np.sqrt(np.mean(rate ** 2))) if rate.size else 0.0,
             "cmd_accel_rms_rad_s2": float(np.sqrt(np.mean(accel ** 2))) if accel.size else 0.0,
@@ -118,15 +118,11 @@ def effort(df: pd.DataFrame) -> dict:
             "cost_of_transport": power / (mass * GRAVITY_M_S2 * speed) if speed > 0 else float("inf")}
 
 
-def _mass_kg(env_cls) -> float:
-    global _MASS
-    if _MASS is None:
-        m = env_cls().model
-        _MASS = float(m.body_subtreemass[1])
-    return _MASS
-
-
-_MASS = None
+@functools.lru_cache(maxsize=1)
+def robot_mass_kg() -> float:
+    """The planar snake's total mass (kg; the MJCF's head body and all behind it: 0.5 + 8 x 0.1)."""
+    from .snake_tracking import SnakeTrackingEnv
+    return float(SnakeTrackingEnv().model.body_subtreemass[1])
 
 
 def evaluate(name: str, act, cases: dict, data_dir: Path) -> dict:

@@ -58,9 +58,9 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
     (SnakeTrackingEnv(obstacles=...)); None: the open ground. slope: the ground's rise toward +x and +y, deg
     (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground. drive: SnakeTrackingEnv(drive=...), "eq5" the
-    paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs. effort: eval_columns(effort=True), the commands held over the step that
-    ends on the row (row 0: the reset's) and the actuators' mechanical power sum |force x joint velocity| (W)
-    at its end."""
+    paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs.
+    effort: eval_columns(effort=True), the commands held over the step that ends on the row (row 0: the
+    reset's) and the servos' mechanical power sum |force x joint velocity| (W) at its end."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
                            n_joints=n, obstacles=obstacles, drive=drive, cpg_obs=getattr(act, "cpg_obs", False))
