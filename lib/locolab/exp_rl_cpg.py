@@ -107,11 +107,9 @@ def effort(df: pd.DataFrame) -> dict:
     u = df[[c for c in df.columns if c.startswith("u") and c.endswith("_rad")]].to_numpy()[1:]
     dt = float(df["t_s"].iloc[1] - df["t_s"].iloc[0]) if len(df) > 1 else 1.0
     rate, accel = np.diff(u, axis=0) / dt, np.diff(u, 2, axis=0) / dt ** 2
-    t = float(df["t_s"].iloc[-1])
-    dist = float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0], df["y_m"].iloc[-1] - df["y_m"].iloc[0]))
+    from .exp_rl_friction import mean_speed
     power = float(df["power_w"].iloc[1:].mean()) if len(df) > 1 else 0.0
-    mass = robot_mass_kg()
-    speed = dist / t if t > 0 else 0.0
+    mass, speed = robot_mass_kg(), mean_speed(df)
     return {"cmd_rate_rms_rad_s": float(np.sqrt(np.mean(rate ** 2))) if rate.size else 0.0,
             "cmd_accel_rms_rad_s2": float(np.sqrt(np.mean(accel ** 2))) if accel.size else 0.0,
             "cmd_accel_max_rad_s2": float(np.abs(accel).max()) if accel.size else 0.0, "power_w": power,

@@ -57,15 +57,21 @@ def tasks(quick: bool) -> list[dict]:
              "trajectories": list(TEST_TRAJECTORIES)} for c in CONTROLLERS]
 
 
+def mean_speed(df: pd.DataFrame) -> float:
+    """Of an evaluation rollout (rl_analysis.rollout frame): the centre of mass's straight-line distance from
+    the first row to the last over the time between them (m/s; 0 for a rollout of one row)."""
+    t = float(df["t_s"].iloc[-1])
+    dist = float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0], df["y_m"].iloc[-1] - df["y_m"].iloc[0]))
+    return dist / t if t > 0 else 0.0
+
+
 def summarize(df: pd.DataFrame, trajectory: str) -> dict:
     """One evaluation rollout (rl_analysis.rollout frame) -> how it ended and its errors (m, m/s)."""
     from .rl_analysis import below_paper, ending, max_errors
     cause = ending(df)
     ex, ey = max_errors(df)
-    t = float(df["t_s"].iloc[-1])
-    dist = float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0], df["y_m"].iloc[-1] - df["y_m"].iloc[0]))
     return {"steps": int(df["k"].iloc[-1]), "cause": cause, "max_err_x_m": ex, "max_err_y_m": ey,
-            "mean_e_d_m": float(df["e_d_m"].mean()), "speed_m_s": dist / t if t > 0 else 0.0,
+            "mean_e_d_m": float(df["e_d_m"].mean()), "speed_m_s": mean_speed(df),
             "below_paper": below_paper(trajectory, ex, ey, cause == "end")}
 
 
