@@ -51,17 +51,25 @@ def _frame(times, rows):
 
 
 def record(obstacle: str, approach: str, seed: int, *, params: dict | None = None, max_s: float = MAX_S,
-           min_s: float = MIN_S, keep_states: int = 0, ledge_height_m: float | None = None):
+           min_s: float = MIN_S, keep_states: int = 0, ledge_height_m: float | None = None,
+           gap_m: float | None = None):
     """Simultaneous mode. Returns (reference DataFrame, info); info['live_success'] is the outcome of the
     slave during the recording, info['phases'] the operator's phase times. ledge_height_m: record on a
-    ledge of this height (m) instead of the stock 6 in one (the operator watches for that height)."""
+    ledge of this height (m) instead of the stock 6 in one (the operator watches for that height).
+    gap_m: record a beam approach over a gap this wide (m) instead of the beam (sw.gap_model; the
+    operator watches for the tail past the gap's far edge)."""
     if ledge_height_m is not None and obstacle != "ledge":
         raise ValueError(f"ledge_height_m is for the ledge world, not {obstacle!r}")
+    if gap_m is not None and obstacle != "beam":
+        raise ValueError(f"gap_m replaces the beam by a gap: obstacle must be 'beam', not {obstacle!r}")
     rng = np.random.default_rng(seed)
     h = sw.LEDGE_HEIGHT_M if ledge_height_m is None else ledge_height_m
-    intent = op.Intent(obstacle, approach, params, rng=np.random.default_rng(seed + 1), ledge_height_m=h)
+    far = None if gap_m is None else sw.NEAR_FACE_X_M + gap_m
+    intent = op.Intent(obstacle, approach, params, rng=np.random.default_rng(seed + 1), ledge_height_m=h,
+                       far_face_x_m=far)
     master = Master()
-    slave = replay.Slave(obstacle, model=sw.ledge_model(h) if ledge_height_m is not None else None)
+    model = sw.ledge_model(h) if ledge_height_m is not None else sw.gap_model(gap_m) if gap_m is not None else None
+    slave = replay.Slave(obstacle, model=model)
     hands = op.Hands(master.model, master.ids, rng)
     tempo = op.Tempo(rng)
     dt = master.model.opt.timestep

@@ -60,10 +60,13 @@ def observe(model, data, ids) -> Obs:
     return Obs(hi, lo, float(data.xpos[ids.bodies[0], 2]), float(z.min()))
 
 
-def is_over(obstacle: str, obs: "Obs", ledge_height_m: float = sw.LEDGE_HEIGHT_M) -> bool:
-    """What the operator waits for: beam - the tail is past the far face; ledge - every module is up."""
+def is_over(obstacle: str, obs: "Obs", ledge_height_m: float = sw.LEDGE_HEIGHT_M,
+            far_face_x_m: float | None = None) -> bool:
+    """What the operator waits for: beam - the tail is past the far face (far_face_x_m, m: the beam's
+    by default; a gap's far edge); ledge - every module is up."""
     if obstacle == "beam":
-        return obs.tail_x > sw.beam_far_face_x() + 0.04
+        far = sw.beam_far_face_x() if far_face_x_m is None else far_face_x_m
+        return obs.tail_x > far + 0.04
     return obs.min_z > ledge_height_m + 0.01       # every module up (some may overhang the edge)
 
 
@@ -167,11 +170,12 @@ class Intent:
     is held); hold (until at least min_s); done."""
 
     def __init__(self, obstacle: str, approach: str, params: dict | None = None, rng=None,
-                 ledge_height_m: float = sw.LEDGE_HEIGHT_M):
+                 ledge_height_m: float = sw.LEDGE_HEIGHT_M, far_face_x_m: float | None = None):
         if approach not in APPROACH_NAMES:
             raise ValueError(f"unknown approach {approach!r} (known: {', '.join(APPROACH_NAMES)})")
         self.obstacle, self.approach = obstacle, approach
         self.ledge_height_m = ledge_height_m      # what the person sees as "up" on a ledge (m)
+        self.far_face_x_m = far_face_x_m          # what they see as "over" on the beam (None: its far face)
         self.p = approach_params(obstacle, approach)
         self.p.update(params or {})
         self.rng = rng or np.random.default_rng(0)
@@ -214,7 +218,7 @@ class Intent:
                 self.phase, self.t_phase = "move", 0.0
         elif self.phase == "move":
             th = self._move(self.t_phase)
-            if self.react is None and obs is not None and (is_over(self.obstacle, obs, self.ledge_height_m) or self.t_phase > p["move_max_s"]):
+            if self.react is None and obs is not None and (is_over(self.obstacle, obs, self.ledge_height_m, self.far_face_x_m) or self.t_phase > p["move_max_s"]):
                 self.react = float(self.rng.uniform(*REACTION_S))
             if self.react is not None:
                 # after seeing it over (and reacting), the person goes on a little to make sure

@@ -18,6 +18,7 @@ PLUGINS = (
     "locolab.exp_reduction",
     "locolab.exp_reduced_trials",
     "locolab.exp_ledge_heights",
+    "locolab.exp_gaps",
     "locolab.exp_start_offsets",
     "locolab.exp_robust_lift",
     "locolab.exp_recovery",

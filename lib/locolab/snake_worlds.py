@@ -5,6 +5,7 @@ toward the obstacle, its head tip START_GAP_M short of the near face (one common
 obstacle, as in the paper). Success is defined on the physics state here too:
 - beam: every module (its whole capsule) beyond the beam's far face;
 - ledge: the snake touches the ledge and not the floor (over the last second of the trial).
+A third world, a gap (`gap_model`, beyond the paper), is judged as the beam is, at the gap's far edge.
 """
 from __future__ import annotations
 
@@ -151,3 +152,55 @@ def ledge_model(height_m: float):
 
 def beam_far_face_x() -> float:
     return NEAR_FACE_X_M + BEAM_SIDE_M
+
+
+# A gap (beyond the paper, whose future work names gaps among the USAR obstacles to come): a trench
+# across +x, from the near face (x = 0) to x = width, between two platforms whose tops are at z = 0.
+# The snake starts where it starts before the beam; a run succeeds as on the beam, once every module is
+# beyond the far edge (x = width). The trench is GAP_DEPTH_M deep: a module that falls in stays in.
+GAP_DEPTH_M = 0.3
+MAX_GAP_M = 0.5
+PLATFORM_DEPTH_M = 2.0
+
+
+def gap_xml(width_m: float) -> str:
+    """The gap world: the snake on the near platform, a trench width_m (m) wide, the far platform
+    (geom 'obstacle'), the trench's bottom (geom 'trench'); the width is in the model's custom
+    numeric 'gap_width_m'."""
+    d, half_len = GAP_DEPTH_M, BEAM_LENGTH_M / 2
+    fr = 'friction="0.6 0.005 0.0001"'
+    return (header("snake_gap") + "\n<worldbody>\n"
+            '<light pos="0 -1 3" dir="0 0.3 -1" directional="true"/>\n'
+            f'<geom name="trench" type="plane" pos="0 0 {-d}" size="4 4 0.1" material="grid" {fr}/>\n'
+            f'<geom name="floor" type="box" material="grid" pos="{NEAR_FACE_X_M - PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '
+            f'size="{PLATFORM_DEPTH_M / 2} {half_len} {d / 2}" {fr}/>\n'
+            f'<geom name="obstacle" type="box" material="wood" pos="{NEAR_FACE_X_M + width_m + PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '
+            f'size="{PLATFORM_DEPTH_M / 2} {half_len} {d / 2}" {fr}/>\n'
+            '<camera name="side" pos="-0.35 -1.9 0.55" xyaxes="1 0 0 0 0.26 0.97"/>\n'
+            '<camera name="oblique" pos="-1.5 -1.4 1.1" xyaxes="0.7 -0.71 0 0.35 0.35 0.87"/>\n'
+            '<camera name="top" pos="-0.3 0 2.4" xyaxes="1 0 0 0 1 0"/>\n'
+            + snake_body("", pos=start_head_pos("beam"), yaw_rad=START_YAW_RAD) + "\n</worldbody>\n"
+            f'<custom><numeric name="gap_width_m" data="{width_m!r}"/></custom>\n'
+            + actuators_sensors("") + "\n</mujoco>\n")
+
+
+def gap_model(width_m: float):
+    """The gap world (`gap_xml`) compiled for a trench width_m (m) wide, 0 < width_m <= MAX_GAP_M."""
+    import mujoco
+    if not (np.isfinite(width_m) and 0.0 < width_m <= MAX_GAP_M):
+        raise ValueError(f"gap width {width_m!r} m: must lie in (0, {MAX_GAP_M}] m")
+    return mujoco.MjModel.from_xml_string(gap_xml(width_m))
+
+
+def gap_width_m(model) -> float | None:
+    """The trench width (m) of a gap world, None for any other world."""
+    import mujoco
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "gap_width_m")
+    return None if i < 0 else float(model.numeric_data[model.numeric_adr[i]])
+
+
+def far_face_x(model) -> float:
+    """x (m) that every module must pass for a beam-style success: the beam's far face, or a gap
+    world's far edge."""
+    w = gap_width_m(model)
+    return beam_far_face_x() if w is None else NEAR_FACE_X_M + w

@@ -1,0 +1,186 @@
+"""Beyond the paper: the beam approaches over a gap.
+
+The kinesthetic paper's closing section: "Other obstacles we will investigate include those commonly
+found in USAR scenarios, such as gaps, narrow conduits, pipe junctions, etc." Here the obstacle is a
+trench (`snake_worlds.gap_model`): two platforms, tops at floor level, WIDTHS_CM apart, GAP_DEPTH_M
+deep, lying where the beam lay, across the snake's way; the snake starts as before the beam. A run
+succeeds as a beam run does, once every module is beyond the far edge; a module that falls in stays in
+(the trench is six body diameters deep).
+
+Two variants, as in ledge-heights:
+- replayed: each beam recording of notebook 01, unchanged, over every width, with Table I's five beam
+  trial seeds (the same start-pose, friction and servo variation);
+- re-recorded: on every width the scripted operator records the approach anew (the beam's intent
+  numbers and recording seeds and retries; the person now waits for the tail past *this* gap's far
+  edge), and that recording is replayed five times there.
+
+One task per approach and variant runs every width; it writes data/gaps/<approach>-<variant>.parquet,
+one row per width and trial (for re-recordings each width's recording attempts are in the metadata).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import exp_ledge_heights as lh, exp_recording, kinesthetic_log as kl, logs, paths, registry, replay
+from . import snake_worlds as sw
+from .registry import Experiment
+
+NAME = "gaps"
+OBSTACLE = "beam"                    # the beam's approaches, intents, seeds and start pose
+WIDTHS_CM = tuple(range(2, 21, 2))   # 2 to 20 cm; a module is 5.1 cm across, 6.4 cm long
+TRIALS = exp_recording.N_TRIALS
+REPLAYED, RERECORDED = "replayed", "re-recorded"
+VARIANTS = (REPLAYED, RERECORDED)
+
+
+def task_id(approach: str, variant: str) -> str:
+    return f"{approach}-{variant}"
+
+
+def tasks(quick: bool) -> list[dict]:
+    if quick:
+        return [{"id": task_id("pinch", REPLAYED), "seed": exp_recording.trial_seed(OBSTACLE, "pinch", 1),
+                 "approach": "pinch", "variant": REPLAYED, "widths_cm": [8], "trials": 1}]
+    return [{"id": task_id(a, v), "seed": exp_recording._seed(OBSTACLE, a), "approach": a, "variant": v,
+             "widths_cm": list(WIDTHS_CM), "trials": TRIALS} for a in kl.APPROACHES for v in VARIANTS]
+
+
+def fell_in(model, qpos) -> bool:
+    """Whether some module's centre lies below the platforms' top by more than a body radius: it is
+    down in the trench."""
+    import mujoco
+    from .snake_robot import RADIUS_M
+    d = mujoco.MjData(model)
+    d.qpos[:] = qpos
+    mujoco.mj_kinematics(model, d)
+    return bool(d.xpos[sw.Ids(model).bodies, 2].min() < -RADIUS_M)
+
+
+def trial(approach: str, variant: str, width_cm: float, k: int, reference) -> dict:
+    """Trial k (1..5) of one approach over a gap width_cm (cm) wide, replaying reference (t_s,
+    theta_rad); returns its row (the final state included, for rendering)."""
+    t, th = reference
+    w = width_cm / 100.0
+    seed = exp_recording.trial_seed(OBSTACLE, approach, k)
+    model = sw.gap_model(w)               # afresh: a trial scales its model's friction and gains
+    _, ok, info = replay.replay_trial(OBSTACLE, replay.from_samples(t, th), replay.duration_s(t), seed,
+                                      log=False, model=model, keep_states=1)
+    q = info["states"][-1][1]
+    row = {"approach": approach, "variant": variant, "width_cm": float(width_cm), "width_m": w, "trial": k,
+           "seed": seed, "success": bool(ok), "fell_in": fell_in(model, q), "min_x_m": info["min_x_m"],
+           "max_x_m": info["max_x_m"], "duration_s": float(t[-1])}
+    row.update({f"qpos_{i:02d}": float(x) for i, x in enumerate(q)})
+    return row
+
+
+def run(task: dict, out) -> dict:
+    a, v = task["approach"], task["variant"]
+    units = {"width": "m (width_cm: cm)", "x": "m, from the near edge", "duration_s": "s, of the replayed recording",
+             "qpos": "final state, MuJoCo qpos"}
+    rows, meta = [], {"variant": v, "units": units}
+    if v == RERECORDED:
+        recordings = {}
+        for w in task["widths_cm"]:
+            ref, info, attempts = exp_recording.record_until_up(OBSTACLE, a, gap_m=w / 100.0)
+            t, th = ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy()
+            recordings[f"{w:g}"] = {"attempts": attempts, "duration_s": float(t[-1])}
+            rows += [trial(a, v, w, k, (t, th)) for k in range(1, task["trials"] + 1)]
+        meta["recordings"] = recordings
+    elif v == REPLAYED:
+        ref = lh.as_recorded(*kl.load_reference(OBSTACLE, a))
+        rows = [trial(a, v, w, k, ref) for w in task["widths_cm"] for k in range(1, task["trials"] + 1)]
+        meta["reference"] = f"data/recording/reference/{OBSTACLE}-{a}.parquet"
+    else:
+        raise ValueError(f"task {task['id']}: unknown variant {v!r} (known: {', '.join(VARIANTS)})")
+    path = out.data / f"{task['id']}.parquet"
+    logs.write_table(pd.DataFrame(rows), path, metadata=meta)
+    return {"files": [path], "successes": sum(r["success"] for r in rows)}
+
+
+registry.experiment(Experiment(
+    NAME, "beyond the kinesthetic paper: the beam approaches over gaps 2-20 cm wide",
+    tasks, run, config={"widths_cm": list(WIDTHS_CM), "trials": TRIALS, "depth_m": sw.GAP_DEPTH_M},
+    notebook="03-reduced-trials"))
+
+
+def load(root=None) -> pd.DataFrame:
+    """Every trial, one row per (approach, variant, width, trial)."""
+    cols = ["approach", "variant", "width_cm", "trial", "seed", "success", "fell_in", "min_x_m", "max_x_m",
+            "duration_s"]
+    return pd.concat([logs.read_table(f, cols) for f in logs.experiment_files(NAME, root)], ignore_index=True)
+
+
+def recordings(root=None) -> pd.DataFrame:
+    """The re-recordings: one row per approach and width, with the number of recordings the operator
+    needed, whether the last one got the slave over live, and its duration (s)."""
+    folder = (paths.REPO if root is None else root) / "data" / NAME
+    rows = []
+    for f in sorted(folder.glob(f"*-{RERECORDED}.parquet")):
+        a = f.name[: -len(f"-{RERECORDED}.parquet")]
+        for w, r in logs.read_metadata(f)["recordings"].items():
+            rows.append({"approach": a, "width_cm": float(w), "recordings": len(r["attempts"]),
+                         "live_success": bool(r["attempts"][-1]["live_success"]), "duration_s": r["duration_s"]})
+    order = {a: i for i, a in enumerate(kl.APPROACHES)}
+    return pd.DataFrame(rows).sort_values(["approach", "width_cm"], key=lambda c: c.map(order) if c.name == "approach"
+                                          else c, ignore_index=True)
+
+
+@registry.table("gaps", "beyond the kinesthetic paper: successes/trials of the beam approaches per gap "
+                "width", experiment=NAME)
+def gaps_table(root=None) -> pd.DataFrame:
+    """One row per approach and variant; a column per width (cm) holding successes/trials, the widest gap
+    crossed in at least 4 of 5 trials (cm, nan if none) and the trials that ended in the trench."""
+    df = load(root)
+    rows = []
+    for (a, v), g in df.groupby(["approach", "variant"], sort=False):
+        row = {"approach": a, "variant": v}
+        widest = np.nan
+        for w, gw in g.groupby("width_cm"):
+            k, n = int(gw.success.sum()), len(gw)
+            row[f"{w:g}cm"] = f"{k}/{n}"
+            if k >= 0.8 * n:
+                widest = w
+        row["widest_4of5_cm"] = widest
+        row["fell_in"] = f"{int(g.fell_in.sum())}/{len(g)}"
+        rows.append(row)
+    key = {"approach": {a: i for i, a in enumerate(kl.APPROACHES)}, "variant": {v: i for i, v in enumerate(VARIANTS)}}
+    return pd.DataFrame(rows).sort_values(["approach", "variant"], key=lambda c: c.map(key[c.name]), ignore_index=True)
+
+
+def plot_gaps(root=None):
+    """Successes (of 5) against gap width, a line per approach: the beam recordings replayed, and the
+    recordings made anew on each width."""
+    import matplotlib.pyplot as plt
+    df = load(root)
+    fig, axes = plt.subplots(1, len(VARIANTS), figsize=(9.5, 3.4), sharey=True)
+    titles = {REPLAYED: "beam recordings, replayed unchanged", RERECORDED: "recorded anew on each gap"}
+    for ax, v in zip(axes, VARIANTS):
+        g = df[df.variant == v]
+        for i, a in enumerate(kl.APPROACHES):
+            ga = g[g.approach == a].groupby("width_cm").success.sum()
+            ax.plot(ga.index, ga.values, marker="o", ms=3, color=f"C{i}", label=a.replace("_", " "))
+        ax.set_title(titles[v], fontsize=9)
+        ax.set_xlabel("gap width (cm)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel(f"successes of {TRIALS}")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def final_poses(approach: str, widths_cm, variant: str = REPLAYED, trial_k: int = 1, root=None):
+    """Renders of the final pose of one trial over each of several gap widths (None without GL)."""
+    from .recording_figures import CAM, _grid, _render_many
+    folder = (paths.REPO if root is None else root) / "data" / NAME
+    full = logs.read_table(folder / f"{task_id(approach, variant)}.parquet")
+    ims, titles = [], []
+    for w in widths_cm:
+        r = full[(full.width_cm == w) & (full.trial == trial_k)].iloc[0]
+        q = [r[c] for c in full.columns if c.startswith("qpos_")]
+        ims += _render_many(OBSTACLE, [q], CAM[OBSTACLE], 360, 270, model=sw.gap_model(w / 100.0))
+        what = "success" if r["success"] else ("in the trench" if r["fell_in"] else "failure")
+        titles.append(f"{w:g} cm: {what}")
+    if all(i is None for i in ims):
+        return None
+    return _grid(ims, titles, len(ims), (3.6 * len(ims), 3.2))
