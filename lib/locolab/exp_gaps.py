@@ -7,22 +7,30 @@ deep, lying where the beam lay, across the snake's way; the snake starts as befo
 succeeds as a beam run does, once every module is beyond the far edge; a module that falls in stays in
 (the trench is six body diameters deep).
 
-Two variants, as in ledge-heights:
+Three variants; the first two as in ledge-heights:
 - replayed: each beam recording of notebook 01, unchanged, over every width, with Table I's five beam
   trial seeds (the same start-pose, friction and servo variation);
 - re-recorded: on every width the scripted operator records the approach anew (the beam's intent
   numbers and recording seeds and retries; the person now waits for the tail past *this* gap's far
-  edge), and that recording is replayed five times there.
+  edge), and that recording is replayed five times there;
+- tuned: the intent searched anew on a TUNE_WIDTH_CM gap (`tune`: the beam's intent family with higher
+  lifts and wider swings, each candidate recorded through the master and replayed on tuning seeds that
+  no trial uses), then recorded and replayed on every width as re-recorded is. Roll is not tuned: a
+  rolling body is a wheel of the body's radius and drops into any gap wider than its 5.1 cm diameter.
 
 One task per approach and variant runs every width; it writes data/gaps/<approach>-<variant>.parquet,
 one row per width and trial (for re-recordings each width's recording attempts are in the metadata).
 """
 from __future__ import annotations
 
+import itertools
+import math
+
 import numpy as np
 import pandas as pd
 
-from . import exp_ledge_heights as lh, exp_recording, kinesthetic_log as kl, logs, paths, registry, replay
+from . import exp_ledge_heights as lh, exp_recording, kinesthetic, kinesthetic_log as kl, logs, paths, registry, replay
+from . import operator as op
 from . import snake_worlds as sw
 from .registry import Experiment
 
@@ -30,8 +38,55 @@ NAME = "gaps"
 OBSTACLE = "beam"                    # the beam's approaches, intents, seeds and start pose
 WIDTHS_CM = tuple(range(2, 21, 2))   # 2 to 20 cm; a module is 5.1 cm across, 6.4 cm long
 TRIALS = exp_recording.N_TRIALS
-REPLAYED, RERECORDED = "replayed", "re-recorded"
-VARIANTS = (REPLAYED, RERECORDED)
+REPLAYED, RERECORDED, TUNED = "replayed", "re-recorded", "tuned"
+VARIANTS = (REPLAYED, RERECORDED, TUNED)
+
+
+# the tuned variant: an intent searched on one gap
+TUNE_WIDTH_CM = 14                   # wider than any beam recording crosses in 4 of 5
+TUNE_BUDGET = 30
+TUNE_REPLAYS = 3
+# the beam's search space (operator_tuning.GRID) with higher lifts and wider swings
+TUNE_GRID = {"f_hz": (0.15, 0.2, 0.3), "amp_pitch": (0.5, 0.7, 0.9), "amp_yaw": (0.7, 1.0, 1.2),
+             "k": (0.6, 0.8, 1.0), "phi": (math.pi / 2, -math.pi / 2)}
+TUNE_FLOP_GRID = {"lift": (0.8, 1.1, 1.4), "swing": (0.6, -0.6)}
+
+
+def tune_candidates(approach: str, n: int) -> list[dict]:
+    """The first n of the approach's seeded order over TUNE_GRID; the beam's own numbers go first."""
+    grid = dict(TUNE_GRID, **(TUNE_FLOP_GRID if approach == "flop" else {}))
+    keys = sorted(grid)
+    allc = [dict(zip(keys, v)) for v in itertools.product(*(grid[k] for k in keys))]
+    beam = op.approach_params(OBSTACLE, approach)
+    first = {k: beam[k] for k in keys}
+    rng = np.random.default_rng(7000 + kl.APPROACHES.index(approach))
+    rest = [allc[i] for i in rng.permutation(len(allc)) if allc[i] != first]
+    return ([first] + rest)[:n]
+
+
+def tune(approach: str, width_cm: float = TUNE_WIDTH_CM, budget: int = TUNE_BUDGET) -> tuple[dict, list]:
+    """Search the intent on one gap: each candidate is recorded through the master (operator seed
+    tuning_seed(.., 0)) and its recording replayed under TUNE_REPLAYS tuning seeds; score = live success
+    + successful replays. The first with a full score wins, else the best (first of equals). Tuning seeds
+    are disjoint from the trials'. Returns (chosen params, the search log)."""
+    log, best = [], (-1, None)
+    full = 1 + TUNE_REPLAYS
+    for i, c in enumerate(tune_candidates(approach, budget)):
+        ref, info = kinesthetic.record(OBSTACLE, approach, exp_recording.tuning_seed(OBSTACLE, approach, 0),
+                                       params=c, gap_m=width_cm / 100.0)
+        t, th = ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy()
+        n = int(info["live_success"])
+        for k in range(1, TUNE_REPLAYS + 1):
+            _, ok, _ = replay.replay_trial(OBSTACLE, replay.from_samples(t, th), replay.duration_s(t),
+                                           exp_recording.tuning_seed(OBSTACLE, approach, k), log=False,
+                                           model=sw.gap_model(width_cm / 100.0))
+            n += bool(ok)
+        log.append({"i": i, "params": c, "score": n})
+        if n > best[0]:
+            best = (n, c)
+        if n == full:
+            break
+    return best[1], log
 
 
 def task_id(approach: str, variant: str) -> str:
@@ -42,8 +97,10 @@ def tasks(quick: bool) -> list[dict]:
     if quick:
         return [{"id": task_id("pinch", REPLAYED), "seed": exp_recording.trial_seed(OBSTACLE, "pinch", 1),
                  "approach": "pinch", "variant": REPLAYED, "widths_cm": [8], "trials": 1}]
+    # the tuned tasks, the longest, first
     return [{"id": task_id(a, v), "seed": exp_recording._seed(OBSTACLE, a), "approach": a, "variant": v,
-             "widths_cm": list(WIDTHS_CM), "trials": TRIALS} for a in kl.APPROACHES for v in VARIANTS]
+             "widths_cm": list(WIDTHS_CM), "trials": TRIALS}
+            for v in (TUNED, REPLAYED, RERECORDED) for a in kl.APPROACHES if not (v == TUNED and a == "roll")]
 
 
 def fell_in(model, qpos) -> bool:
@@ -79,10 +136,14 @@ def run(task: dict, out) -> dict:
     units = {"width": "m (width_cm: cm)", "x": "m, from the near edge", "duration_s": "s, of the replayed recording",
              "qpos": "final state, MuJoCo qpos"}
     rows, meta = [], {"variant": v, "units": units}
-    if v == RERECORDED:
+    if v in (RERECORDED, TUNED):
+        params = None
+        if v == TUNED:
+            params, search = tune(a)
+            meta.update({"params": params, "search": search, "tune_width_cm": TUNE_WIDTH_CM})
         recordings = {}
         for w in task["widths_cm"]:
-            ref, info, attempts = exp_recording.record_until_up(OBSTACLE, a, gap_m=w / 100.0)
+            ref, info, attempts = exp_recording.record_until_up(OBSTACLE, a, gap_m=w / 100.0, params=params)
             t, th = ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy()
             recordings[f"{w:g}"] = {"attempts": attempts, "duration_s": float(t[-1])}
             rows += [trial(a, v, w, k, (t, th)) for k in range(1, task["trials"] + 1)]
@@ -112,18 +173,44 @@ def load(root=None) -> pd.DataFrame:
 
 
 def recordings(root=None) -> pd.DataFrame:
-    """The re-recordings: one row per approach and width, with the number of recordings the operator
+    """The recordings made over the gaps (re-recorded and tuned): one row per approach, variant and width, with the number of recordings the operator
     needed, whether the last one got the slave over live, and its duration (s)."""
     folder = (paths.REPO if root is None else root) / "data" / NAME
     rows = []
-    for f in sorted(folder.glob(f"*-{RERECORDED}.parquet")):
-        a = f.name[: -len(f"-{RERECORDED}.parquet")]
-        for w, r in logs.read_metadata(f)["recordings"].items():
-            rows.append({"approach": a, "width_cm": float(w), "recordings": len(r["attempts"]),
+    for f in sorted(folder.glob("*.parquet")):
+        meta = logs.read_metadata(f)
+        if "recordings" not in meta:
+            continue
+        a = f.name[: -len(f"-{meta['variant']}.parquet")]
+        for w, r in meta["recordings"].items():
+            rows.append({"approach": a, "variant": meta["variant"], "width_cm": float(w), "recordings": len(r["attempts"]),
                          "live_success": bool(r["attempts"][-1]["live_success"]), "duration_s": r["duration_s"]})
-    order = {a: i for i, a in enumerate(kl.APPROACHES)}
-    return pd.DataFrame(rows).sort_values(["approach", "width_cm"], key=lambda c: c.map(order) if c.name == "approach"
-                                          else c, ignore_index=True)
+    key = {"approach": {a: i for i, a in enumerate(kl.APPROACHES)}, "variant": {v: i for i, v in enumerate(VARIANTS)}}
+    return pd.DataFrame(rows).sort_values(["approach", "variant", "width_cm"],
+                                          key=lambda c: c.map(key[c.name]) if c.name in key else c, ignore_index=True)
+
+
+def search(approach: str, root=None) -> pd.DataFrame:
+    """The tuned variant's search on the TUNE_WIDTH_CM gap: one row per candidate tried, its numbers and
+    score (live success + successful replays, of 1 + TUNE_REPLAYS)."""
+    folder = (paths.REPO if root is None else root) / "data" / NAME
+    meta = logs.read_metadata(folder / f"{task_id(approach, TUNED)}.parquet")
+    return pd.DataFrame([{"i": r["i"], **r["params"], "score": r["score"]} for r in meta["search"]])
+
+
+def tuned_params(root=None) -> pd.DataFrame:
+    """The intent numbers chosen on the gap beside the beam's own, one row per tuned approach."""
+    folder = (paths.REPO if root is None else root) / "data" / NAME
+    rows = []
+    for a in kl.APPROACHES:
+        f = folder / f"{task_id(a, TUNED)}.parquet"
+        if f.exists():
+            meta = logs.read_metadata(f)
+            beam = op.approach_params(OBSTACLE, a)
+            for src, p in (("beam", {k: beam[k] for k in meta["params"]}), (f"{meta['tune_width_cm']:g} cm gap", meta["params"])):
+                rows.append({"approach": a, "tuned_on": src, **p, "candidates": len(meta["search"]),
+                             "best_score": max(r["score"] for r in meta["search"])})
+    return pd.DataFrame(rows)
 
 
 @registry.table("gaps", "beyond the kinesthetic paper: successes/trials of the beam approaches per gap "
@@ -149,12 +236,12 @@ def gaps_table(root=None) -> pd.DataFrame:
 
 
 def plot_gaps(root=None):
-    """Successes (of 5) against gap width, a line per approach: the beam recordings replayed, and the
-    recordings made anew on each width."""
+    """Successes (of 5) against gap width, a line per approach, one panel per variant."""
     import matplotlib.pyplot as plt
     df = load(root)
-    fig, axes = plt.subplots(1, len(VARIANTS), figsize=(9.5, 3.4), sharey=True)
-    titles = {REPLAYED: "beam recordings, replayed unchanged", RERECORDED: "recorded anew on each gap"}
+    fig, axes = plt.subplots(1, len(VARIANTS), figsize=(13, 3.4), sharey=True)
+    titles = {REPLAYED: "beam recordings, replayed unchanged", RERECORDED: "beam intent, recorded anew on each gap",
+              TUNED: f"intent searched on {TUNE_WIDTH_CM} cm, recorded on each gap"}
     for ax, v in zip(axes, VARIANTS):
         g = df[df.variant == v]
         for i, a in enumerate(kl.APPROACHES):

@@ -160,7 +160,7 @@ def beam_far_face_x() -> float:
 # beyond the far edge (x = width). The trench is GAP_DEPTH_M deep: a module that falls in stays in.
 GAP_DEPTH_M = 0.3
 MAX_GAP_M = 0.5
-PLATFORM_DEPTH_M = 2.0
+PLATFORM_DEPTH_M = 6.0    # each platform, along x: longer than a snake travels in a recording (3.6 m in 180 s)
 
 
 def gap_xml(width_m: float) -> str:
@@ -171,7 +171,7 @@ def gap_xml(width_m: float) -> str:
     fr = 'friction="0.6 0.005 0.0001"'
     return (header("snake_gap") + "\n<worldbody>\n"
             '<light pos="0 -1 3" dir="0 0.3 -1" directional="true"/>\n'
-            f'<geom name="trench" type="plane" pos="0 0 {-d}" size="4 4 0.1" material="grid" {fr}/>\n'
+            f'<geom name="trench" type="plane" pos="0 0 {-d}" size="6 6 0.1" material="grid" {fr}/>\n'
             f'<geom name="floor" type="box" material="grid" pos="{NEAR_FACE_X_M - PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '
             f'size="{PLATFORM_DEPTH_M / 2} {half_len} {d / 2}" {fr}/>\n'
             f'<geom name="obstacle" type="box" material="wood" pos="{NEAR_FACE_X_M + width_m + PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '
