@@ -13,7 +13,7 @@ Three variants; the first two as in ledge-heights:
 - re-recorded: on every width the scripted operator records the approach anew (the beam's intent
   numbers and recording seeds and retries; the person now waits for the tail past *this* gap's far
   edge), and that recording is replayed five times there;
-- tuned: the intent searched anew on a TUNE_WIDTH_CM gap (`tune`: the beam's intent family with higher
+- tuned: the intent searched anew over TUNE_WIDTHS_CM gaps (`tune`: the beam's intent family with higher
   lifts and wider swings, each candidate recorded through the master and replayed on tuning seeds that
   no trial uses), then recorded and replayed on every width as re-recorded is. Roll is not tuned: a
   rolling body is a wheel of the body's radius and drops into any gap wider than its 5.1 cm diameter.
@@ -42,14 +42,15 @@ REPLAYED, RERECORDED, TUNED = "replayed", "re-recorded", "tuned"
 VARIANTS = (REPLAYED, RERECORDED, TUNED)
 
 
-# the tuned variant: an intent searched on one gap
-TUNE_WIDTH_CM = 14                   # wider than any beam recording crosses in 4 of 5
-TUNE_BUDGET = 30
-TUNE_REPLAYS = 3
+# the tuned variant: an intent searched over a range of gaps
+TUNE_WIDTHS_CM = (6, 10, 14)         # from where the beam intents cross to beyond where any does
+TUNE_BUDGET = 20
 # the beam's search space (operator_tuning.GRID) with higher lifts and wider swings
 TUNE_GRID = {"f_hz": (0.15, 0.2, 0.3), "amp_pitch": (0.5, 0.7, 0.9), "amp_yaw": (0.7, 1.0, 1.2),
              "k": (0.6, 0.8, 1.0), "phi": (math.pi / 2, -math.pi / 2)}
 TUNE_FLOP_GRID = {"lift": (0.8, 1.1, 1.4), "swing": (0.6, -0.6)}
+# (a first search, scored on one 14 cm gap alone with a recording and 3 replays, scored 0 of 4 on all
+# 30 candidates of every approach: no signal to search on)
 
 
 def tune_candidates(approach: str, n: int) -> list[dict]:
@@ -64,27 +65,32 @@ def tune_candidates(approach: str, n: int) -> list[dict]:
     return ([first] + rest)[:n]
 
 
-def tune(approach: str, width_cm: float = TUNE_WIDTH_CM, budget: int = TUNE_BUDGET) -> tuple[dict, list]:
-    """Search the intent on one gap: each candidate is recorded through the master (operator seed
-    tuning_seed(.., 0)) and its recording replayed under TUNE_REPLAYS tuning seeds; score = live success
-    + successful replays. The first with a full score wins, else the best (first of equals). Tuning seeds
-    are disjoint from the trials'. Returns (chosen params, the search log)."""
-    log, best = [], (-1, None)
-    full = 1 + TUNE_REPLAYS
-    for i, c in enumerate(tune_candidates(approach, budget)):
+def tune_score(approach: str, params: dict, widths_cm=TUNE_WIDTHS_CM) -> int:
+    """A candidate's score: on each width, its recording through the master (operator seed
+    tuning_seed(.., 0)) counts 1 if the slave got over live, and its replay under tuning_seed(.., 1)
+    counts 1 if it succeeds (of 2 per width). Tuning seeds are disjoint from the trials'."""
+    n = 0
+    for w in widths_cm:
         ref, info = kinesthetic.record(OBSTACLE, approach, exp_recording.tuning_seed(OBSTACLE, approach, 0),
-                                       params=c, gap_m=width_cm / 100.0)
+                                       params=params, gap_m=w / 100.0)
         t, th = ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy()
-        n = int(info["live_success"])
-        for k in range(1, TUNE_REPLAYS + 1):
-            _, ok, _ = replay.replay_trial(OBSTACLE, replay.from_samples(t, th), replay.duration_s(t),
-                                           exp_recording.tuning_seed(OBSTACLE, approach, k), log=False,
-                                           model=sw.gap_model(width_cm / 100.0))
-            n += bool(ok)
+        _, ok, _ = replay.replay_trial(OBSTACLE, replay.from_samples(t, th), replay.duration_s(t),
+                                       exp_recording.tuning_seed(OBSTACLE, approach, 1), log=False,
+                                       model=sw.gap_model(w / 100.0))
+        n += int(info["live_success"]) + int(ok)
+    return n
+
+
+def tune(approach: str, budget: int = TUNE_BUDGET) -> tuple[dict, list]:
+    """Search the intent over TUNE_WIDTHS_CM (`tune_score`): the first candidate with a full score wins,
+    else the best (the first of equals). Returns (chosen params, the search log)."""
+    log, best = [], (-1, None)
+    for i, c in enumerate(tune_candidates(approach, budget)):
+        n = tune_score(approach, c)
         log.append({"i": i, "params": c, "score": n})
         if n > best[0]:
             best = (n, c)
-        if n == full:
+        if n == 2 * len(TUNE_WIDTHS_CM):
             break
     return best[1], log
 
@@ -140,7 +146,7 @@ def run(task: dict, out) -> dict:
         params = None
         if v == TUNED:
             params, search = tune(a)
-            meta.update({"params": params, "search": search, "tune_width_cm": TUNE_WIDTH_CM})
+            meta.update({"params": params, "search": search, "tune_widths_cm": list(TUNE_WIDTHS_CM)})
         recordings = {}
         for w in task["widths_cm"]:
             ref, info, attempts = exp_recording.record_until_up(OBSTACLE, a, gap_m=w / 100.0, params=params)
@@ -191,8 +197,8 @@ def recordings(root=None) -> pd.DataFrame:
 
 
 def search(approach: str, root=None) -> pd.DataFrame:
-    """The tuned variant's search on the TUNE_WIDTH_CM gap: one row per candidate tried, its numbers and
-    score (live success + successful replays, of 1 + TUNE_REPLAYS)."""
+    """The tuned variant's search: one row per candidate tried, its numbers and score (`tune_score`, of
+    2 per width of TUNE_WIDTHS_CM)."""
     folder = (paths.REPO if root is None else root) / "data" / NAME
     meta = logs.read_metadata(folder / f"{task_id(approach, TUNED)}.parquet")
     return pd.DataFrame([{"i": r["i"], **r["params"], "score": r["score"]} for r in meta["search"]])
@@ -207,7 +213,8 @@ def tuned_params(root=None) -> pd.DataFrame:
         if f.exists():
             meta = logs.read_metadata(f)
             beam = op.approach_params(OBSTACLE, a)
-            for src, p in (("beam", {k: beam[k] for k in meta["params"]}), (f"{meta['tune_width_cm']:g} cm gap", meta["params"])):
+            gaps = "+".join(f"{w:g}" for w in meta["tune_widths_cm"]) + " cm gaps"
+            for src, p in (("beam", {k: beam[k] for k in meta["params"]}), (gaps, meta["params"])):
                 rows.append({"approach": a, "tuned_on": src, **p, "candidates": len(meta["search"]),
                              "best_score": max(r["score"] for r in meta["search"])})
     return pd.DataFrame(rows)
@@ -241,7 +248,7 @@ def plot_gaps(root=None):
     df = load(root)
     fig, axes = plt.subplots(1, len(VARIANTS), figsize=(13, 3.4), sharey=True)
     titles = {REPLAYED: "beam recordings, replayed unchanged", RERECORDED: "beam intent, recorded anew on each gap",
-              TUNED: f"intent searched on {TUNE_WIDTH_CM} cm, recorded on each gap"}
+              TUNED: "intent searched on " + "/".join(f"{w:g}" for w in TUNE_WIDTHS_CM) + " cm, recorded on each gap"}
     for ax, v in zip(axes, VARIANTS):
         g = df[df.variant == v]
         for i, a in enumerate(kl.APPROACHES):
