@@ -76,6 +76,18 @@ def test_success_is_judged_from_the_physics(obstacle, x, z, want):
     assert ok is want, info
 
 
+@pytest.mark.parametrize("x,want", [(0.16, True), (0.05, False), (-0.2, False)])
+def test_success_over_a_gap_is_judged_at_its_far_edge(x, want):
+    """Over a 10 cm gap: wholly beyond the far edge; down in the trench; still on the near platform."""
+    s = replay.Slave("beam", model=sw.gap_model(0.10))
+    s.data.qpos[0], s.data.qpos[2] = x, sw.RADIUS_M + 0.005
+    s.mj.mj_forward(s.model, s.data)
+    for _ in range(40):
+        s.step_tick(np.zeros(16), log=False)
+    ok, info = s.judge()
+    assert ok is want, info
+
+
 def test_axial_turns_counts_turns_of_gravity_in_the_cross_section():
     import pandas as pd
 

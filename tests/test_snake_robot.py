@@ -83,3 +83,42 @@ def test_ledge_model_at_the_stock_height_is_the_committed_world():
 def test_ledge_model_refuses_heights_out_of_range(bad):
     with pytest.raises(ValueError, match="ledge height"):
         sw.ledge_model(bad)
+
+
+def _rest_over_gap(model, x_m):
+    """Set the straight snake down 1 cm above the platforms at x = x_m (m), along the trench, and let it
+    settle for 2 s; returns the lowest module centre (m)."""
+    d = mujoco.MjData(model)
+    d.qpos[0:3] = [x_m, -0.5, sr.RADIUS_M + 0.01]
+    d.qpos[3:7] = [np.cos(-np.pi / 4), 0, 0, np.sin(-np.pi / 4)]
+    for _ in range(400):
+        mujoco.mj_step(model, d)
+    return float(d.xpos[sw.Ids(model).bodies, 2].min())
+
+
+@pytest.mark.parametrize("width_m,falls", [(0.04, False), (0.10, True)])
+def test_a_straight_snake_bridges_a_narrow_gap_and_falls_into_a_wide_one(width_m, falls):
+    """The body is 5.1 cm across: along the trench it rests on both edges of a 4 cm gap, sinking a little
+    between them, and drops to the bottom of a 10 cm one."""
+    z = _rest_over_gap(sw.gap_model(width_m), width_m / 2)
+    if falls:
+        assert z == pytest.approx(-sw.GAP_DEPTH_M + sr.RADIUS_M, abs=2e-3)
+    else:
+        assert 0.0 < z < sr.RADIUS_M
+
+
+def test_a_snake_on_a_gap_world_platform_rests_at_floor_height():
+    z = _rest_over_gap(sw.gap_model(0.1), -0.2)
+    assert z == pytest.approx(sr.RADIUS_M, abs=2e-3)
+
+
+def test_far_face_is_the_beams_or_the_gaps_far_edge():
+    assert sw.far_face_x(sw.load_model("beam")) == sw.beam_far_face_x()
+    assert sw.far_face_x(sw.gap_model(0.12)) == pytest.approx(0.12, abs=1e-12)
+    assert sw.gap_width_m(sw.load_model("ledge")) is None
+
+
+@pytest.mark.parametrize("bad", [0.0, -0.05, float("nan"), 0.6])
+def test_gap_model_refuses_widths_out_of_range(bad):
+    with pytest.raises(ValueError, match="gap width"):
+        sw.gap_model(bad)

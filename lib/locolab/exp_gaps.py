@@ -171,11 +171,25 @@ registry.experiment(Experiment(
     notebook="03-reduced-trials"))
 
 
+def off_platforms(df: pd.DataFrame) -> pd.Series:
+    """Whether each trial's head ended beyond the platforms' extent: round the trench's end (|y| beyond
+    its half length) or off a platform's outer end (m, from the final qpos)."""
+    x, y = df["qpos_00"], df["qpos_01"]
+    return ((y.abs() > sw.BEAM_LENGTH_M / 2) | (x > df["width_cm"] / 100 + sw.PLATFORM_DEPTH_M)
+            | (x < sw.NEAR_FACE_X_M - sw.PLATFORM_DEPTH_M))
+
+
 def load(root=None) -> pd.DataFrame:
-    """Every trial, one row per (approach, variant, width, trial)."""
+    """Every trial, one row per (approach, variant, width, trial). success is the judge's (every module
+    beyond the far edge, as on the beam); crossed also wants no module in the trench: a few fast tuned
+    motions passed the far edge by going round the trench's end, or crossed and ran off the far
+    platform's end (off_platforms), and end below the platforms' top."""
     cols = ["approach", "variant", "width_cm", "trial", "seed", "success", "fell_in", "min_x_m", "max_x_m",
-            "duration_s"]
-    return pd.concat([logs.read_table(f, cols) for f in logs.experiment_files(NAME, root)], ignore_index=True)
+            "duration_s", "qpos_00", "qpos_01"]
+    df = pd.concat([logs.read_table(f, cols) for f in logs.experiment_files(NAME, root)], ignore_index=True)
+    df["off_platforms"] = off_platforms(df)
+    df["crossed"] = df.success & ~df.fell_in
+    return df
 
 
 def recordings(root=None) -> pd.DataFrame:
@@ -223,20 +237,28 @@ def tuned_params(root=None) -> pd.DataFrame:
 @registry.table("gaps", "beyond the kinesthetic paper: successes/trials of the beam approaches per gap "
                 "width", experiment=NAME)
 def gaps_table(root=None) -> pd.DataFrame:
-    """One row per approach and variant; a column per width (cm) holding successes/trials, the widest gap
-    crossed in at least 4 of 5 trials (cm, nan if none) and the trials that ended in the trench."""
+    """One row per approach and variant; a column per width (cm) holding crossed/trials (`load`); up_to_cm: every
+    gap up to this width (cm) crossed in at least 4 of 5 trials; widest_4of5_cm: the widest gap crossed
+    in at least 4 of 5 (nan if none); fell_in: the trials that ended in the trench; left_platforms: the
+    trials that passed the far edge but left the platforms (not counted as crossed)."""
     df = load(root)
     rows = []
     for (a, v), g in df.groupby(["approach", "variant"], sort=False):
         row = {"approach": a, "variant": v}
-        widest = np.nan
+        widest = up_to = np.nan
+        unbroken = True
         for w, gw in g.groupby("width_cm"):
-            k, n = int(gw.success.sum()), len(gw)
+            k, n = int(gw.crossed.sum()), len(gw)
             row[f"{w:g}cm"] = f"{k}/{n}"
             if k >= 0.8 * n:
                 widest = w
+                up_to = w if unbroken else up_to
+            else:
+                unbroken = False
+        row["up_to_cm"] = up_to
         row["widest_4of5_cm"] = widest
         row["fell_in"] = f"{int(g.fell_in.sum())}/{len(g)}"
+        row["left_platforms"] = int((g.success & g.fell_in).sum())
         rows.append(row)
     key = {"approach": {a: i for i, a in enumerate(kl.APPROACHES)}, "variant": {v: i for i, v in enumerate(VARIANTS)}}
     return pd.DataFrame(rows).sort_values(["approach", "variant"], key=lambda c: c.map(key[c.name]), ignore_index=True)
@@ -252,12 +274,12 @@ def plot_gaps(root=None):
     for ax, v in zip(axes, VARIANTS):
         g = df[df.variant == v]
         for i, a in enumerate(kl.APPROACHES):
-            ga = g[g.approach == a].groupby("width_cm").success.sum()
+            ga = g[g.approach == a].groupby("width_cm").crossed.sum()
             ax.plot(ga.index, ga.values, marker="o", ms=3, color=f"C{i}", label=a.replace("_", " "))
         ax.set_title(titles[v], fontsize=9)
         ax.set_xlabel("gap width (cm)")
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel(f"successes of {TRIALS}")
+    axes[0].set_ylabel(f"crossed, of {TRIALS}")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     return fig
@@ -273,7 +295,8 @@ def final_poses(approach: str, widths_cm, variant: str = REPLAYED, trial_k: int 
         r = full[(full.width_cm == w) & (full.trial == trial_k)].iloc[0]
         q = [r[c] for c in full.columns if c.startswith("qpos_")]
         ims += _render_many(OBSTACLE, [q], CAM[OBSTACLE], 360, 270, model=sw.gap_model(w / 100.0))
-        what = "success" if r["success"] else ("in the trench" if r["fell_in"] else "failure")
+        what = ("crossed" if not r["fell_in"] else "left the platforms") if r["success"] else \
+            ("in the trench" if r["fell_in"] else "short of the far edge")
         titles.append(f"{w:g} cm: {what}")
     if all(i is None for i in ims):
         return None

@@ -171,7 +171,7 @@ def gap_xml(width_m: float) -> str:
     fr = 'friction="0.6 0.005 0.0001"'
     return (header("snake_gap") + "\n<worldbody>\n"
             '<light pos="0 -1 3" dir="0 0.3 -1" directional="true"/>\n'
-            f'<geom name="trench" type="plane" pos="0 0 {-d}" size="6 6 0.1" material="grid" {fr}/>\n'
+            f'<geom name="trench" type="plane" pos="0 0 {-d}" size="6 6 0.1" rgba="0.3 0.3 0.33 1" {fr}/>\n'
             f'<geom name="floor" type="box" material="grid" pos="{NEAR_FACE_X_M - PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '
             f'size="{PLATFORM_DEPTH_M / 2} {half_len} {d / 2}" {fr}/>\n'
             f'<geom name="obstacle" type="box" material="wood" pos="{NEAR_FACE_X_M + width_m + PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '

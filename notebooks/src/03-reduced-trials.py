@@ -162,6 +162,98 @@ print(rec.pivot(index="height_in", columns="approach", values="live_success").to
 #   for trial. With 5 trials per cell, a count at a band's edge is a coarse estimate.
 
 # %% [markdown]
+# ## Beyond the paper: a gap
+# The paper's last section lists the obstacles to come: "Other obstacles we will investigate include those
+# commonly found in USAR scenarios, such as gaps, narrow conduits, pipe junctions, etc." Here is the first
+# of them. The gap is a trench across the snake's way, where the beam lay: two platforms with tops at floor
+# level, 2 to 20 cm apart and 30 cm deep, so a module that falls in stays in. The snake starts as it starts
+# before the beam, 3 cm from the near edge, and a run succeeds as a beam run does: every module ends up
+# beyond the far edge. `python -m locolab regenerate gaps` runs three variants of the beam's five
+# approaches, each with Table I's five beam trial seeds (the same start-pose, friction and servo variation):
+# - **replayed**: the beam recordings of notebook 01, unchanged;
+# - **re-recorded**: the scripted operator records again on every width, with the beam's intent numbers
+#   and recording seeds, now waiting for the tail past *this* gap's far edge;
+# - **tuned**: the intent searched anew over the gaps. The search space is the beam's intent family with
+#   higher lifts and wider swings: 20 candidates in a seeded order, the beam's own numbers first. Each
+#   candidate is recorded through the master on a 6, a 10 and a 14 cm gap and each recording replayed
+#   once, on tuning seeds that no trial uses: a score of 0 to 6. The first with a full score (else the
+#   best, the first of equals) is then recorded and replayed on every width, as for re-recorded. A first
+#   search, scored on the 14 cm gap alone (one recording and three replays), scored 0 for all 30
+#   candidates of every approach and so had nothing to choose by. Roll is not tuned: a rolling body is a
+#   wheel of the body's radius.
+#
+# A trial *crosses* when every module ends beyond the far edge and none is down in the trench. The first
+# half is the judge's (the beam's) success; the second excludes a few fast motions that passed the far
+# edge by leaving the platforms (`left_platforms`, below).
+
+# %%
+from locolab import exp_gaps as eg
+gt = tables.build("gaps")
+tables.save(gt, "gaps");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print("crossed/trials per gap width (cm); up_to_cm: every gap up to this one crossed in >= 4 of 5;")
+print("widest_4of5_cm: the widest crossed in >= 4 of 5; fell_in: trials that ended with a module in the")
+print("trench; left_platforms: past the far edge, but off the platforms (not crossed)")
+print(gt.to_string(index=False))
+
+# %%
+fig = eg.plot_gaps()
+figures.save(fig, "03-gaps");
+
+# %% [markdown]
+# The intents chosen on the gaps beside the beam's (`candidates`: how many the search tried;
+# `best_score`: the best score, of 6):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(eg.tuned_params().to_string(index=False))
+
+# %% [markdown]
+# Final poses of trial 1 of flop, the beam recording replayed over 10, 12 and 14 cm, and of pinch,
+# recorded anew, over 14 and 20 cm (trial 1 of pinch crosses every width):
+
+# %%
+fig = eg.final_poses("flop", [10, 12, 14])
+if fig is not None:
+    figures.save(fig, "03-gaps-flop");
+
+# %%
+fig = eg.final_poses("pinch", [14, 20], variant=eg.RERECORDED)
+if fig is not None:
+    figures.save(fig, "03-gaps-pinch");
+
+# %% [markdown]
+# What the gaps show ("crosses" means at least 4 of 5 trials):
+# - **The beam's motions carry over to narrow gaps, and they fall in.** Unchanged, the beam recordings
+#   cross every gap up to 10 cm (flop), 6 cm (head to tail, tail to head) or 2 cm (roll); pinch is uneven
+#   (3 to 4 of 5 from 2 to 12 cm). Wider, the failure is the trench: every failed flop trial ends with a
+#   module in it, and 40 of roll's 50 trials do. A module is 5.1 cm across: roll, a wheel of the body's
+#   radius, drops into the 4 cm gap already. The motions that keep part of the body on each side while
+#   the rest moves cross gaps about two diameters wide.
+# - **Recording again with the same intent changes little, except for pinch.** Flop, head to tail, tail
+#   to head and roll cross the same widths as their beam recordings. Pinch recorded anew crosses 12 cm in
+#   5 of 5 and 14 to 20 cm in 2 to 3 of 5, the only approach that gets over anything wider than 12 cm
+#   without leaving the platforms.
+# - **A small search finds wider swings for two approaches, and shows how noisy it is.** The best
+#   candidates scored only 2 or 3 of 6. For head to tail and tail to head
+#   the search chose a wider sideways swing (yaw amplitude 1.0 and 1.2 rad against the beam's 0.7). That
+#   swing crosses every gap up to 10 cm, where their beam intents stop at 6 cm. For flop it chose worse
+#   numbers than the beam's (it crosses up to 4 cm, against 10). The beam's flop scored 0 of 6 on the
+#   tuning seeds, yet crosses 10 cm in 5 of 5 trials: one recording and one replay per width are too few
+#   to rank candidates. Pinch kept its beam numbers, since no candidate scored higher.
+# - **Left the platforms.** Tail to head's tuned swing travels fast: 8 of its trials pass the far edge by
+#   leaving the platforms. At 18 and 20 cm it goes round the end of the 20 m trench; at 12 cm it crosses
+#   and then runs off the far platform 6 m further on. The table does not count these as crossings. But
+#   the judge that the operator and the search use takes them for successes: at 18 and 20 cm the
+#   operator stopped after one recording, and the search scores may include such runs. A judge that also wants the snake on
+#   the far platform, and a longer world, would close this.
+# - So up to about 10 cm, two body diameters, the beam's approaches transfer to a gap, and their intent
+#   family, searched, crosses there. Beyond 12 cm nothing in this family crosses reliably on the trial
+#   seeds. Wider gaps need another motion, not another setting of these.
+
+# %% [markdown]
 # ## Beyond the paper: how far from the start pose does a recording still climb?
 # The paper's future work (Sec. VI) is to optimise the reduced trajectories "to improve robustness …
 # (especially with respect to initial position relative to the obstacle)". Before one optimises, one
@@ -285,6 +377,10 @@ figures.save(fig, "03-robust-lift");
 # outcome jumps from one gap to the next), and ledge pinch climbs from every start pose tried. One
 # optimised number, the lift scale searched on tuning seeds, makes ledge flop climb from 49 of 70 start
 # poses × trials instead of 21; for the other two ledge throws the recording's own scale is the best.
+# Over a gap, the paper's first obstacle of future work: the beam's approaches cross gaps up to 6 to 10 cm
+# (flop 10, head to tail and tail to head 6, roll 2); recorded anew, pinch crosses 12 cm and sometimes
+# 20; a small search widens head to tail's and tail to head's swing and brings them to 10 cm, and
+# nothing crosses 14 cm or more reliably.
 #
 # ## What differs from the paper, and why
 # - Our recordings come from a simulated operator on a simulated master (notebook 01), so their "noise" is
