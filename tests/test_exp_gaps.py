@@ -28,10 +28,9 @@ def test_every_task_covers_every_width_and_trial():
     assert set(df.variant) == set(eg.VARIANTS)
     # a success has every module past the far edge; a trial in the trench is never one
     assert (df[df.success].min_x_m > df[df.success].width_cm / 100).all()
-    # a success with a module below the platforms' top is a snake that left them (round the trench's end,
-    # or off the far platform's end), and it is not counted as crossed
-    assert (df[df.success & df.fell_in].off_platforms).all()
-    assert not df[~df.success | df.fell_in].crossed.any()
+    assert not (df.success & df.fell_in).any()
+    # the world is larger than any motion travels: nobody reached the far side round the trench's end
+    assert not df.off_platforms.any()
 
 
 def test_operator_over_a_gap_waits_for_the_tail_past_its_far_edge():
@@ -55,13 +54,35 @@ def test_fell_in_reads_the_modules_heights():
     assert eg.fell_in(m, q)
 
 
+def test_a_snake_past_the_far_edge_but_down_in_the_trench_is_no_success():
+    """The judge wants the far platform: every module beyond the far edge and none below its top."""
+    from locolab import replay
+    s = replay.Slave("beam", model=sw.gap_model(0.1))
+    s.mj.mj_forward(s.model, s.data)
+    lo, _ = sw.snake_extent_x(s.model, s.data, s.ids)
+    s.data.qpos[0] += 0.12 - lo                   # the start pose moved on, its tail 2 cm past the far edge
+    s.mj.mj_forward(s.model, s.data)
+    assert s.judge()[0]
+    s.data.qpos[2] -= 0.2                         # the same pose 20 cm lower: below the platforms' top
+    s.mj.mj_forward(s.model, s.data)
+    assert sw.snake_extent_x(s.model, s.data, s.ids)[0] > 0.1 and not s.judge()[0]
+
+
+def test_the_gap_world_is_larger_than_a_recording_travels():
+    """Platforms wider than 0.1 m/s for 180 s each way: the far side is reached only across the trench."""
+    m = sw.gap_model(0.2)
+    ids = sw.Ids(m)
+    for g in (ids.floor, ids.obstacle):
+        assert 2 * m.geom_size[g][0] >= 0.1 * 180 and m.geom_size[g][1] >= 0.1 * 180
+
+
 def test_table_counts_widest_gap_and_trench_on_hand_made_rows(monkeypatch):
     rows = [{"approach": "pinch", "variant": eg.REPLAYED, "width_cm": w, "trial": k, "success": ok, "fell_in": not ok,
-             "crossed": ok}
+             "off_platforms": False}
             for w, wins in ((2.0, 5), (4.0, 4), (6.0, 2), (8.0, 4)) for k, ok in
             zip(range(1, 6), [True] * wins + [False] * (5 - wins))]
-    rows += [{"approach": "flop", "variant": eg.RERECORDED, "width_cm": 2.0, "trial": k, "success": k == 1,
-              "fell_in": k == 1, "crossed": False} for k in range(1, 6)]    # trial 1 left the platforms
+    rows += [{"approach": "flop", "variant": eg.RERECORDED, "width_cm": 2.0, "trial": k, "success": False,
+              "fell_in": k == 1, "off_platforms": k == 1} for k in range(1, 6)]    # trial 1 left the platforms
     monkeypatch.setattr(eg, "load", lambda root=None: pd.DataFrame(rows))
     t = eg.gaps_table()
     assert list(t.approach) == ["flop", "pinch"]           # the paper's approach order

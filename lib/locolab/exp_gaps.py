@@ -4,8 +4,8 @@ The kinesthetic paper's closing section: "Other obstacles we will investigate in
 found in USAR scenarios, such as gaps, narrow conduits, pipe junctions, etc." Here the obstacle is a
 trench (`snake_worlds.gap_model`): two platforms, tops at floor level, WIDTHS_CM apart, GAP_DEPTH_M
 deep, lying where the beam lay, across the snake's way; the snake starts as before the beam. A run
-succeeds as a beam run does, once every module is beyond the far edge; a module that falls in stays in
-(the trench is six body diameters deep).
+succeeds as a beam run does, once every module is beyond the far edge, with none down in the trench; a
+module that falls in stays in (the trench is six body diameters deep).
 
 Three variants; the first two as in ledge-heights:
 - replayed: each beam recording of notebook 01, unchanged, over every width, with Table I's five beam
@@ -45,12 +45,15 @@ VARIANTS = (REPLAYED, RERECORDED, TUNED)
 # the tuned variant: an intent searched over a range of gaps
 TUNE_WIDTHS_CM = (6, 10, 14)         # from where the beam intents cross to beyond where any does
 TUNE_BUDGET = 20
+TUNE_REPLAYS = 2                     # replays per width of each candidate's recording
 # the beam's search space (operator_tuning.GRID) with higher lifts and wider swings
 TUNE_GRID = {"f_hz": (0.15, 0.2, 0.3), "amp_pitch": (0.5, 0.7, 0.9), "amp_yaw": (0.7, 1.0, 1.2),
              "k": (0.6, 0.8, 1.0), "phi": (math.pi / 2, -math.pi / 2)}
 TUNE_FLOP_GRID = {"lift": (0.8, 1.1, 1.4), "swing": (0.6, -0.6)}
 # (a first search, scored on one 14 cm gap alone with a recording and 3 replays, scored 0 of 4 on all
-# 30 candidates of every approach: no signal to search on)
+# 30 candidates of every approach: no signal to search on; a second, which scored one recording's live
+# outcome and one replay per width without the person's retries, scored the beam's flop numbers 0 of 6
+# though they cross 10 cm in 5 of 5 trials: the score now follows the trials' own path)
 
 
 def tune_candidates(approach: str, n: int) -> list[dict]:
@@ -65,20 +68,26 @@ def tune_candidates(approach: str, n: int) -> list[dict]:
     return ([first] + rest)[:n]
 
 
-def tune_score(approach: str, params: dict, widths_cm=TUNE_WIDTHS_CM) -> int:
-    """A candidate's score: on each width, its recording through the master (operator seed
-    tuning_seed(.., 0)) counts 1 if the slave got over live, and its replay under tuning_seed(.., 1)
-    counts 1 if it succeeds (of 2 per width). Tuning seeds are disjoint from the trials'."""
-    n = 0
+def tune_score(approach: str, params: dict, widths_cm=TUNE_WIDTHS_CM) -> tuple[int, list]:
+    """A candidate's score, as the variant will use it: on each width, the operator records as for a
+    trial (`record_until_up`, again while the slave did not get over live) from tuning seed 0, and that
+    recording is replayed under tuning seeds 1 and TUNE_REPLAYS; the score counts the replays that
+    succeed (of TUNE_REPLAYS per width). Tuning seeds are disjoint from the trials'. Returns (score, one
+    dict per width)."""
+    n, per_width = 0, []
     for w in widths_cm:
-        ref, info = kinesthetic.record(OBSTACLE, approach, exp_recording.tuning_seed(OBSTACLE, approach, 0),
-                                       params=params, gap_m=w / 100.0)
+        ref, _, attempts = exp_recording.record_until_up(
+            OBSTACLE, approach, seed=exp_recording.tuning_seed(OBSTACLE, approach, 0), params=params,
+            gap_m=w / 100.0)
         t, th = ref["time_s"].to_numpy(), ref[kl.JOINT_COLS].to_numpy()
-        _, ok, _ = replay.replay_trial(OBSTACLE, replay.from_samples(t, th), replay.duration_s(t),
-                                       exp_recording.tuning_seed(OBSTACLE, approach, 1), log=False,
-                                       model=sw.gap_model(w / 100.0))
-        n += int(info["live_success"]) + int(ok)
-    return n
+        fn, dur = replay.from_samples(t, th), replay.duration_s(t)
+        oks = [bool(replay.replay_trial(OBSTACLE, fn, dur, exp_recording.tuning_seed(OBSTACLE, approach, k),
+                                        log=False, model=sw.gap_model(w / 100.0))[1])
+               for k in range(1, TUNE_REPLAYS + 1)]
+        n += sum(oks)
+        per_width.append({"width_cm": w, "recordings": len(attempts),
+                          "live_success": attempts[-1]["live_success"], "replays_ok": sum(oks)})
+    return n, per_width
 
 
 def tune(approach: str, budget: int = TUNE_BUDGET) -> tuple[dict, list]:
@@ -86,11 +95,11 @@ def tune(approach: str, budget: int = TUNE_BUDGET) -> tuple[dict, list]:
     else the best (the first of equals). Returns (chosen params, the search log)."""
     log, best = [], (-1, None)
     for i, c in enumerate(tune_candidates(approach, budget)):
-        n = tune_score(approach, c)
-        log.append({"i": i, "params": c, "score": n})
+        n, per_width = tune_score(approach, c)
+        log.append({"i": i, "params": c, "score": n, "widths": per_width})
         if n > best[0]:
             best = (n, c)
-        if n == 2 * len(TUNE_WIDTHS_CM):
+        if n == TUNE_REPLAYS * len(TUNE_WIDTHS_CM):
             break
     return best[1], log
 
@@ -110,14 +119,12 @@ def tasks(quick: bool) -> list[dict]:
 
 
 def fell_in(model, qpos) -> bool:
-    """Whether some module's centre lies below the platforms' top by more than a body radius: it is
-    down in the trench."""
+    """Whether the final pose qpos has a module down in the trench (`snake_worlds.fallen_in`)."""
     import mujoco
-    from .snake_robot import RADIUS_M
     d = mujoco.MjData(model)
     d.qpos[:] = qpos
     mujoco.mj_kinematics(model, d)
-    return bool(d.xpos[sw.Ids(model).bodies, 2].min() < -RADIUS_M)
+    return sw.fallen_in(model, d, sw.Ids(model))
 
 
 def trial(approach: str, variant: str, width_cm: float, k: int, reference) -> dict:
@@ -173,22 +180,21 @@ registry.experiment(Experiment(
 
 def off_platforms(df: pd.DataFrame) -> pd.Series:
     """Whether each trial's head ended beyond the platforms' extent: round the trench's end (|y| beyond
-    its half length) or off a platform's outer end (m, from the final qpos)."""
+    its half length) or off a platform's outer end (m, from the final qpos). The world is made larger
+    than any motion travels (sw.GAP_LENGTH_M, sw.PLATFORM_DEPTH_M): the table reports this as a check."""
     x, y = df["qpos_00"], df["qpos_01"]
-    return ((y.abs() > sw.BEAM_LENGTH_M / 2) | (x > df["width_cm"] / 100 + sw.PLATFORM_DEPTH_M)
+    return ((y.abs() > sw.GAP_LENGTH_M / 2) | (x > df["width_cm"] / 100 + sw.PLATFORM_DEPTH_M)
             | (x < sw.NEAR_FACE_X_M - sw.PLATFORM_DEPTH_M))
 
 
 def load(root=None) -> pd.DataFrame:
-    """Every trial, one row per (approach, variant, width, trial). success is the judge's (every module
-    beyond the far edge, as on the beam); crossed also wants no module in the trench: a few fast tuned
-    motions passed the far edge by going round the trench's end, or crossed and ran off the far
-    platform's end (off_platforms), and end below the platforms' top."""
+    """Every trial, one row per (approach, variant, width, trial). success is the judge's: every module
+    beyond the far edge, as on the beam, and none down in the trench; off_platforms: the head ended
+    beyond the platforms' extent."""
     cols = ["approach", "variant", "width_cm", "trial", "seed", "success", "fell_in", "min_x_m", "max_x_m",
             "duration_s", "qpos_00", "qpos_01"]
     df = pd.concat([logs.read_table(f, cols) for f in logs.experiment_files(NAME, root)], ignore_index=True)
     df["off_platforms"] = off_platforms(df)
-    df["crossed"] = df.success & ~df.fell_in
     return df
 
 
@@ -212,7 +218,7 @@ def recordings(root=None) -> pd.DataFrame:
 
 def search(approach: str, root=None) -> pd.DataFrame:
     """The tuned variant's search: one row per candidate tried, its numbers and score (`tune_score`, of
-    2 per width of TUNE_WIDTHS_CM)."""
+    TUNE_REPLAYS per width of TUNE_WIDTHS_CM)."""
     folder = (paths.REPO if root is None else root) / "data" / NAME
     meta = logs.read_metadata(folder / f"{task_id(approach, TUNED)}.parquet")
     return pd.DataFrame([{"i": r["i"], **r["params"], "score": r["score"]} for r in meta["search"]])
@@ -237,10 +243,10 @@ def tuned_params(root=None) -> pd.DataFrame:
 @registry.table("gaps", "beyond the kinesthetic paper: successes/trials of the beam approaches per gap "
                 "width", experiment=NAME)
 def gaps_table(root=None) -> pd.DataFrame:
-    """One row per approach and variant; a column per width (cm) holding crossed/trials (`load`); up_to_cm: every
+    """One row per approach and variant; a column per width (cm) holding successes/trials (`load`); up_to_cm: every
     gap up to this width (cm) crossed in at least 4 of 5 trials; widest_4of5_cm: the widest gap crossed
     in at least 4 of 5 (nan if none); fell_in: the trials that ended in the trench; left_platforms: the
-    trials that passed the far edge but left the platforms (not counted as crossed)."""
+    trials whose head ended off the platforms (`off_platforms`; 0 unless a motion outran the world)."""
     df = load(root)
     rows = []
     for (a, v), g in df.groupby(["approach", "variant"], sort=False):
@@ -248,7 +254,7 @@ def gaps_table(root=None) -> pd.DataFrame:
         widest = up_to = np.nan
         unbroken = True
         for w, gw in g.groupby("width_cm"):
-            k, n = int(gw.crossed.sum()), len(gw)
+            k, n = int(gw.success.sum()), len(gw)
             row[f"{w:g}cm"] = f"{k}/{n}"
             if k >= 0.8 * n:
                 widest = w
@@ -258,7 +264,7 @@ def gaps_table(root=None) -> pd.DataFrame:
         row["up_to_cm"] = up_to
         row["widest_4of5_cm"] = widest
         row["fell_in"] = f"{int(g.fell_in.sum())}/{len(g)}"
-        row["left_platforms"] = int((g.success & g.fell_in).sum())
+        row["left_platforms"] = int(g.off_platforms.sum())
         rows.append(row)
     key = {"approach": {a: i for i, a in enumerate(kl.APPROACHES)}, "variant": {v: i for i, v in enumerate(VARIANTS)}}
     return pd.DataFrame(rows).sort_values(["approach", "variant"], key=lambda c: c.map(key[c.name]), ignore_index=True)
@@ -274,7 +280,7 @@ def plot_gaps(root=None):
     for ax, v in zip(axes, VARIANTS):
         g = df[df.variant == v]
         for i, a in enumerate(kl.APPROACHES):
-            ga = g[g.approach == a].groupby("width_cm").crossed.sum()
+            ga = g[g.approach == a].groupby("width_cm").success.sum()
             ax.plot(ga.index, ga.values, marker="o", ms=3, color=f"C{i}", label=a.replace("_", " "))
         ax.set_title(titles[v], fontsize=9)
         ax.set_xlabel("gap width (cm)")
@@ -295,8 +301,7 @@ def final_poses(approach: str, widths_cm, variant: str = REPLAYED, trial_k: int 
         r = full[(full.width_cm == w) & (full.trial == trial_k)].iloc[0]
         q = [r[c] for c in full.columns if c.startswith("qpos_")]
         ims += _render_many(OBSTACLE, [q], CAM[OBSTACLE], 360, 270, model=sw.gap_model(w / 100.0))
-        what = ("crossed" if not r["fell_in"] else "left the platforms") if r["success"] else \
-            ("in the trench" if r["fell_in"] else "short of the far edge")
+        what = "crossed" if r["success"] else ("in the trench" if r["fell_in"] else "short of the far edge")
         titles.append(f"{w:g} cm: {what}")
     if all(i is None for i in ims):
         return None

@@ -53,11 +53,11 @@ def _r(x, nd=5):
     return [round(float(v), nd) for v in np.ravel(x)]
 
 
-def record_until_up(obstacle: str, approach: str, **record_kw):
-    """Record as a person does: again (up to MAX_ATTEMPTS times, seeds _seed, +51, +52) while the slave
-    did not get over during the recording. Returns (reference, info, attempts) of the last recording;
-    record_kw go to kinesthetic.record."""
-    seed = _seed(obstacle, approach)
+def record_until_up(obstacle: str, approach: str, seed: int | None = None, **record_kw):
+    """Record as a person does: again (up to MAX_ATTEMPTS times, seeds seed, +51, +52; seed defaults to
+    _seed) while the slave did not get over during the recording. Returns (reference, info, attempts) of
+    the last recording; record_kw go to kinesthetic.record."""
+    seed = _seed(obstacle, approach) if seed is None else seed
     attempts = []
     for n in range(MAX_ATTEMPTS):
         rec_seed = seed if n == 0 else seed + 50 + n

@@ -184,7 +184,8 @@ class Slave:
         unstable = int(self.data.warning[self.mj.mjtWarning.mjWARN_BADQACC].number) > 0
         info = {"min_x_m": lo, "max_x_m": hi, "touch_floor": floor, "touch_obstacle": obst, "unstable": unstable}
         if self.obstacle == "beam":
-            ok = lo > sw.far_face_x(self.model)       # the beam's far face (or a gap's far edge)
+            # the beam's far face (or a gap's far edge, on the far platform, none in the trench)
+            ok = lo > sw.far_face_x(self.model) and not sw.fallen_in(self.model, self.data, self.ids)
         else:
             info["floor_in_last_s"] = self.floor_in_window
             ok = (not self.floor_in_window) and self.obst_in_window

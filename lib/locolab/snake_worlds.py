@@ -157,21 +157,27 @@ def beam_far_face_x() -> float:
 # A gap (beyond the paper, whose future work names gaps among the USAR obstacles to come): a trench
 # across +x, from the near face (x = 0) to x = width, between two platforms whose tops are at z = 0.
 # The snake starts where it starts before the beam; a run succeeds as on the beam, once every module is
-# beyond the far edge (x = width). The trench is GAP_DEPTH_M deep: a module that falls in stays in.
+# beyond the far edge (x = width), and none is down in the trench or off the world (`fallen_in`). The
+# trench is GAP_DEPTH_M deep: a module that falls in stays in.
 GAP_DEPTH_M = 0.3
 MAX_GAP_M = 0.5
-PLATFORM_DEPTH_M = 6.0    # each platform, along x: longer than a snake travels in a recording (3.6 m in 180 s)
+# The platforms' extent, m: farther than the fastest motion found (a tuned tail to head that travels
+# sideways at ~0.09 m/s went 11 m along the trench in 116 s, and 10 m along +x in 127 s), so that a
+# snake can reach the far platform only by crossing the trench, never round its end
+PLATFORM_DEPTH_M = 24.0   # each platform, along x
+GAP_LENGTH_M = 60.0       # the trench and both platforms, along y
 
 
 def gap_xml(width_m: float) -> str:
     """The gap world: the snake on the near platform, a trench width_m (m) wide, the far platform
     (geom 'obstacle'), the trench's bottom (geom 'trench'); the width is in the model's custom
     numeric 'gap_width_m'."""
-    d, half_len = GAP_DEPTH_M, BEAM_LENGTH_M / 2
+    d, half_len = GAP_DEPTH_M, GAP_LENGTH_M / 2
     fr = 'friction="0.6 0.005 0.0001"'
     return (header("snake_gap") + "\n<worldbody>\n"
             '<light pos="0 -1 3" dir="0 0.3 -1" directional="true"/>\n'
-            f'<geom name="trench" type="plane" pos="0 0 {-d}" size="6 6 0.1" rgba="0.3 0.3 0.33 1" {fr}/>\n'
+            f'<geom name="trench" type="plane" pos="{width_m / 2} 0 {-d}" size="{width_m / 2} {half_len} 0.1" '
+            f'rgba="0.3 0.3 0.33 1" {fr}/>\n'
             f'<geom name="floor" type="box" material="grid" pos="{NEAR_FACE_X_M - PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '
             f'size="{PLATFORM_DEPTH_M / 2} {half_len} {d / 2}" {fr}/>\n'
             f'<geom name="obstacle" type="box" material="wood" pos="{NEAR_FACE_X_M + width_m + PLATFORM_DEPTH_M / 2} 0 {-d / 2}" '
@@ -197,6 +203,12 @@ def gap_width_m(model) -> float | None:
     import mujoco
     i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "gap_width_m")
     return None if i < 0 else float(model.numeric_data[model.numeric_adr[i]])
+
+
+def fallen_in(model, data, ids: Ids) -> bool:
+    """Whether, in a gap world, some module's centre is below the platforms' top by more than a body
+    radius: down in the trench (or off the world's edge). False in any other world."""
+    return gap_width_m(model) is not None and bool(data.xpos[ids.bodies, 2].min() < -RADIUS_M)
 
 
 def far_face_x(model) -> float:
