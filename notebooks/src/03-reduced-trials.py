@@ -175,16 +175,20 @@ print(rec.pivot(index="height_in", columns="approach", values="live_success").to
 #   and recording seeds, now waiting for the tail past *this* gap's far edge;
 # - **tuned**: the intent searched anew over the gaps. The search space is the beam's intent family with
 #   higher lifts and wider swings: 20 candidates in a seeded order, the beam's own numbers first. Each
-#   candidate is recorded through the master on a 6, a 10 and a 14 cm gap and each recording replayed
-#   once, on tuning seeds that no trial uses: a score of 0 to 6. The first with a full score (else the
-#   best, the first of equals) is then recorded and replayed on every width, as for re-recorded. A first
-#   search, scored on the 14 cm gap alone (one recording and three replays), scored 0 for all 30
-#   candidates of every approach and so had nothing to choose by. Roll is not tuned: a rolling body is a
-#   wheel of the body's radius.
+#   candidate goes the trials' own way on a 6, a 10 and a 14 cm gap: the operator records it through the
+#   master (again, up to three times, while the slave did not get over live), and that recording is
+#   replayed twice, on tuning seeds that no trial uses: a score of 0 to 6. The first with a full score
+#   (else the best, the first of equals) is then recorded and replayed on every width, as for
+#   re-recorded. Two earlier searches were dropped: one scored on the 14 cm gap alone scored 0 for all 30
+#   candidates of every approach, and one that scored a single recording's live outcome and one replay,
+#   without the retries, scored the beam's flop numbers 0 of 6 though they cross 10 cm in 5 of 5 trials.
+#   Roll is not tuned: a rolling body is a wheel of the body's radius.
 #
-# A trial *crosses* when every module ends beyond the far edge and none is down in the trench. The first
-# half is the judge's (the beam's) success; the second excludes a few fast motions that passed the far
-# edge by leaving the platforms (`left_platforms`, below).
+# A trial succeeds when every module ends beyond the far edge and none is down in the trench. The world is
+# larger than any motion travels: the platforms reach 24 m either side and the trench is 60 m long, so
+# that the far side can be reached only across the gap. An earlier world, 20 m long with 6 m platforms,
+# let a fast tuned tail to head travel 11 m sideways round the trench's end; `left_platforms` below
+# checks that no trial leaves the platforms now.
 
 # %%
 from locolab import exp_gaps as eg
@@ -193,9 +197,9 @@ tables.save(gt, "gaps");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-print("crossed/trials per gap width (cm); up_to_cm: every gap up to this one crossed in >= 4 of 5;")
+print("successes/trials per gap width (cm); up_to_cm: every gap up to this one crossed in >= 4 of 5;")
 print("widest_4of5_cm: the widest crossed in >= 4 of 5; fell_in: trials that ended with a module in the")
-print("trench; left_platforms: past the far edge, but off the platforms (not crossed)")
+print("trench; left_platforms: trials whose head ended off the platforms")
 print(gt.to_string(index=False))
 
 # %%
@@ -234,21 +238,17 @@ if fig is not None:
 #   the rest moves cross gaps about two diameters wide.
 # - **Recording again with the same intent changes little, except for pinch.** Flop, head to tail, tail
 #   to head and roll cross the same widths as their beam recordings. Pinch recorded anew crosses 12 cm in
-#   5 of 5 and 14 to 20 cm in 2 to 3 of 5, the only approach that gets over anything wider than 12 cm
-#   without leaving the platforms.
+#   5 of 5 and 14 to 20 cm in 2 to 3 of 5 (10 cm in 3 of 5), the only approach that gets over anything
+#   wider than 12 cm.
 # - **A small search finds wider swings for two approaches, and shows how noisy it is.** The best
-#   candidates scored only 2 or 3 of 6. For head to tail and tail to head
-#   the search chose a wider sideways swing (yaw amplitude 1.0 and 1.2 rad against the beam's 0.7). That
-#   swing crosses every gap up to 10 cm, where their beam intents stop at 6 cm. For flop it chose worse
-#   numbers than the beam's (it crosses up to 4 cm, against 10). The beam's flop scored 0 of 6 on the
-#   tuning seeds, yet crosses 10 cm in 5 of 5 trials: one recording and one replay per width are too few
-#   to rank candidates. Pinch kept its beam numbers, since no candidate scored higher.
-# - **Left the platforms.** Tail to head's tuned swing travels fast: 8 of its trials pass the far edge by
-#   leaving the platforms. At 18 and 20 cm it goes round the end of the 20 m trench; at 12 cm it crosses
-#   and then runs off the far platform 6 m further on. The table does not count these as crossings. But
-#   the judge that the operator and the search use takes them for successes: at 18 and 20 cm the
-#   operator stopped after one recording, and the search scores may include such runs. A judge that also wants the snake on
-#   the far platform, and a longer world, would close this.
+#   candidates scored 2 to 5 of 6. For head to tail and tail to head the search chose a wider sideways
+#   swing (yaw amplitude 1.0 and 1.2 rad against the beam's 0.7); that swing crosses every gap up to 10
+#   cm, where their beam intents stop at 6 cm. Tail to head's swing is also a fast sideways gait: over the
+#   wide gaps it travels up to 13 m along the trench before its recording ends, which is why the world is
+#   60 m long. For flop the search chose worse numbers than the beam's (2 of 6 against 1 of 6 on the
+#   tuning seeds; on the trial seeds it crosses up to 4 cm, against 10): six replays, from three
+#   recordings, are still too few to rank candidates whose outcome turns on the operator's recording.
+#   Pinch kept its beam numbers (5 of 6, the best).
 # - So up to about 10 cm, two body diameters, the beam's approaches transfer to a gap, and their intent
 #   family, searched, crosses there. Beyond 12 cm nothing in this family crosses reliably on the trial
 #   seeds. Wider gaps need another motion, not another setting of these.
