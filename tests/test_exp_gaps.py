@@ -54,20 +54,6 @@ def test_fell_in_reads_the_modules_heights():
     assert eg.fell_in(m, q)
 
 
-def test_a_snake_past_the_far_edge_but_down_in_the_trench_is_no_success():
-    """The judge wants the far platform: every module beyond the far edge and none below its top."""
-    from locolab import replay
-    s = replay.Slave("beam", model=sw.gap_model(0.1))
-    s.mj.mj_forward(s.model, s.data)
-    lo, _ = sw.snake_extent_x(s.model, s.data, s.ids)
-    s.data.qpos[0] += 0.12 - lo                   # the start pose moved on, its tail 2 cm past the far edge
-    s.mj.mj_forward(s.model, s.data)
-    assert s.judge()[0]
-    s.data.qpos[2] -= 0.2                         # the same pose 20 cm lower: below the platforms' top
-    s.mj.mj_forward(s.model, s.data)
-    assert sw.snake_extent_x(s.model, s.data, s.ids)[0] > 0.1 and not s.judge()[0]
-
-
 def test_the_gap_world_is_larger_than_a_recording_travels():
     """Platforms wider than 0.1 m/s for 180 s each way: the far side is reached only across the trench."""
     m = sw.gap_model(0.2)

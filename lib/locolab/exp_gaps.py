@@ -178,6 +178,16 @@ registry.experiment(Experiment(
     notebook="03-reduced-trials"))
 
 
+def _folder(root=None):
+    return (paths.REPO if root is None else root) / "data" / NAME
+
+
+def _in_order(df: pd.DataFrame, by: list[str]) -> pd.DataFrame:
+    """df sorted by the columns by, approaches and variants in the paper's (and VARIANTS') order."""
+    key = {"approach": {a: i for i, a in enumerate(kl.APPROACHES)}, "variant": {v: i for i, v in enumerate(VARIANTS)}}
+    return df.sort_values(by, key=lambda c: c.map(key[c.name]) if c.name in key else c, ignore_index=True)
+
+
 def off_platforms(df: pd.DataFrame) -> pd.Series:
     """Whether each trial's head ended beyond the platforms' extent: round the trench's end (|y| beyond
     its half length) or off a platform's outer end (m, from the final qpos). The world is made larger
@@ -201,9 +211,8 @@ def load(root=None) -> pd.DataFrame:
 def recordings(root=None) -> pd.DataFrame:
     """The recordings made over the gaps (re-recorded and tuned): one row per approach, variant and width, with the number of recordings the operator
     needed, whether the last one got the slave over live, and its duration (s)."""
-    folder = (paths.REPO if root is None else root) / "data" / NAME
     rows = []
-    for f in sorted(folder.glob("*.parquet")):
+    for f in logs.experiment_files(NAME, root):
         meta = logs.read_metadata(f)
         if "recordings" not in meta:
             continue
@@ -211,22 +220,20 @@ def recordings(root=None) -> pd.DataFrame:
         for w, r in meta["recordings"].items():
             rows.append({"approach": a, "variant": meta["variant"], "width_cm": float(w), "recordings": len(r["attempts"]),
                          "live_success": bool(r["attempts"][-1]["live_success"]), "duration_s": r["duration_s"]})
-    key = {"approach": {a: i for i, a in enumerate(kl.APPROACHES)}, "variant": {v: i for i, v in enumerate(VARIANTS)}}
-    return pd.DataFrame(rows).sort_values(["approach", "variant", "width_cm"],
-                                          key=lambda c: c.map(key[c.name]) if c.name in key else c, ignore_index=True)
+    return _in_order(pd.DataFrame(rows), ["approach", "variant", "width_cm"])
 
 
 def search(approach: str, root=None) -> pd.DataFrame:
     """The tuned variant's search: one row per candidate tried, its numbers and score (`tune_score`, of
     TUNE_REPLAYS per width of TUNE_WIDTHS_CM)."""
-    folder = (paths.REPO if root is None else root) / "data" / NAME
+    folder = _folder(root)
     meta = logs.read_metadata(folder / f"{task_id(approach, TUNED)}.parquet")
     return pd.DataFrame([{"i": r["i"], **r["params"], "score": r["score"]} for r in meta["search"]])
 
 
 def tuned_params(root=None) -> pd.DataFrame:
     """The intent numbers chosen on the gap beside the beam's own, one row per tuned approach."""
-    folder = (paths.REPO if root is None else root) / "data" / NAME
+    folder = _folder(root)
     rows = []
     for a in kl.APPROACHES:
         f = folder / f"{task_id(a, TUNED)}.parquet"
@@ -266,8 +273,7 @@ def gaps_table(root=None) -> pd.DataFrame:
         row["fell_in"] = f"{int(g.fell_in.sum())}/{len(g)}"
         row["left_platforms"] = int(g.off_platforms.sum())
         rows.append(row)
-    key = {"approach": {a: i for i, a in enumerate(kl.APPROACHES)}, "variant": {v: i for i, v in enumerate(VARIANTS)}}
-    return pd.DataFrame(rows).sort_values(["approach", "variant"], key=lambda c: c.map(key[c.name]), ignore_index=True)
+    return _in_order(pd.DataFrame(rows), ["approach", "variant"])
 
 
 def plot_gaps(root=None):
@@ -294,7 +300,7 @@ def plot_gaps(root=None):
 def final_poses(approach: str, widths_cm, variant: str = REPLAYED, trial_k: int = 1, root=None):
     """Renders of the final pose of one trial over each of several gap widths (None without GL)."""
     from .recording_figures import CAM, _grid, _render_many
-    folder = (paths.REPO if root is None else root) / "data" / NAME
+    folder = _folder(root)
     full = logs.read_table(folder / f"{task_id(approach, variant)}.parquet")
     ims, titles = [], []
     for w in widths_cm:
