@@ -119,6 +119,47 @@ def test_reward_eq6_and_failure_rules():
     assert term and r == -100.0 and st.failure_kind(*obs[17:20]) == "passed"
 
 
+def test_lag_weight_charges_only_the_lag_and_leaves_the_rest_of_eq6():
+    plain = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)])
+    lag = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], lag_weight=10.0)
+    for env in (plain, lag):
+        env.reset(seed=0)
+    rng = np.random.default_rng(3)
+    charged = 0
+    for _ in range(40):
+        a = rng.uniform(-1, 1, 17)
+        o0, r0, t0, _, info = plain.step(a)
+        o1, r1, t1, _, _ = lag.step(a)
+        assert np.array_equal(o0, o1) and t0 == t1         # the same physics and state, only the reward differs
+        ex = info["e_x_m"]
+        assert r1 - r0 == pytest.approx(-10.0 * (max(ex, 0.0) * 1e3) ** 2 / 1e6, abs=1e-9)
+        charged += ex > 0
+    assert charged > 20                                      # the reference starts ahead: e_x > 0 most steps
+    assert st.lag_reward(0.1, 10.0) == pytest.approx(-0.1) and st.lag_reward(-0.1, 10.0) == 0.0
+    assert st.lag_reward(0.1, 0.0) == 0.0
+    # lead_weight charges being ahead (e_x < 0), and only that
+    assert st.lag_reward(-0.1, 0.0, 5.0) == pytest.approx(-0.05) and st.lag_reward(0.1, 0.0, 5.0) == 0.0
+    both = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], lag_weight=10.0, lead_weight=5.0)
+    both.reset(seed=0)
+    both.data.qpos[0] += 0.2                                 # ahead, on the left: e_x < 0 < e_y, not a pass
+    both.data.qpos[1] -= 0.05
+    _, r, term, _, info = both.step(np.zeros(17))
+    assert not term and info["e_x_m"] < 0 < info["e_y_m"]
+    err = both.errors()
+    assert r == pytest.approx(st.tracking_reward(err[0], err[3]) - 5.0 * (err[1] * 1e3) ** 2 / 1e6, abs=1e-12)
+    # a pass still costs -100 and nothing more
+    lag.reset(seed=0)
+    lag.data.qpos[0] += 0.2
+    lag.data.qpos[1] += 0.05
+    _, r, term, _, _ = lag.step(np.zeros(17))
+    assert term and r == -100.0
+    for bad in (-1.0, float("nan"), "ten", True):
+        with pytest.raises(UsageError, match="lag_weight"):
+            st.SnakeTrackingEnv(lag_weight=bad)
+        with pytest.raises(UsageError, match="lead_weight"):
+            st.SnakeTrackingEnv(lead_weight=bad)
+
+
 def test_end_on_pass_off_goes_on_past_the_reference_but_not_when_lost():
     env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], end_on_pass=False)
     env.reset(seed=0)

@@ -3,12 +3,16 @@
 Why are PPO's maximum x errors above the paper's? Eq. 6 ends an episode with -100 once the robot is past
 the reference point (e_x < 0 and e_y < 0) but charges lagging behind it only through the squared distance,
 (e_d C)^2 / B: 0.01 per 64 ms step at 0.1 m. The policies keep a margin of 4-9 cm behind the point, and
-their maximum x error is that margin plus its swing. Here the lag itself is charged more:
-SnakeTrackingEnv(lag_weight=w) adds -w (max(e_x, 0) C)^2 / B to every step that does not fail, so at w = 10
-a lag of 0.1 m costs 0.11 per step instead of 0.01 (snake_tracking.lag_reward). Everything else is ppof's
-(the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2): ppolag10-s0..s2 (w = 10) and
-ppolag100-s0..s2 (w = 100). The policies are judged as every other one, on the four test trajectories under
-eq. 6's own rule (the lag term is a training reward only), and let go on past the reference point.
+their maximum x error is that margin plus its swing. Here the error along the path is charged more
+(SnakeTrackingEnv(lag_weight=w, lead_weight=v), snake_tracking.lag_reward): every step that does not fail
+also pays -w (max(e_x, 0) C)^2 / B behind the point and -v (max(-e_x, 0) C)^2 / B ahead of it. At w = 10 a
+lag of 0.1 m costs 0.11 per step instead of 0.01. Two variants, everything else ppof's (the paper's
+settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
+- ppolag10-s0..s2: the lag alone charged (w = 10, v = 0);
+- ppoex10-s0..s2: the error along the path charged both ways (w = v = 10), so that running ahead of the
+  point on the side eq. 6 does not end (e_x < 0, e_y > 0) is no way out.
+The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
+extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
 (data/rl-lag/<id>-{curve,episodes,run}.parquet, models/rl-lag/<id>.zip); finalize evaluates every trained
 model: data/rl-lag/<controller>.parquet, one row per test trajectory (exp_rl_friction.first_and_whole).
@@ -24,43 +28,34 @@ from .registry import Experiment
 
 NAME = "rl-lag"
 DATA = paths.DATA / NAME
-WEIGHTS = (10.0, 100.0)                  # lag_weight w of the trained runs
 TRAIN_SEEDS = (0, 1, 2)
 REFERENCE = ("ppof-s0", "ppof-s1", "ppof-s2")   # the same settings and seeds with eq. 6 alone (experiment rl)
 QUICK_STEPS = 4096
-COLUMNS = ["controller", "lag_weight", "trajectory", "steps", "cause", "max_err_x_m", "max_err_y_m", "mean_e_d_m",
-           "mean_e_x_m", "speed_m_s", "below_paper", "whole_steps", "whole_cause", "whole_max_err_x_m",
-           "whole_max_err_y_m", "whole_below_paper"]
+# run prefix -> the weights on the error along the path (SnakeTrackingEnv keywords)
+VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0}}
+TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
+COLUMNS = ["controller", "lag_weight", "lead_weight", "trajectory", "steps", "cause", "max_err_x_m", "max_err_y_m",
+           "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps", "whole_cause",
+           "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
 
 
-def prefix(w: float) -> str:
-    """The run prefix of lag weight w: 10 -> "ppolag10"."""
-    return f"ppolag{w:g}"
+def weights_of(controller: str) -> dict:
+    """The weights a controller was trained with ({"lag_weight", "lead_weight"}): 0, 0 for the reference runs
+    (eq. 6 alone)."""
+    kw = VARIANTS.get(controller.split("-")[0], {})
+    return {"lag_weight": float(kw.get("lag_weight", 0.0)), "lead_weight": float(kw.get("lead_weight", 0.0))}
 
 
-TRAINED = tuple(f"{prefix(w)}-s{s}" for w in WEIGHTS for s in TRAIN_SEEDS)
-
-
-def weight_of(controller: str) -> float:
-    """The lag weight a controller was trained with: 0 for the reference runs (eq. 6 alone)."""
-    p = controller.split("-")[0]
-    for w in WEIGHTS:
-        if p == prefix(w):
-            return w
-    return 0.0
-
-
-def train_hp(w: float) -> dict:
-    """The overrides of ppo.yml: ppof's numpy update and SnakeTrackingEnv(lag_weight=w)."""
-    return {"update": "numpy", "env_kwargs": {"lag_weight": float(w)}}
+def train_hp(prefix: str) -> dict:
+    """The overrides of ppo.yml for a VARIANTS prefix: ppof's numpy update and that variant's weights."""
+    return {"update": "numpy", "env_kwargs": dict(VARIANTS[prefix])}
 
 
 def tasks(quick: bool) -> list[dict]:
     if quick:
-        return [{"id": f"{prefix(WEIGHTS[0])}-s0", "algo": "ppo", "seed": 0, "hp": train_hp(WEIGHTS[0]),
-                 "steps": QUICK_STEPS}]
+        return [{"id": "ppoex10-s0", "algo": "ppo", "seed": 0, "hp": train_hp("ppoex10"), "steps": QUICK_STEPS}]
     return ([{"id": c, "controller": c} for c in REFERENCE]
-            + [{"id": t, "algo": "ppo", "seed": int(t.split("-s")[1]), "hp": train_hp(weight_of(t)),
+            + [{"id": t, "algo": "ppo", "seed": int(t.split("-s")[1]), "hp": train_hp(t.split("-")[0]),
                 "steps": 1_000_000} for t in TRAINED])
 
 
@@ -73,9 +68,9 @@ def run(task: dict, out) -> dict:
 
 
 def finalize(summaries: list[dict], out) -> list:
-    """Evaluate every model trained with the lag term (models/rl-lag/ppolag*-s*.zip)."""
+    """Evaluate every model trained here (models/rl-lag/<VARIANTS prefix>-s*.zip)."""
     files = []
-    for p in sorted(Path(out.models).glob("ppolag*-s*.zip")):
+    for p in sorted(q for v in VARIANTS for q in Path(out.models).glob(f"{v}-s*.zip")):
         files += evaluate(p.stem, controller(p.stem, out.models), out.data,
                           ["0"] if out.quick else None)["files"]
     return files
@@ -85,15 +80,16 @@ def controller(name: str, models_dir: Path | None = None):
     """act(obs) -> action: a policy trained here (models_dir, default models/rl-lag/), else
     rl_analysis.controller(name) (experiment rl's)."""
     from . import rl_analysis, rl_training
-    if weight_of(name) == 0.0:
+    if name.split("-")[0] not in VARIANTS:
         return rl_analysis.controller(name)
     path = Path(paths.MODELS / NAME if models_dir is None else models_dir) / f"{name}.zip"
     return rl_analysis.policy_controller(rl_training.load_model(rl_analysis._need(path), algo="ppo"))
 
 
-def mean_lag(df: pd.DataFrame) -> dict:
-    """The mean e_x (m) of a rollout: how far, on average, the reference point is ahead of the robot."""
-    return {"mean_e_x_m": float(df["e_x_m"].mean())}
+def mean_offset(df: pd.DataFrame) -> dict:
+    """The mean e_x and e_y (m) of a rollout: where, on average, the reference point is from the robot
+    (e_x > 0: ahead of it; e_y > 0: to its left)."""
+    return {"mean_e_x_m": float(df["e_x_m"].mean()), "mean_e_y_m": float(df["e_y_m"].mean())}
 
 
 def evaluate(name: str, act, data_dir: Path, trajectories=None) -> dict:
@@ -103,20 +99,20 @@ def evaluate(name: str, act, data_dir: Path, trajectories=None) -> dict:
     from .snake_tracking import TEST_TRAJECTORIES
     torch.set_num_threads(1)
     trajs = list(TEST_TRAJECTORIES) if trajectories is None else list(trajectories)
-    rows = [{"controller": name, "lag_weight": weight_of(name), "trajectory": t,
-             **first_and_whole(act, t, metrics=mean_lag)} for t in trajs]
+    rows = [{"controller": name, **weights_of(name), "trajectory": t,
+             **first_and_whole(act, t, metrics=mean_offset)} for t in trajs]
     path = Path(data_dir) / f"{name}.parquet"
     logs.write_table(pd.DataFrame(rows, columns=COLUMNS), path,
-                     {"controller": name, "lag_weight": weight_of(name), "trajectories": trajs,
+                     {"controller": name, **weights_of(name), "trajectories": trajs,
                       "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions"})
     return {"files": [path], "below_paper": int(sum(r["below_paper"] for r in rows)), "rollouts": len(rows)}
 
 
 registry.experiment(Experiment(
-    NAME, "beyond the RL paper: PPO trained with the lag behind the reference point charged (two weights, "
-    "3 seeds each) beside the same settings without",
+    NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, and both "
+    "ways; 3 seeds each) beside the same settings without",
     tasks, run, finalize,
-    config={"weights": list(WEIGHTS), "reference": list(REFERENCE), "trained": list(TRAINED)},
+    config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED)},
     notebook="05-rl-tracking"))
 
 
@@ -127,33 +123,56 @@ def load(root: Path | None = None) -> pd.DataFrame:
                          COLUMNS, NAME)
 
 
-@registry.table(NAME, "Beyond the RL paper: PPO trained with the lag charged, per run, test trajectories "
-                "completed and under the paper's maxima, worst errors and mean lag", experiment=NAME)
+@registry.table(NAME, "Beyond the RL paper: PPO trained with the error along the path charged, per run, test "
+                "trajectories completed and under the paper's maxima, worst errors and mean offsets", experiment=NAME)
 def lag_table(root: Path | None = None) -> pd.DataFrame:
     """One row per controller, of the four test trajectories: outcome counts and worst errors
-    (exp_rl_friction.outcome_counts), the lag weight it was trained with and the mean lag e_x (m) over the four."""
+    (exp_rl_friction.outcome_counts), the weights it was trained with and the mean e_x, e_y (m) over the four."""
     from .exp_rl_friction import outcome_counts
     df = load(root)
     g = df.groupby(["controller"], sort=False)
     t = outcome_counts(g)
-    e = g.agg(lag_weight=("lag_weight", "first"), mean_e_x_m=("mean_e_x_m", "mean")).reset_index()
+    e = g.agg(lag_weight=("lag_weight", "first"), lead_weight=("lead_weight", "first"),
+              mean_e_x_m=("mean_e_x_m", "mean"), mean_e_y_m=("mean_e_y_m", "mean")).reset_index()
     return e.merge(t, on="controller", how="left", validate="one_to_one")
 
 
 def errors(root: Path | None = None) -> pd.DataFrame:
-    """Per controller and trajectory: how the rollout ended, the maximum x and y errors (m), the mean lag
-    (m) and the paper's PPO maxima beside them."""
+    """Per controller and trajectory: how the rollout ended, the maximum x and y errors (m), the mean e_x and
+    e_y (m) and the paper's PPO maxima beside them."""
     from . import paper
     df = load(root)
-    out = df[["controller", "lag_weight", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m",
-              "below_paper", "whole_cause", "whole_below_paper"]].copy()
+    out = df[["controller", "lag_weight", "lead_weight", "trajectory", "cause", "max_err_x_m", "max_err_y_m",
+              "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
     out["paper_max_err_x_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][0])
     out["paper_max_err_y_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][1])
     return out
 
 
 def plot_training(data_dir: Path = DATA):
-    """The logged mean episodic training reward of the lag runs beside ppof's (experiment rl's), against
-    training steps. The lag runs' rewards include the lag term, so they lie lower by construction."""
+    """The logged mean episodic training reward of the runs trained here beside ppof's (experiment rl's),
+    against training steps. Their rewards include the extra terms, so they lie lower by construction."""
     from . import rl_analysis as ra
-    return ra.plot_training_beside(TRAINED, data_dir, "lag charged", REFERENCE, "eq. 6")
+    return ra.plot_training_beside(TRAINED, data_dir, "e_x charged", REFERENCE, "eq. 6")
+
+
+def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoex10-s0"), trajectory: str = "0"):
+    """e_x and e_y (m) of each controller's rollout on `trajectory` against time (simulated here,
+    deterministic), with the paper's maxima as bands: where each keeps the reference point."""
+    import matplotlib.pyplot as plt
+    from . import paper, rl_analysis as ra
+    from .snake_tracking import TEST_TRAJECTORIES
+    fig, axes = plt.subplots(2, 1, figsize=(8, 4.6), sharex=True)
+    for name in controllers:
+        df = ra.rollout(controller(name), TEST_TRAJECTORIES[trajectory])
+        for ax, col in zip(axes, ("e_x_m", "e_y_m")):
+            ax.plot(df["t_s"], df[col], lw=1, label=name)
+    for ax, lim, lab in zip(axes, paper.RL["max_errors_m"][trajectory], ("e_x (m)", "e_y (m)")):
+        ax.axhspan(-lim, lim, color="0.9", zorder=0, label="paper's maximum")
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_ylabel(lab)
+    axes[0].set_title(f"{trajectory}: the reference point seen from the robot (e_x > 0 ahead, e_y > 0 left)",
+                      fontsize=9)
+    axes[0].legend(fontsize=8, loc="upper right", ncol=2)
+    axes[1].set_xlabel("t (s)")
+    return fig

@@ -26,7 +26,8 @@ is passed (e_x < 0 and e_y < 0); otherwise -((e_d C)^2 / B + 0.2 (e_theta C)^2 /
 truncated (no penalty) when the reference reaches the end of the trajectory.
 With lag_weight = w > 0 (beyond the paper) a step that does not fail also pays -w (max(e_x, 0) C)^2 / B:
 eq. 6's distance term charges lagging behind the reference (e_x > 0) as lightly as any other error, while
-passing it costs -100, so this term makes the lag itself dearer (lag_reward).
+passing it costs -100, so this term makes the lag itself dearer; lead_weight = v > 0 charges being ahead of
+it, -v (max(-e_x, 0) C)^2 / B, the same way (lag_reward).
 """
 from __future__ import annotations
 
@@ -145,16 +146,18 @@ def tracking_reward(e_d_m: float, e_theta_rad: float) -> float:
     return -((e_d_m * C) ** 2 / B + 0.2 * (e_theta_rad * C) ** 2 / B)
 
 
-def lag_reward(e_x_m: float, lag_weight: float) -> float:
-    """Beyond the paper: the lag's extra charge -w (max(e_x, 0) C)^2 / B for e_x (m) along the path; 0 at w = 0."""
-    return -lag_weight * (max(e_x_m, 0.0) * C) ** 2 / B if lag_weight else 0.0
+def lag_reward(e_x_m: float, lag_weight: float, lead_weight: float = 0.0) -> float:
+    """Beyond the paper: the extra charge on the error along the path e_x (m), -w (max(e_x, 0) C)^2 / B behind
+    the reference point (lag_weight w) and -v (max(-e_x, 0) C)^2 / B ahead of it (lead_weight v); 0 at w = v = 0."""
+    w = lag_weight if e_x_m > 0.0 else lead_weight
+    return -w * (e_x_m * C) ** 2 / B if w else 0.0
 
 
-def check_lag_weight(w) -> float:
-    """lag_weight: a finite number >= 0 (0: eq. 6 alone), else a UsageError."""
+def check_weight(name: str, w) -> float:
+    """lag_weight or lead_weight: a finite number >= 0 (0: eq. 6 alone), else a UsageError naming it."""
     f = _to_float(w)
     if not (math.isfinite(f) and f >= 0.0) or isinstance(w, bool):
-        raise UsageError(f"lag_weight={w!r}: expected a finite weight >= 0 on the lag term (0: eq. 6 alone)")
+        raise UsageError(f"{name}={w!r}: expected a finite weight >= 0 on the error along the path (0: eq. 6 alone)")
     return f
 
 
@@ -209,7 +212,7 @@ class SnakeTrackingEnv(gym.Env):
     is held over that step; the state still holds the parameters (the targets). cpg_obs=True (beyond the paper)
     puts in the state's first 2n + 1 values the wave the joints receive instead (wave_params): with the CPG its
     amplitudes, phase differences and offset; with eq. 5 the parameters themselves. lag_weight (beyond the
-    paper, training only) adds lag_reward to every step that does not fail; 0 is eq. 6."""
+    paper, training only) and lead_weight add lag_reward to every step that does not fail; 0 is eq. 6."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -218,11 +221,12 @@ class SnakeTrackingEnv(gym.Env):
                  friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
                  n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
-                 lag_weight: float = 0.0):
+                 lag_weight: float = 0.0, lead_weight: float = 0.0):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         self.drive = drive
-        self.lag_weight = check_lag_weight(lag_weight)
+        self.lag_weight = check_weight("lag_weight", lag_weight)
+        self.lead_weight = check_weight("lead_weight", lead_weight)
         self.cpg_obs = bool(cpg_obs)
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
@@ -432,7 +436,7 @@ class SnakeTrackingEnv(gym.Env):
         if terminated:
             reward = FAIL_REWARD
         else:
-            reward = tracking_reward(ed, eth) + lag_reward(ex, self.lag_weight)
+            reward = tracking_reward(ed, eth) + lag_reward(ex, self.lag_weight, self.lead_weight)
         truncated = (not terminated) and err[6] >= self.path.total
         return self._obs(err), reward, terminated, truncated, self._info(err)
 
