@@ -147,6 +147,15 @@ def test_lag_weight_charges_only_the_lag_and_leaves_the_rest_of_eq6():
     assert not term and info["e_x_m"] < 0 < info["e_y_m"]
     err = both.errors()
     assert r == pytest.approx(st.tracking_reward(err[0], err[3]) - 5.0 * (err[1] * 1e3) ** 2 / 1e6, abs=1e-12)
+    # cross_weight charges the error across the path, on either side; w = v = u makes eq. 6's e_d term 1 + w as heavy
+    assert st.cross_reward(0.1, 10.0) == pytest.approx(-0.1) == st.cross_reward(-0.1, 10.0)
+    assert st.cross_reward(0.1, 0.0) == 0.0
+    heavy = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], lag_weight=10.0, lead_weight=10.0, cross_weight=10.0)
+    heavy.reset(seed=0)
+    for _ in range(5):
+        _, r, _, _, _ = heavy.step(np.zeros(17))
+        e = heavy.errors()
+        assert r == pytest.approx(-(11.0 * (e[0] * 1e3) ** 2 / 1e6 + 0.2 * (e[3] * 1e3) ** 2 / 1e6), rel=1e-9)
     # a pass still costs -100 and nothing more
     lag.reset(seed=0)
     lag.data.qpos[0] += 0.2
@@ -158,6 +167,8 @@ def test_lag_weight_charges_only_the_lag_and_leaves_the_rest_of_eq6():
             st.SnakeTrackingEnv(lag_weight=bad)
         with pytest.raises(UsageError, match="lead_weight"):
             st.SnakeTrackingEnv(lead_weight=bad)
+        with pytest.raises(UsageError, match="cross_weight"):
+            st.SnakeTrackingEnv(cross_weight=bad)
 
 
 def test_end_on_pass_off_goes_on_past_the_reference_but_not_when_lost():

@@ -10,7 +10,10 @@ lag of 0.1 m costs 0.11 per step instead of 0.01. Two variants, everything else 
 settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
 - ppolag10-s0..s2: the lag alone charged (w = 10, v = 0);
 - ppoex10-s0..s2: the error along the path charged both ways (w = v = 10), so that running ahead of the
-  point on the side eq. 6 does not end (e_x < 0, e_y > 0) is no way out.
+  point on the side eq. 6 does not end (e_x < 0, e_y > 0) is no way out;
+- ppoexy10-s0..s2: the error across the path charged too, -u (e_y C)^2 / B with u = 10
+  (snake_tracking.cross_reward): eq. 6's distance term 11 times as heavy, so that keeping to that side
+  (e_y > 0, where a pass cannot happen) is no way out either.
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -32,18 +35,19 @@ TRAIN_SEEDS = (0, 1, 2)
 REFERENCE = ("ppof-s0", "ppof-s1", "ppof-s2")   # the same settings and seeds with eq. 6 alone (experiment rl)
 QUICK_STEPS = 4096
 # run prefix -> the weights on the error along the path (SnakeTrackingEnv keywords)
-VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0}}
+VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0},
+            "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
-COLUMNS = ["controller", "lag_weight", "lead_weight", "trajectory", "steps", "cause", "max_err_x_m", "max_err_y_m",
+COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m", "max_err_y_m",
            "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps", "whole_cause",
            "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
 
 
 def weights_of(controller: str) -> dict:
-    """The weights a controller was trained with ({"lag_weight", "lead_weight"}): 0, 0 for the reference runs
-    (eq. 6 alone)."""
+    """The weights a controller was trained with ({"lag_weight", "lead_weight", "cross_weight"}): all 0 for the
+    reference runs (eq. 6 alone)."""
     kw = VARIANTS.get(controller.split("-")[0], {})
-    return {"lag_weight": float(kw.get("lag_weight", 0.0)), "lead_weight": float(kw.get("lead_weight", 0.0))}
+    return {k: float(kw.get(k, 0.0)) for k in ("lag_weight", "lead_weight", "cross_weight")}
 
 
 def train_hp(prefix: str) -> dict:
@@ -109,8 +113,8 @@ def evaluate(name: str, act, data_dir: Path, trajectories=None) -> dict:
 
 
 registry.experiment(Experiment(
-    NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, and both "
-    "ways; 3 seeds each) beside the same settings without",
+    NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
+    "ways, and the error across it too; 3 seeds each) beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED)},
     notebook="05-rl-tracking"))
@@ -133,6 +137,7 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
     g = df.groupby(["controller"], sort=False)
     t = outcome_counts(g)
     e = g.agg(lag_weight=("lag_weight", "first"), lead_weight=("lead_weight", "first"),
+              cross_weight=("cross_weight", "first"),
               mean_e_x_m=("mean_e_x_m", "mean"), mean_e_y_m=("mean_e_y_m", "mean")).reset_index()
     return e.merge(t, on="controller", how="left", validate="one_to_one")
 
@@ -142,7 +147,7 @@ def errors(root: Path | None = None) -> pd.DataFrame:
     e_y (m) and the paper's PPO maxima beside them."""
     from . import paper
     df = load(root)
-    out = df[["controller", "lag_weight", "lead_weight", "trajectory", "cause", "max_err_x_m", "max_err_y_m",
+    out = df[["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "cause", "max_err_x_m", "max_err_y_m",
               "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
     out["paper_max_err_x_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][0])
     out["paper_max_err_y_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][1])
@@ -156,7 +161,7 @@ def plot_training(data_dir: Path = DATA):
     return ra.plot_training_beside(TRAINED, data_dir, "e_x charged", REFERENCE, "eq. 6")
 
 
-def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoex10-s0"), trajectory: str = "0"):
+def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoex10-s0", "ppoexy10-s0"), trajectory: str = "0"):
     """e_x and e_y (m) of each controller's rollout on `trajectory` against time (simulated here,
     deterministic), with the paper's maxima as bands: where each keeps the reference point."""
     import matplotlib.pyplot as plt

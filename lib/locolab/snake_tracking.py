@@ -27,7 +27,8 @@ truncated (no penalty) when the reference reaches the end of the trajectory.
 With lag_weight = w > 0 (beyond the paper) a step that does not fail also pays -w (max(e_x, 0) C)^2 / B:
 eq. 6's distance term charges lagging behind the reference (e_x > 0) as lightly as any other error, while
 passing it costs -100, so this term makes the lag itself dearer; lead_weight = v > 0 charges being ahead of
-it, -v (max(-e_x, 0) C)^2 / B, the same way (lag_reward).
+it, -v (max(-e_x, 0) C)^2 / B, the same way (lag_reward); cross_weight = u > 0 charges the error across the
+path, -u (e_y C)^2 / B (cross_reward). With w = v = u eq. 6's distance term is (1 + w) times as heavy.
 """
 from __future__ import annotations
 
@@ -153,11 +154,16 @@ def lag_reward(e_x_m: float, lag_weight: float, lead_weight: float = 0.0) -> flo
     return -w * (e_x_m * C) ** 2 / B if w else 0.0
 
 
+def cross_reward(e_y_m: float, cross_weight: float) -> float:
+    """Beyond the paper: the extra charge on the error across the path e_y (m), -u (e_y C)^2 / B; 0 at u = 0."""
+    return -cross_weight * (e_y_m * C) ** 2 / B if cross_weight else 0.0
+
+
 def check_weight(name: str, w) -> float:
-    """lag_weight or lead_weight: a finite number >= 0 (0: eq. 6 alone), else a UsageError naming it."""
+    """lag_weight, lead_weight or cross_weight: a finite number >= 0 (0: eq. 6 alone), else a UsageError naming it."""
     f = _to_float(w)
     if not (math.isfinite(f) and f >= 0.0) or isinstance(w, bool):
-        raise UsageError(f"{name}={w!r}: expected a finite weight >= 0 on the error along the path (0: eq. 6 alone)")
+        raise UsageError(f"{name}={w!r}: expected a finite weight >= 0 on a tracking error (0: eq. 6 alone)")
     return f
 
 
@@ -212,7 +218,8 @@ class SnakeTrackingEnv(gym.Env):
     is held over that step; the state still holds the parameters (the targets). cpg_obs=True (beyond the paper)
     puts in the state's first 2n + 1 values the wave the joints receive instead (wave_params): with the CPG its
     amplitudes, phase differences and offset; with eq. 5 the parameters themselves. lag_weight (beyond the
-    paper, training only) and lead_weight add lag_reward to every step that does not fail; 0 is eq. 6."""
+    paper, training only) and lead_weight add lag_reward, cross_weight cross_reward, to every step that does not
+    fail; 0 is eq. 6."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -221,12 +228,13 @@ class SnakeTrackingEnv(gym.Env):
                  friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
                  n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
-                 lag_weight: float = 0.0, lead_weight: float = 0.0):
+                 lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         self.drive = drive
         self.lag_weight = check_weight("lag_weight", lag_weight)
         self.lead_weight = check_weight("lead_weight", lead_weight)
+        self.cross_weight = check_weight("cross_weight", cross_weight)
         self.cpg_obs = bool(cpg_obs)
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
@@ -436,7 +444,8 @@ class SnakeTrackingEnv(gym.Env):
         if terminated:
             reward = FAIL_REWARD
         else:
-            reward = tracking_reward(ed, eth) + lag_reward(ex, self.lag_weight, self.lead_weight)
+            reward = (tracking_reward(ed, eth) + lag_reward(ex, self.lag_weight, self.lead_weight)
+                      + cross_reward(ey, self.cross_weight))
         truncated = (not terminated) and err[6] >= self.path.total
         return self._obs(err), reward, terminated, truncated, self._info(err)
 

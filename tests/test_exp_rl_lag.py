@@ -1,0 +1,83 @@
+"""Experiment rl-lag: PPO trained with the error along the path charged."""
+import pytest
+
+from locolab import exp_rl_lag as rg, logs, rl_analysis, runner
+from _close import assert_close, need
+
+
+def test_task_list():
+    full = rg.tasks(False)
+    evals = [t for t in full if "algo" not in t]
+    assert [t["controller"] for t in evals] == list(rg.REFERENCE)
+    train = [t for t in full if "algo" in t]
+    assert [t["id"] for t in train] == [f"{p}-s{s}" for p in ("ppolag10", "ppoex10", "ppoexy10") for s in (0, 1, 2)]
+    assert all(t["steps"] == 1_000_000 and t["hp"]["update"] == "numpy" for t in train)
+    assert [t["hp"]["env_kwargs"] for t in train] == (
+        [{"lag_weight": 10.0}] * 3 + [{"lag_weight": 10.0, "lead_weight": 10.0}] * 3
+        + [{"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0}] * 3)
+    assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
+        (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), (10.0, 10.0, 0.0), (10.0, 10.0, 10.0)]
+
+
+def test_regenerated_reference_matches_committed(tmp_path):
+    committed = need(rg.DATA / "ppof-s0.parquet")
+    runner.regenerate(rg.NAME, only=["ppof-s0"], root=tmp_path)
+    new = tmp_path / "data" / rg.NAME / "ppof-s0.parquet"
+    if new.read_bytes() == committed.read_bytes():
+        return
+    assert_close(logs.read_table(new, rg.COLUMNS), logs.read_table(committed, rg.COLUMNS))   # another CPU
+
+
+def test_reference_rows_are_the_error_tables():
+    need(rg.DATA / "ppof-s0.parquet")
+    df = rg.load()
+    ref = df[df.controller.isin(rg.REFERENCE)]
+    assert len(ref) == 4 * len(rg.REFERENCE)
+    assert (ref[["lag_weight", "lead_weight", "cross_weight"]] == 0).all().all()
+    for r in ref.itertuples():
+        ev = rl_analysis.load_eval(r.controller, r.trajectory)
+        ex, ey = rl_analysis.max_errors(ev)
+        assert r.max_err_x_m == pytest.approx(ex, abs=1e-6) and r.max_err_y_m == pytest.approx(ey, abs=1e-6)
+        assert r.mean_e_x_m == pytest.approx(float(ev["e_x_m"].mean()), abs=1e-6)
+        assert r.mean_e_y_m == pytest.approx(float(ev["e_y_m"].mean()), abs=1e-6)
+    t = rg.lag_table()
+    assert list(t.controller) == list(dict.fromkeys(df.controller)) and (t.trajectories == 4).all()
+    assert (t.reached_end + t.passed + t.lost == 4).all()
+    e = rg.errors()
+    assert len(e) == len(df) and e.paper_max_err_x_m.notna().all()
+
+
+@pytest.mark.parametrize("task", list(rg.TRAINED))
+def test_trained_slice_matches_committed_run(tmp_path, task):
+    """The first 4096 steps of a committed run with the lag charged, regenerated: the same logged values."""
+    from _close import check_trained_slice
+    check_trained_slice(tmp_path, task, rg.train_hp(task.split("-")[0]), rg.DATA, seed=int(task.split("-s")[1]))
+
+
+def test_lag_runs_train_on_another_reward_than_ppof(tmp_path):
+    """The same seed and settings but the lag term: the first episodes' returns are lower, their lengths equal."""
+    from locolab import rl_training
+    for name, hp in (("a", rl_training.VARIANTS["ppof"][1]), ("b", rg.train_hp("ppolag10"))):
+        rl_training.train("ppo", 0, task_id=name, data_dir=tmp_path / "data", models_dir=tmp_path / "models",
+                          scratch=tmp_path / "scratch" / name, tensorboard=False, stop_at=2048, hp_overrides=hp)
+    a = logs.read_table(tmp_path / "data" / "a-episodes.parquet")
+    b = logs.read_table(tmp_path / "data" / "b-episodes.parquet")
+    first = min(len(a), len(b))
+    assert first > 0
+    # the first episode of each environment runs on the same initial policy and actions: only the reward differs
+    for env in (0, 1):
+        ra_, rb_ = a[a.env == env].iloc[0], b[b.env == env].iloc[0]
+        assert ra_.ep_length == rb_.ep_length and rb_.ep_return < ra_.ep_return
+
+
+def test_quick_run_through_the_runner(tmp_path):
+    from locolab import manifest
+    before = manifest.load()
+    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
+        runner.regenerate(rg.NAME, quick=True, root=tmp_path)
+    out = runner.outputs_for(rg.NAME, True, tmp_path)
+    rows = rg.load(out.data.parent.parent)
+    assert list(rows.controller) == ["ppoex10-s0"] and list(rows.trajectory) == ["0"]
+    assert rows.lag_weight.iloc[0] == 10.0 == rows.lead_weight.iloc[0] and rows.steps.iloc[0] > 0
+    assert (out.models / "ppoex10-s0.zip").exists()
+    assert manifest.load() == before                       # a quick run records nothing
