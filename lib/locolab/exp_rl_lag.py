@@ -3,11 +3,11 @@
 Why are PPO's maximum x errors above the paper's? Eq. 6 ends an episode with -100 once the robot is past
 the reference point (e_x < 0 and e_y < 0) but charges lagging behind it only through the squared distance,
 (e_d C)^2 / B: 0.01 per 64 ms step at 0.1 m. The policies keep a margin of 4-9 cm behind the point, and
-their maximum x error is that margin plus its swing. Here the error along the path is charged more
-(SnakeTrackingEnv(lag_weight=w, lead_weight=v), snake_tracking.lag_reward): every step that does not fail
-also pays -w (max(e_x, 0) C)^2 / B behind the point and -v (max(-e_x, 0) C)^2 / B ahead of it. At w = 10 a
-lag of 0.1 m costs 0.11 per step instead of 0.01. Two variants, everything else ppof's (the paper's
-settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
+their maximum x error is that margin plus its swing. Here the tracking errors are charged more
+(SnakeTrackingEnv(lag_weight=w, lead_weight=v, cross_weight=u), snake_tracking.lag_reward and cross_reward):
+every step that does not fail also pays -w (max(e_x, 0) C)^2 / B behind the point and -v (max(-e_x, 0) C)^2 / B
+ahead of it. At w = 10 a lag of 0.1 m costs 0.11 per step instead of 0.01. Three variants, everything else
+ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
 - ppolag10-s0..s2: the lag alone charged (w = 10, v = 0);
 - ppoex10-s0..s2: the error along the path charged both ways (w = v = 10), so that running ahead of the
   point on the side eq. 6 does not end (e_x < 0, e_y > 0) is no way out;
@@ -34,13 +34,13 @@ DATA = paths.DATA / NAME
 TRAIN_SEEDS = (0, 1, 2)
 REFERENCE = ("ppof-s0", "ppof-s1", "ppof-s2")   # the same settings and seeds with eq. 6 alone (experiment rl)
 QUICK_STEPS = 4096
-# run prefix -> the weights on the error along the path (SnakeTrackingEnv keywords)
+# run prefix -> the weights on the tracking errors (SnakeTrackingEnv keywords)
 VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0},
             "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
-COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m", "max_err_y_m",
-           "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps", "whole_cause",
-           "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
+COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
+           "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
+           "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
 
 
 def weights_of(controller: str) -> dict:
@@ -64,7 +64,7 @@ def tasks(quick: bool) -> list[dict]:
 
 
 def run(task: dict, out) -> dict:
-    if "algo" in task:              # a run with the lag term; finalize evaluates it
+    if "algo" in task:              # a run with the extra terms; finalize evaluates it
         from . import rl_training
         return rl_training.train_ppo_task(task, out)
     from . import rl_analysis
@@ -147,8 +147,8 @@ def errors(root: Path | None = None) -> pd.DataFrame:
     e_y (m) and the paper's PPO maxima beside them."""
     from . import paper
     df = load(root)
-    out = df[["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "cause", "max_err_x_m", "max_err_y_m",
-              "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
+    out = df[["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "cause", "max_err_x_m",
+              "max_err_y_m", "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
     out["paper_max_err_x_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][0])
     out["paper_max_err_y_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][1])
     return out
@@ -178,6 +178,6 @@ def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoex10-s0", "ppoexy10-
         ax.set_ylabel(lab)
     axes[0].set_title(f"{trajectory}: the reference point seen from the robot (e_x > 0 ahead, e_y > 0 left)",
                       fontsize=9)
-    axes[0].legend(fontsize=8, loc="upper right", ncol=2)
+    axes[0].legend(fontsize=7, loc="lower left", ncol=3)
     axes[1].set_xlabel("t (s)")
     return fig

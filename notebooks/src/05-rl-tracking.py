@@ -36,6 +36,7 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     runner.regenerate("rl-obstacles", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-slopes", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-cpg", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-lag", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -513,6 +514,93 @@ print(f"halving e_d from 0.10 to 0.05 m earns {per_step:.4f} per step, {per_step
 # The paper's policy tracked closer with the same reward; its simulator, its robot and the interface
 # details the paper leaves open (the set-up above) differ from ours, and we cannot say which of them made
 # the difference.
+
+# %% [markdown]
+# ## Beyond the paper: a reward that charges the error along the path
+# If eq. 6 pulls only weakly toward the last few centimetres, a reward that charges them more should close
+# the gap, and this is the change the CPG section below ends on. `SnakeTrackingEnv(lag_weight=w,
+# lead_weight=v)` adds to every step that does not fail −w (max(e_x, 0) C)² / B when the reference point is
+# ahead of the robot and −v (max(−e_x, 0) C)² / B when it is behind (`st.lag_reward`); the −100 and the
+# episode's end stay eq. 6's. Experiment `rl-lag`, everything else `ppof`'s (the paper's settings, the numpy
+# update, 10⁶ steps, seeds 0–2):
+# * `ppolag10-s0..s2`: the lag alone charged, w = 10, v = 0;
+# * `ppoex10-s0..s2`: the error along the path charged both ways, w = v = 10;
+# * `ppoexy10-s0..s2`: the error across the path charged too, −u (e_y C)² / B with u = 10 (`st.cross_reward`),
+#   which makes eq. 6's distance term 11 times as heavy.
+#
+# The policies are judged as every other one: on the four test paths under eq. 6's own rule (the extra terms
+# are a training reward only), and let go on past the reference point. What the terms cost per step:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_lag as rlg
+for e_x in (0.10, 0.05, -0.05):
+    print(f"e_x = {e_x:+.2f} m: eq. 6 {st.tracking_reward(abs(e_x), 0.0):.4f}, lag only {st.lag_reward(e_x, 10.0):.4f}, "
+          f"both ways {st.lag_reward(e_x, 10.0, 10.0):.4f} per step; e_y = {e_x:+.2f} m across: "
+          f"{st.cross_reward(e_x, 10.0):.4f} more for ppoexy10")
+
+# %% [markdown]
+# Per run over the four test paths (table `rl-lag`): the weights, the mean e_x and e_y (m; e_x > 0: the
+# reference point ahead of the robot, e_y > 0: to its left), how the rollouts end, those under the paper's
+# maxima and the worst errors; then every run's maximum errors on each path.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+lag = rlg.lag_table()
+tables.save(lag, "rl-lag")
+print(lag[["controller", "lag_weight", "lead_weight", "cross_weight", "mean_e_x_m", "mean_e_y_m", "reached_end", "passed", "lost",
+           "below_paper", "whole_below_paper", "worst_err_x_m", "worst_err_y_m", "speed_m_s"]].round(3).to_string(index=False))
+err_lag = rlg.errors()
+print(err_lag.pivot_table(index="controller", columns="trajectory", values=["max_err_x_m", "max_err_y_m"],
+                          sort=False).round(3).to_string())
+
+# %% [markdown]
+# Where each keeps the reference point on 0° and +22.5° (seed 0 of each; simulated here), the paper's
+# maxima as grey bands:
+
+# %%
+for traj in ("0", "+22.5"):
+    fig = rlg.plot_offsets(("ppof-s0", "ppolag10-s0", "ppoex10-s0", "ppoexy10-s0"), traj)
+    figures.save(fig, f"rl-lag-offsets-{traj}");
+
+# %% [markdown]
+# Training (the logged rewards hold the extra terms, so the new runs lie lower by construction):
+
+# %%
+fig = rlg.plot_training()
+figures.save(fig, "rl-lag-training");
+
+# %% [markdown]
+# What charging the error changes, over the four test paths and three seeds of each:
+# * **Charging the lag alone moves the robot past the reference point, on its right.** With eq. 6 alone
+#   (`ppof`) the point stays 4–7 cm ahead of the robot on average (mean e_x) and on its path (mean e_y
+#   −0.01 to +0.03 m). With the lag charged (`ppolag10`) the mean e_x turns negative, −0.03 to −0.06 m:
+#   the robot runs ahead of the point. It does so on the point's right (mean e_y +0.07 m), the one
+#   side where eq. 6 does not count a pass (e_x < 0 *and* e_y < 0). There it pays neither the lag term nor
+#   the −100. So 11 of its 12 rollouts reach the end of their path (`ppof`: 8), but with worse maxima than
+#   `ppof`'s, up to 0.31 m in x and 0.14–0.18 m in y.
+# * **Charging being ahead too brings the mean e_x to zero, not the robot onto the path.** `ppoex10`'s mean
+#   e_x is −0.03 to 0.00 m, and its mean e_y stays +0.05 to +0.06 m. Its x maxima fall to 0.058–0.066 m on
+#   the three straight paths for seed 0, but its y maxima are 0.08–0.20 m (0.02 m on the one rollout a pass
+#   ended after 2 s). 9 of 12 rollouts reach the end.
+# * **Charging both errors 11 times as much as eq. 6 does gets the x errors under the paper's, and only
+#   those.** `ppoexy10`'s mean e_x is −0.01 to +0.03 m and its mean e_y +0.01 to +0.04 m. On 0° and +22.5°
+#   every seed reaches the end with x maxima of 0.058–0.077 m, under the paper's 0.093 and 0.099 m. On
+#   −22.5° eq. 6 ends all three early by a pass; let go on past the point, their x maxima are 0.057–0.071 m,
+#   under the paper's 0.076 m. Of the 36 PPO runs trained with eq. 6 alone (experiment `rl`), one
+#   (`ppo1u-s3`) is under the paper's x maxima on all three straight paths; here every seed is. On the
+#   combined path the x maxima are 0.062, 0.106 and 0.077 m against 0.079 m, over the part of the path each
+#   rollout ran. The y maxima are 0.069–0.101 m on 0° and +22.5°, against 0.040 and 0.052 m; let go on
+#   past the point, `ppoexy10-s1` ends −22.5° at 0.057 / 0.0562 m, a quarter of a millimetre over the
+#   paper's 0.056 m in y. 7 of its 12 rollouts reach the end (5 passes). Not one rollout of any variant is
+#   under the paper's maxima in both x and y, under eq. 6's rule or let go on past the reference point.
+#
+# So the margin behind the reference point is what eq. 6 pays for, and a heavier price on the error removes
+# it. Whatever the price, every variant keeps to the point's right (mean e_y > 0): the pass rule counts a
+# pass only when the robot is ahead *and* to the left, and the policies keep out of that quadrant at the
+# cost of their y error. The paper's error table needs both errors small at once. That needs a pass rule
+# that does not favour one side (e_x < 0 alone, say), or a reward that charges the side the rule leaves
+# open. Both are changes to eq. 6, not to its weights.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1008,7 +1096,8 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 # shortcut to the paper's error table. No rollout of any controller, under either drive, is under the
 # paper's maxima. Trained through it, PPO becomes more reliable and slower, which is eq. 6's trade once
 # more. The paper's "rigorous comparative study" would need a reward that also charges the lag, or a
-# reference that waits for the robot. Both are changes to the task, not to the drive.
+# reference that waits for the robot. Both are changes to the task, not to the drive (the section on a reward
+# that charges the error, above, tries the first).
 
 # %% [markdown]
 # ## What differs from the paper, and why
@@ -1026,7 +1115,9 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   The policies that keep a smaller margin pay for it: all but one of the PPO test rollouts that fail are
 #   ended by this rule, a few millimetres to 12 cm from the reference point (the table of how the rollouts
 #   end). Letting them go on brings four of 28 under the paper's maxima (the whole-path diagnosis
-#   above), so the rule does not hide better tracking.
+#   above), so the rule does not hide better tracking. Charging the error more in training (`rl-lag`,
+#   above) removes the margin and brings the x maxima under the paper's, but the policies then keep to the
+#   side of the point where the rule cannot end an episode, and their y maxima grow above the paper's.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
