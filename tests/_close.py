@@ -47,6 +47,19 @@ def assert_training_slice(ours: pd.DataFrame, full: pd.DataFrame, eps_ours: pd.D
     assert_close(eps_ours, eps_full)
 
 
+def check_regenerated_rollouts(tmp_path, experiment: str, task: str, data_dir, columns: list) -> None:
+    """Regenerate rollout task `task` of `experiment` into tmp_path and compare data_dir/<task>.parquet: the
+    same bytes on the machine that wrote it, elsewhere the same rollouts to rounding (assert_close)."""
+    from pathlib import Path
+    from locolab import logs, runner
+    committed = need(Path(data_dir) / f"{task}.parquet")
+    runner.regenerate(experiment, only=[task], root=tmp_path)
+    new = tmp_path / "data" / experiment / f"{task}.parquet"
+    if new.read_bytes() == committed.read_bytes():
+        return
+    assert_close(logs.read_table(new, columns), logs.read_table(committed, columns))
+
+
 def check_trained_slice(tmp_path, task: str, hp: dict, data_dir, seed: int) -> None:
     """Regenerate the first 4096 steps of committed PPO run `task` (ppo.yml with `hp`) of data_dir and compare
     its curve and episodes with the committed ones (assert_training_slice)."""

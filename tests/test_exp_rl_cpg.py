@@ -1,8 +1,8 @@
 """Experiment rl-cpg: the serpenoid parameters through a CPG."""
 import pytest
 
-from locolab import exp_rl_cpg as rc, logs, rl_analysis, runner
-from _close import assert_close, need
+from locolab import exp_rl_cpg as rc, rl_analysis, runner
+from _close import check_regenerated_rollouts, need
 
 
 def test_task_list():
@@ -17,12 +17,7 @@ def test_task_list():
 
 
 def test_regenerated_task_matches_committed(tmp_path):
-    committed = need(rc.DATA / "los.parquet")
-    runner.regenerate(rc.NAME, only=["los"], root=tmp_path)
-    new = tmp_path / "data" / rc.NAME / "los.parquet"
-    if new.read_bytes() == committed.read_bytes():
-        return
-    assert_close(logs.read_table(new, rc.COLUMNS), logs.read_table(committed, rc.COLUMNS))   # another CPU
+    check_regenerated_rollouts(tmp_path, rc.NAME, "los", rc.DATA, rc.COLUMNS)
 
 
 def test_eq5_rows_are_the_error_tables():

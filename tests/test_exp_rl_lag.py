@@ -2,7 +2,7 @@
 import pytest
 
 from locolab import exp_rl_lag as rg, logs, rl_analysis, runner
-from _close import assert_close, need
+from _close import check_regenerated_rollouts, need
 
 
 def test_task_list():
@@ -20,12 +20,7 @@ def test_task_list():
 
 
 def test_regenerated_reference_matches_committed(tmp_path):
-    committed = need(rg.DATA / "ppof-s0.parquet")
-    runner.regenerate(rg.NAME, only=["ppof-s0"], root=tmp_path)
-    new = tmp_path / "data" / rg.NAME / "ppof-s0.parquet"
-    if new.read_bytes() == committed.read_bytes():
-        return
-    assert_close(logs.read_table(new, rg.COLUMNS), logs.read_table(committed, rg.COLUMNS))   # another CPU
+    check_regenerated_rollouts(tmp_path, rg.NAME, "ppof-s0", rg.DATA, rg.COLUMNS)
 
 
 def test_reference_rows_are_the_error_tables():

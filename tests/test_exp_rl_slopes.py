@@ -5,9 +5,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from locolab import exp_rl_slopes as rs, logs, rl_analysis, runner, snake_tracking as st
+from locolab import exp_rl_slopes as rs, rl_analysis, runner, snake_tracking as st
 from locolab.errors import UsageError
-from _close import assert_close, need
+from _close import check_regenerated_rollouts, need
 
 
 def _slide(rise_x: float, rise_y: float, bent: bool = False, seconds: float = 0.5) -> np.ndarray:
@@ -107,13 +107,7 @@ def test_task_list():
 
 
 def test_regenerated_task_matches_committed(tmp_path):
-    committed = need(rs.DATA / "los.parquet")
-    runner.regenerate(rs.NAME, only=["los"], root=tmp_path)
-    new = tmp_path / "data" / rs.NAME / "los.parquet"
-    if new.read_bytes() == committed.read_bytes():
-        return
-    # another CPU (tests/_close.py): the same rollouts to rounding
-    assert_close(logs.read_table(new, rs.COLUMNS), logs.read_table(committed, rs.COLUMNS))
+    check_regenerated_rollouts(tmp_path, rs.NAME, "los", rs.DATA, rs.COLUMNS)
 
 
 def test_flat_ground_rows_are_the_error_tables():

@@ -88,11 +88,10 @@ def finalize(summaries: list[dict], out) -> list:
 def controller(name: str, models_dir: Path | None = None):
     """act(obs) -> action: a policy trained here (ppoc-*, ppocs-*: models_dir, default models/rl-cpg/; ppocs
     reads SnakeTrackingEnv(cpg_obs=True)'s state), else rl_analysis.controller(name) (experiment rl's, LOS)."""
-    from . import rl_analysis, rl_training
+    from . import rl_analysis
     if prefix_of(name) not in ("ppoc", "ppocs"):
         return rl_analysis.controller(name)
-    path = Path(paths.MODELS / NAME if models_dir is None else models_dir) / f"{name}.zip"
-    act = rl_analysis.policy_controller(rl_training.load_model(rl_analysis._need(path), algo="ppo"))
+    act = rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
     act.cpg_obs = prefix_of(name) == "ppocs"
     return act
 

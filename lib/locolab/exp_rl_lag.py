@@ -83,11 +83,10 @@ def finalize(summaries: list[dict], out) -> list:
 def controller(name: str, models_dir: Path | None = None):
     """act(obs) -> action: a policy trained here (models_dir, default models/rl-lag/), else
     rl_analysis.controller(name) (experiment rl's)."""
-    from . import rl_analysis, rl_training
+    from . import rl_analysis
     if name.split("-")[0] not in VARIANTS:
         return rl_analysis.controller(name)
-    path = Path(paths.MODELS / NAME if models_dir is None else models_dir) / f"{name}.zip"
-    return rl_analysis.policy_controller(rl_training.load_model(rl_analysis._need(path), algo="ppo"))
+    return rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
 
 
 def mean_offset(df: pd.DataFrame) -> dict:

@@ -135,12 +135,13 @@ def reward_margin(controller: str = "ppo-s0", data_dir: Path = DATA) -> pd.DataF
     return out
 
 
-def controller(name: str, models_dir: Path = MODELS):
-    """act(obs) -> action: "los", or the trained policy models_dir/<name>.zip (algorithm from the name)."""
+def controller(name: str, models_dir: Path = MODELS, algo: str | None = None):
+    """act(obs) -> action: "los", or the trained policy models_dir/<name>.zip (algorithm `algo`, else from
+    the name)."""
     from . import los_guidance, rl_training
     if name == "los":
         return los_guidance.action
-    return policy_controller(rl_training.load_model(_need(Path(models_dir) / f"{name}.zip")))
+    return policy_controller(rl_training.load_model(_need(Path(models_dir) / f"{name}.zip"), algo=algo))
 
 
 def controllers(models_dir: Path) -> dict:
