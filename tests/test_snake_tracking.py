@@ -193,6 +193,28 @@ def test_failure_kind_names_each_rule():
     assert st.failure_kind(0.1, -0.01, 0.01) is None          # ahead only: goes on
     assert st.failure_kind(0.1, 0.01, -0.01) is None          # left only: goes on
     assert st.failure_kind(0.499, 0.0, 0.0) is None
+    # pass_rule "along" (beyond the paper): ahead of the reference on either side is a pass; eq. 6's cases stand
+    assert st.failure_kind(0.1, -0.01, 0.01, "along") == "passed"
+    assert st.failure_kind(0.1, -0.01, -0.01, "along") == "passed"
+    assert st.failure_kind(0.1, 0.01, -0.01, "along") is None
+    assert st.failure_kind(0.5, 0.3, 0.4, "along") == "lost"
+
+
+def test_pass_rule_along_ends_an_episode_ahead_on_the_side_eq6_lets_go_on():
+    """Robot 0.2 m ahead and to the right of the reference (e_x < 0, e_y > 0): eq. 6 goes on, "along" ends it."""
+    out = {}
+    for rule in ("eq6", "along"):
+        env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], pass_rule=rule)
+        env.reset(seed=0)
+        env.data.qpos[0] += 0.2
+        env.data.qpos[1] -= 0.05
+        obs, r, term, _, _ = env.step(np.zeros(17))
+        assert obs[18] < 0.0 < obs[19]
+        out[rule] = (term, r)
+    assert out["eq6"][0] is False and out["eq6"][1] > -100.0
+    assert out["along"] == (True, -100.0)
+    with pytest.raises(UsageError, match="pass_rule"):
+        st.SnakeTrackingEnv(pass_rule="either")
 
 
 def test_errors_in_the_trajectory_frame():

@@ -13,7 +13,10 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   point on the side eq. 6 does not end (e_x < 0, e_y > 0) is no way out;
 - ppoexy10-s0..s2: the error across the path charged too, -u (e_y C)^2 / B with u = 10
   (snake_tracking.cross_reward): eq. 6's distance term 11 times as heavy, so that keeping to that side
-  (e_y > 0, where a pass cannot happen) is no way out either.
+  (e_y > 0, where a pass cannot happen) is no way out either;
+- ppoalong10-s0..s2: ppoexy10's weights, trained under a pass rule that does not favour one side
+  (SnakeTrackingEnv(pass_rule="along"): passed once e_x < 0, on either side of the path), since every
+  variant above keeps to the point's right, where eq. 6's rule (e_x < 0 and e_y < 0) cannot end an episode.
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -36,7 +39,8 @@ REFERENCE = ("ppof-s0", "ppof-s1", "ppof-s2")   # the same settings and seeds wi
 QUICK_STEPS = 4096
 # run prefix -> the weights on the tracking errors (SnakeTrackingEnv keywords)
 VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0},
-            "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0}}
+            "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0},
+            "ppoalong10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
@@ -48,6 +52,11 @@ def weights_of(controller: str) -> dict:
     reference runs (eq. 6 alone)."""
     kw = VARIANTS.get(controller.split("-")[0], {})
     return {k: float(kw.get(k, 0.0)) for k in ("lag_weight", "lead_weight", "cross_weight")}
+
+
+def pass_rule_of(controller: str) -> str:
+    """The pass rule a controller was trained under (snake_tracking.PASS_RULES): "eq6" unless its variant says."""
+    return VARIANTS.get(controller.split("-")[0], {}).get("pass_rule", "eq6")
 
 
 def train_hp(prefix: str) -> dict:
@@ -113,7 +122,8 @@ def evaluate(name: str, act, data_dir: Path, trajectories=None) -> dict:
 
 registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
-    "ways, and the error across it too; 3 seeds each) beside the same settings without",
+    "ways, the error across it too, and that under a pass rule for either side; 3 seeds each) beside the same "
+    "settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED)},
     notebook="05-rl-tracking"))
@@ -130,7 +140,8 @@ def load(root: Path | None = None) -> pd.DataFrame:
                 "trajectories completed and under the paper's maxima, worst errors and mean offsets", experiment=NAME)
 def lag_table(root: Path | None = None) -> pd.DataFrame:
     """One row per controller, of the four test trajectories: outcome counts and worst errors
-    (exp_rl_friction.outcome_counts), the weights it was trained with and the mean e_x, e_y (m) over the four."""
+    (exp_rl_friction.outcome_counts), the weights and pass rule it was trained with and the mean e_x, e_y (m)
+    over the four (every rollout is judged under eq. 6's rule)."""
     from .exp_rl_friction import outcome_counts
     df = load(root)
     g = df.groupby(["controller"], sort=False)
@@ -138,16 +149,18 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
     e = g.agg(lag_weight=("lag_weight", "first"), lead_weight=("lead_weight", "first"),
               cross_weight=("cross_weight", "first"),
               mean_e_x_m=("mean_e_x_m", "mean"), mean_e_y_m=("mean_e_y_m", "mean")).reset_index()
+    e.insert(4, "train_pass_rule", e["controller"].map(pass_rule_of))
     return e.merge(t, on="controller", how="left", validate="one_to_one")
 
 
 def errors(root: Path | None = None) -> pd.DataFrame:
-    """Per controller and trajectory: how the rollout ended, the maximum x and y errors (m), the mean e_x and
-    e_y (m) and the paper's PPO maxima beside them."""
+    """Per controller and trajectory: the weights and pass rule it was trained with, how the rollout ended (under
+    eq. 6's rule), the maximum x and y errors (m), the mean e_x and e_y (m) and the paper's PPO maxima beside them."""
     from . import paper
     df = load(root)
     out = df[["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "cause", "max_err_x_m",
               "max_err_y_m", "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
+    out.insert(4, "train_pass_rule", out["controller"].map(pass_rule_of))
     out["paper_max_err_x_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][0])
     out["paper_max_err_y_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][1])
     return out

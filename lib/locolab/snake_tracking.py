@@ -29,6 +29,8 @@ eq. 6's distance term charges lagging behind the reference (e_x > 0) as lightly 
 passing it costs -100, so this term makes the lag itself dearer; lead_weight = v > 0 charges being ahead of
 it, -v (max(-e_x, 0) C)^2 / B, the same way (lag_reward); cross_weight = u > 0 charges the error across the
 path, -u (e_y C)^2 / B (cross_reward). With w = v = u eq. 6's distance term is (1 + w) times as heavy.
+With pass_rule = "along" (beyond the paper) the reference counts as passed once e_x < 0, on either side of
+the path: eq. 6's rule never ends an episode while the robot is ahead of the point on its right (e_y > 0).
 """
 from __future__ import annotations
 
@@ -61,6 +63,7 @@ LENGTH_RANGE_M = (0.2, 5.0)           # supported range of a piece's length
 MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
 SLOPE_LIMIT_DEG = 30.0                # supported ground inclines (set_slope), each direction
+PASS_RULES = ("eq6", "along")          # when the reference counts as passed: eq. 6's (e_x < 0 and e_y < 0), or e_x < 0 alone
 DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
 
 
@@ -171,12 +174,13 @@ def wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def failure_kind(e_d_m: float, e_x_m: float, e_y_m: float) -> str | None:
+def failure_kind(e_d_m: float, e_x_m: float, e_y_m: float, pass_rule: str = "eq6") -> str | None:
     """Eq. 6's failure rule: "lost" when the position error e_d reaches FAIL_ERR_M (0.5 m), "passed" when the
-    robot is past the reference point (e_x < 0 and e_y < 0, m); None while the episode goes on."""
+    robot is past the reference point (e_x < 0 and e_y < 0, m); None while the episode goes on.
+    pass_rule="along" (beyond the paper, training only): passed when e_x < 0 on either side of the path."""
     if e_d_m >= FAIL_ERR_M:
         return "lost"
-    if e_x_m < 0.0 and e_y_m < 0.0:
+    if e_x_m < 0.0 and (e_y_m < 0.0 or pass_rule == "along"):
         return "passed"
     return None
 
@@ -219,7 +223,8 @@ class SnakeTrackingEnv(gym.Env):
     puts in the state's first 2n + 1 values the wave the joints receive instead (wave_params): with the CPG its
     amplitudes, phase differences and offset; with eq. 5 the parameters themselves. lag_weight (beyond the
     paper, training only) and lead_weight add lag_reward, cross_weight cross_reward, to every step that does not
-    fail; 0 is eq. 6."""
+    fail; 0 is eq. 6. pass_rule (beyond the paper, training only): "eq6" (the paper's: passed when e_x < 0 and
+    e_y < 0) or "along" (passed when e_x < 0, on either side of the path; failure_kind)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -228,10 +233,14 @@ class SnakeTrackingEnv(gym.Env):
                  friction_range: tuple[float, float] | None = None, speed_obs: bool = False,
                  n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
-                 lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0):
+                 lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
+                 pass_rule: str = "eq6"):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
+        if pass_rule not in PASS_RULES:
+            raise UsageError(f"SnakeTrackingEnv: pass_rule={pass_rule!r}; expected one of {', '.join(PASS_RULES)}")
         self.drive = drive
+        self.pass_rule = pass_rule
         self.lag_weight = check_weight("lag_weight", lag_weight)
         self.lead_weight = check_weight("lead_weight", lead_weight)
         self.cross_weight = check_weight("cross_weight", cross_weight)
@@ -439,7 +448,7 @@ class SnakeTrackingEnv(gym.Env):
             self._com_hist.append(com)
         err = self.errors(com)
         ed, ex, ey, eth = err[0], err[1], err[2], err[3]
-        kind = failure_kind(ed, ex, ey)
+        kind = failure_kind(ed, ex, ey, self.pass_rule)
         terminated = kind == "lost" or (kind == "passed" and self.end_on_pass)
         if terminated:
             reward = FAIL_REWARD
