@@ -45,15 +45,6 @@ def test_record_over_a_gap_is_for_the_beam_approaches_only():
         kinesthetic.record("ledge", "pinch", 1, gap_m=0.1)
 
 
-def test_fell_in_reads_the_modules_heights():
-    m = sw.gap_model(0.1)
-    q = np.array(m.qpos0)
-    q[0:3] = [-0.3, -0.5, 0.03]
-    assert not eg.fell_in(m, q)
-    q[0:3] = [0.05, -0.5, -0.2]
-    assert eg.fell_in(m, q)
-
-
 def test_the_gap_world_is_larger_than_a_recording_travels():
     """Platforms wider than 0.1 m/s for 180 s each way: the far side is reached only across the trench."""
     m = sw.gap_model(0.2)

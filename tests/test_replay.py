@@ -95,10 +95,12 @@ def test_a_snake_past_the_far_edge_but_down_in_the_trench_is_no_success():
     lo, _ = sw.snake_extent_x(s.model, s.data, s.ids)
     s.data.qpos[0] += 0.12 - lo                   # the start pose moved on, its tail 2 cm past the far edge
     s.mj.mj_forward(s.model, s.data)
-    assert s.judge()[0]
+    ok, info = s.judge()
+    assert ok and info["fell_in"] is False
     s.data.qpos[2] -= 0.2                         # the same pose 20 cm lower: below the platforms' top
     s.mj.mj_forward(s.model, s.data)
-    assert sw.snake_extent_x(s.model, s.data, s.ids)[0] > 0.1 and not s.judge()[0]
+    ok, info = s.judge()
+    assert sw.snake_extent_x(s.model, s.data, s.ids)[0] > 0.1 and not ok and info["fell_in"] is True
 
 
 def test_axial_turns_counts_turns_of_gravity_in_the_cross_section():

@@ -118,15 +118,6 @@ def tasks(quick: bool) -> list[dict]:
             for v in (TUNED, REPLAYED, RERECORDED) for a in kl.APPROACHES if not (v == TUNED and a == "roll")]
 
 
-def fell_in(model, qpos) -> bool:
-    """Whether the final pose qpos has a module down in the trench (`snake_worlds.fallen_in`)."""
-    import mujoco
-    d = mujoco.MjData(model)
-    d.qpos[:] = qpos
-    mujoco.mj_kinematics(model, d)
-    return sw.fallen_in(model, d, sw.Ids(model))
-
-
 def trial(approach: str, variant: str, width_cm: float, k: int, reference) -> dict:
     """Trial k (1..5) of one approach over a gap width_cm (cm) wide, replaying reference (t_s,
     theta_rad); returns its row (the final state included, for rendering)."""
@@ -138,7 +129,7 @@ def trial(approach: str, variant: str, width_cm: float, k: int, reference) -> di
                                       log=False, model=model, keep_states=1)
     q = info["states"][-1][1]
     row = {"approach": approach, "variant": variant, "width_cm": float(width_cm), "width_m": w, "trial": k,
-           "seed": seed, "success": bool(ok), "fell_in": fell_in(model, q), "min_x_m": info["min_x_m"],
+           "seed": seed, "success": bool(ok), "fell_in": bool(info["fell_in"]), "min_x_m": info["min_x_m"],
            "max_x_m": info["max_x_m"], "duration_s": float(t[-1])}
     row.update({f"qpos_{i:02d}": float(x) for i, x in enumerate(q)})
     return row

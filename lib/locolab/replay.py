@@ -185,7 +185,8 @@ class Slave:
         info = {"min_x_m": lo, "max_x_m": hi, "touch_floor": floor, "touch_obstacle": obst, "unstable": unstable}
         if self.obstacle == "beam":
             # the beam's far face (or a gap's far edge, on the far platform, none in the trench)
-            ok = lo > sw.far_face_x(self.model) and not sw.fallen_in(self.model, self.data, self.ids)
+            info["fell_in"] = sw.fallen_in(self.model, self.data, self.ids)    # always False off a gap world
+            ok = lo > sw.far_face_x(self.model) and not info["fell_in"]
         else:
             info["floor_in_last_s"] = self.floor_in_window
             ok = (not self.floor_in_window) and self.obst_in_window
