@@ -16,7 +16,8 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   (e_y > 0, where a pass cannot happen) is no way out either;
 - ppoalong10-s0..s2: ppoexy10's weights, trained under a pass rule that does not favour one side
   (SnakeTrackingEnv(pass_rule="along"): passed once e_x < 0, on either side of the path), since every
-  variant above keeps to the point's right, where eq. 6's rule (e_x < 0 and e_y < 0) cannot end an episode.
+  variant above keeps to the point's right, where eq. 6's rule (e_x < 0 and e_y < 0) cannot end an episode;
+- ppoalong30-s0..s2: the same rule with every weight 30 (eq. 6's distance term 31 times as heavy).
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -40,7 +41,8 @@ QUICK_STEPS = 4096
 # run prefix -> the weights on the tracking errors (SnakeTrackingEnv keywords)
 VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0},
             "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0},
-            "ppoalong10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"}}
+            "ppoalong10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"},
+            "ppoalong30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
