@@ -80,3 +80,25 @@ def test_quick_run_through_the_runner(tmp_path):
     assert rows.lag_weight.iloc[0] == 10.0 == rows.lead_weight.iloc[0] and rows.steps.iloc[0] > 0
     assert (out.models / "ppoex10-s0.zip").exists()
     assert manifest.load() == before                       # a quick run records nothing
+
+
+def test_centred_average_keeps_the_slow_part_and_removes_one_period_of_sway():
+    import numpy as np
+    n = 63
+    k = np.arange(400)
+    slow = 0.001 * k                                        # a ramp: kept by a centred window, away from the ends
+    e = slow + 0.03 * np.sin(2 * np.pi * k / n)
+    avg = rg.centred_average(e, n)
+    np.testing.assert_allclose(avg[n:-n], slow[n:-n], atol=1e-12)
+    assert abs(e - avg)[n:-n].max() == pytest.approx(0.03, abs=1e-3)
+    np.testing.assert_allclose(rg.centred_average(np.full(10, 2.5), n), 2.5)   # cut-off windows at the ends too
+
+
+def test_sway_split_decomposes_each_maximum():
+    need(rg.DATA / "ppof-s0.parquet")
+    df = rg.sway_split(("ppof-s0",), ("0",))
+    assert list(df.error) == ["e_x", "e_y"] and list(df.paper_max_m) == [0.093, 0.040]
+    # |e| <= |slow| + |sway| at every step, so at the maxima too; and the maxima are the rollout's
+    assert (df.max_abs_m <= df.max_abs_slow_m + df.max_abs_sway_m + 1e-12).all()
+    ref = rg.errors().query("controller == 'ppof-s0' and trajectory == '0'").iloc[0]
+    assert df.max_abs_m.tolist() == pytest.approx([ref.max_err_x_m, ref.max_err_y_m], abs=1e-6)

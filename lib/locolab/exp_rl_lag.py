@@ -175,7 +175,8 @@ def plot_training(data_dir: Path = DATA):
     return ra.plot_training_beside(TRAINED, data_dir, "e_x charged", REFERENCE, "eq. 6")
 
 
-def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoex10-s0", "ppoexy10-s0"), trajectory: str = "0"):
+def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoexy10-s0", "ppoalong10-s0", "ppoalong30-s0"),
+                 trajectory: str = "0"):
     """e_x and e_y (m) of each controller's rollout on `trajectory` against time (simulated here,
     deterministic), with the paper's maxima as bands: where each keeps the reference point."""
     import matplotlib.pyplot as plt
@@ -195,3 +196,34 @@ def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoex10-s0", "ppoexy10-
     axes[0].legend(fontsize=7, loc="lower left", ncol=3)
     axes[1].set_xlabel("t (s)")
     return fig
+
+
+def centred_average(x, n: int):
+    """Centred moving average of x over n samples (fewer near the ends, where the window is cut off)."""
+    import numpy as np
+    x = np.asarray(x, dtype=np.float64)
+    c = np.concatenate(([0.0], np.cumsum(x)))
+    i = np.arange(len(x))
+    lo, hi = np.maximum(0, i - n // 2), np.minimum(len(x), i + n - n // 2)
+    return (c[hi] - c[lo]) / (hi - lo)
+
+
+def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajectories=("0", "+22.5", "-22.5")):
+    """Where each maximum error comes from (simulated here, deterministic, under eq. 6's rule): per controller,
+    trajectory and axis, the maximum |e| (m), that of its slow part (the centred average over one serpenoid
+    period, snake_tracking.SPEED_WINDOW_STEPS, 4.03 s: drift and margin) and that of the sway about it (the
+    undulation), beside the paper's maximum."""
+    from . import paper, rl_analysis as ra
+    from .snake_tracking import SPEED_WINDOW_STEPS, TEST_TRAJECTORIES
+    rows = []
+    for name in controllers:
+        act = controller(name)
+        for t in trajectories:
+            df = ra.rollout(act, TEST_TRAJECTORIES[t])
+            for axis, col in enumerate(("e_x_m", "e_y_m")):
+                e = df[col].to_numpy()
+                slow = centred_average(e, SPEED_WINDOW_STEPS)
+                rows.append({"controller": name, "trajectory": t, "error": col[:3], "max_abs_m": float(abs(e).max()),
+                             "max_abs_slow_m": float(abs(slow).max()), "max_abs_sway_m": float(abs(e - slow).max()),
+                             "paper_max_m": paper.RL["max_errors_m"][t][axis]})
+    return pd.DataFrame(rows)
