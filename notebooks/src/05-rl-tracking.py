@@ -526,7 +526,10 @@ print(f"halving e_d from 0.10 to 0.05 m earns {per_step:.4f} per step, {per_step
 # * `ppolag10-s0..s2`: the lag alone charged, w = 10, v = 0;
 # * `ppoex10-s0..s2`: the error along the path charged both ways, w = v = 10;
 # * `ppoexy10-s0..s2`: the error across the path charged too, −u (e_y C)² / B with u = 10 (`st.cross_reward`),
-#   which makes eq. 6's distance term 11 times as heavy.
+#   which makes eq. 6's distance term 11 times as heavy;
+# * `ppoalong10-s0..s2` and `ppoalong30-s0..s2`: `ppoexy10`'s weights, and all three at 30, trained under a
+#   pass rule for either side (`SnakeTrackingEnv(pass_rule="along")`: passed once e_x < 0, whatever e_y),
+#   for the reason the first three give below.
 #
 # The policies are judged as every other one: on the four test paths under eq. 6's own rule (the extra terms
 # are a training reward only), and let go on past the reference point. What the terms cost per step:
@@ -548,7 +551,7 @@ for e_x in (0.10, 0.05, -0.05):
 # NBVAL_CHECK_OUTPUT
 lag = rlg.lag_table()
 tables.save(lag, "rl-lag")
-print(lag[["controller", "lag_weight", "lead_weight", "cross_weight", "mean_e_x_m", "mean_e_y_m", "reached_end", "passed", "lost",
+print(lag[["controller", "lag_weight", "lead_weight", "cross_weight", "train_pass_rule", "mean_e_x_m", "mean_e_y_m", "reached_end", "passed", "lost",
            "below_paper", "whole_below_paper", "worst_err_x_m", "worst_err_y_m", "speed_m_s"]].round(3).to_string(index=False))
 err_lag = rlg.errors()
 print(err_lag.pivot_table(index="controller", columns="trajectory", values=["max_err_x_m", "max_err_y_m"],
@@ -560,7 +563,7 @@ print(err_lag.pivot_table(index="controller", columns="trajectory", values=["max
 
 # %%
 for traj in ("0", "+22.5"):
-    fig = rlg.plot_offsets(("ppof-s0", "ppolag10-s0", "ppoex10-s0", "ppoexy10-s0"), traj)
+    fig = rlg.plot_offsets(("ppof-s0", "ppolag10-s0", "ppoexy10-s0", "ppoalong10-s0", "ppoalong30-s0"), traj)
     figures.save(fig, f"rl-lag-offsets-{traj}");
 
 # %% [markdown]
@@ -601,6 +604,44 @@ figures.save(fig, "rl-lag-training");
 # cost of their y error. The paper's error table needs both errors small at once. That needs a pass rule
 # that does not favour one side (e_x < 0 alone, say), or a reward that charges the side the rule leaves
 # open. Both are changes to eq. 6, not to its weights.
+
+# %% [markdown]
+# ### A pass rule for either side
+# The next change is to the rule itself. `SnakeTrackingEnv(pass_rule="along")` counts a pass once e_x < 0,
+# on either side of the path (`st.failure_kind`), so no side of the point is safe to run ahead on.
+# `ppoalong10` trains under it with `ppoexy10`'s weights and `ppoalong30` with all three weights at 30.
+# The rollouts are judged as above, under eq. 6's own rule. Their rows are the last six of the tables above:
+# * **The side bias goes.** A run's mean e_y over its four rollouts is −0.005 to +0.002 m for `ppoalong10`
+#   and −0.011 to +0.013 m for `ppoalong30`, against +0.01 to +0.07 m for the three charged variants under
+#   eq. 6's rule; a single rollout's lies on either side of the path (−0.04 to +0.03 m).
+# * **The margin comes back.** Being ahead now always ends the episode, so the policies keep behind the
+#   point again: a rollout's mean e_x is +0.035 to +0.064 m (`ppoalong10`) and +0.015 to +0.067 m
+#   (`ppoalong30`), as with eq. 6 alone (`ppof`: −0.004 to +0.084 m). With the weights at 30 the x maxima on the three straight paths are under the paper's in
+#   8 of 9 rollouts (0.058–0.125 m; the one over is `ppoalong30-s0` on −22.5°); at 10, in 6 of 9.
+# * **y stays the limit.** The y maxima on the straight paths are 0.047–0.084 m at 10 and 0.053–0.125 m at 30.
+#   One rollout of the 24 is under both of the paper's maxima: `ppoalong30-s2` reaches the end of −22.5° at
+#   0.067 / 0.054 m against 0.076 / 0.056 m. On 0° and +22.5° (paper: 0.040 and 0.052 m in y) none is.
+#
+# Why y is the hard half: each maximum error is split below into its slow part, the centred average over
+# one serpenoid period (4.03 s: the margin and any drift off the path), and the sway about it, which is the
+# centre of mass swinging with the undulation (`rlg.sway_split`; simulated here). For the paper's PPO
+# (`ppo-s0`) and the closest runs above:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+sway = rlg.sway_split(("ppo-s0", "ppoexy10-s1", "ppoalong10-s1", "ppoalong30-s2"))
+print(sway.pivot_table(index=["controller", "trajectory"], columns="error", sort=False,
+                       values=["max_abs_m", "max_abs_slow_m", "max_abs_sway_m", "paper_max_m"]).round(3).to_string())
+
+# %% [markdown]
+# The sway about the slow part reaches 0.029–0.067 m in y: 0.029–0.033 m for `ppo-s0`, 0.032–0.067 m for
+# the runs trained with the errors charged. For `ppo-s0`, so the paper's 0.040 m on 0° leaves
+# under a centimetre for the slow part, which must hold the robot on the path from the start pose on. In x
+# the sway is 0.02–0.05 m, and the paper's 0.076–0.099 m leave room for a margin of a few centimetres,
+# which the charged runs keep. A snake that undulates by this much can meet the paper's y maxima only with
+# its centre of mass on the path at the start and hardly any drift. The paper does not say where its
+# errors are measured from (our centre of mass, see the set-up), and a point that sways less, such as the
+# average of the body over a wave, would change this budget more than any reward we tried.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1118,6 +1159,9 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   above), so the rule does not hide better tracking. Charging the error more in training (`rl-lag`,
 #   above) removes the margin and brings the x maxima under the paper's, but the policies then keep to the
 #   side of the point where the rule cannot end an episode, and their y maxima grow above the paper's.
+#   Trained under a pass rule for either side, they keep to neither side but keep their margin, and one
+#   rollout of 24 (`ppoalong30-s2` on −22.5°) is under both maxima; in y the centre of mass's sway with the
+#   undulation alone is 3 cm (`ppo-s0`) to 7 cm, against the paper's maxima of 4–5.6 cm.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
