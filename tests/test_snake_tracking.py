@@ -198,6 +198,8 @@ def test_failure_kind_names_each_rule():
     assert st.failure_kind(0.1, -0.01, -0.01, "along") == "passed"
     assert st.failure_kind(0.1, 0.01, -0.01, "along") is None
     assert st.failure_kind(0.5, 0.3, 0.4, "along") == "lost"
+    with pytest.raises(UsageError, match="pass_rule"):
+        st.failure_kind(0.1, -0.01, 0.01, "either")
 
 
 def test_pass_rule_along_ends_an_episode_ahead_on_the_side_eq6_lets_go_on():

@@ -38,7 +38,7 @@ DATA = paths.DATA / NAME
 TRAIN_SEEDS = (0, 1, 2)
 REFERENCE = ("ppof-s0", "ppof-s1", "ppof-s2")   # the same settings and seeds with eq. 6 alone (experiment rl)
 QUICK_STEPS = 4096
-# run prefix -> the weights on the tracking errors (SnakeTrackingEnv keywords)
+# run prefix -> the weights on the tracking errors and the pass rule it trains under (SnakeTrackingEnv keywords)
 VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0},
             "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0},
             "ppoalong10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"},

@@ -178,6 +178,8 @@ def failure_kind(e_d_m: float, e_x_m: float, e_y_m: float, pass_rule: str = "eq6
     """Eq. 6's failure rule: "lost" when the position error e_d reaches FAIL_ERR_M (0.5 m), "passed" when the
     robot is past the reference point (e_x < 0 and e_y < 0, m); None while the episode goes on.
     pass_rule="along" (beyond the paper, training only): passed when e_x < 0 on either side of the path."""
+    if pass_rule not in PASS_RULES:
+        raise UsageError(f"failure_kind: pass_rule={pass_rule!r}; expected one of {', '.join(PASS_RULES)}")
     if e_d_m >= FAIL_ERR_M:
         return "lost"
     if e_x_m < 0.0 and (e_y_m < 0.0 or pass_rule == "along"):
