@@ -641,7 +641,12 @@ print(sway.pivot_table(index=["controller", "trajectory"], columns="error", sort
 # which the charged runs keep. A snake that undulates by this much can meet the paper's y maxima only with
 # its centre of mass on the path at the start and hardly any drift. The paper does not say where its
 # errors are measured from (our centre of mass, see the set-up), and a point that sways less, such as the
-# average of the body over a wave, would change this budget more than any reward we tried.
+# average of the body over a wave, would change this budget more than any reward we tried. The slow part is
+# roughly the error of such a point (averaged over a window centred on each step, so not one a controller
+# could measure as it goes). By it, `ppoalong10-s1` is under the paper's maxima on all three straight paths
+# (0.047 / 0.028, 0.072 / 0.048 and 0.054 / 0.039 m), and so is `ppoalong30-s2` on 0° and −22.5°, while
+# `ppo-s0`'s x errors stay over on ±22.5° (0.121 and 0.088 m against 0.099 and 0.076 m): the margin belongs
+# to the policy, the sway to the point measured.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
