@@ -89,3 +89,14 @@ def check_elm_run(tmp_path, experiment: str, task_id: str, data_dir):
         assert train.sum() > 0
         assert_close(ours[train], theirs[train])
     return new, committed
+
+
+def quick_regenerate(tmp_path, experiment: str):
+    """`regenerate --quick` of an RL experiment into tmp_path: it warns that its quick model lies outside
+    models/ and records nothing in the manifest. Returns (the runner's summaries, the quick outputs)."""
+    from locolab import manifest, runner
+    before = manifest.load()
+    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
+        summaries = runner.regenerate(experiment, quick=True, root=tmp_path)
+    assert manifest.load() == before                       # a quick run records nothing
+    return summaries, runner.outputs_for(experiment, True, tmp_path)

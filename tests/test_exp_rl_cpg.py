@@ -1,8 +1,8 @@
 """Experiment rl-cpg: the serpenoid parameters through a CPG."""
 import pytest
 
-from locolab import exp_rl_cpg as rc, rl_analysis, runner
-from _close import check_regenerated_rollouts, need
+from locolab import exp_rl_cpg as rc, rl_analysis
+from _close import check_regenerated_rollouts, need, quick_regenerate
 
 
 def test_task_list():
@@ -43,15 +43,10 @@ def test_trained_slice_matches_committed_run(tmp_path, task):
 
 
 def test_quick_run_through_the_runner(tmp_path):
-    from locolab import manifest
-    before = manifest.load()
-    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
-        runner.regenerate(rc.NAME, quick=True, root=tmp_path)
-    out = runner.outputs_for(rc.NAME, True, tmp_path)
+    _, out = quick_regenerate(tmp_path, rc.NAME)
     rows = rc.load(out.data.parent.parent)
     assert set(rows.controller) == {"los", "ppoc-s0"} and len(rows) == 2
     assert (rows.drive == "cpg").all() and (rows.trajectory == "0").all()
     los = rows[rows.controller == "los"].iloc[0]
     assert los.cause == "end" and 0.05 < los.speed_m_s < 0.15 and los.cmd_rate_rms_rad_s > 0
     assert (out.models / "ppoc-s0.zip").exists()
-    assert manifest.load() == before                       # a quick run records nothing

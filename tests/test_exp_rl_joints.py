@@ -5,7 +5,7 @@ import pytest
 from locolab import exp_rl_joints as rj, logs, los_guidance as los, paths, rl_analysis as ra, rl_training as rt
 from locolab import serpenoid as sp, snake_tracking as st
 from locolab.errors import DataMissing, LogError, UsageError
-from _close import assert_close, check_trained_slice, need, sha
+from _close import assert_close, check_trained_slice, need, quick_regenerate, sha
 
 DATA = paths.DATA / rj.NAME
 MODELS = paths.MODELS / rj.NAME
@@ -128,18 +128,13 @@ def test_missing_model_names_the_command(tmp_path):
 
 
 def test_quick_run_through_the_runner(tmp_path):
-    from locolab import manifest, runner
-    before = manifest.load()
-    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
-        summaries = runner.regenerate(rj.NAME, quick=True, root=tmp_path)
+    summaries, out = quick_regenerate(tmp_path, rj.NAME)
     assert summaries[0]["steps"] == rj.QUICK_STEPS and summaries[0]["complete"]
-    out = runner.outputs_for(rj.NAME, True, tmp_path)
     evals = sorted(p.name for p in out.data.glob("eval-*.parquet"))
     assert evals == sorted(f"eval-{c}-{ra.TRAJ_FILE[t]}.parquet" for c in ("ppoj4-s0", "los-j4")
                            for t in st.TEST_TRAJECTORIES)
     df = ra.load_eval("ppoj4-s0", "0", out.data, n_joints=4)
     assert "q4_rad" in df and "q5_rad" not in df and "a8" in df and "a9" not in df
-    assert manifest.load() == before                       # a quick run records nothing
 
 
 def test_bodies_are_drawn_from_each_sizes_logged_poses():

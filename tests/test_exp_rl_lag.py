@@ -1,8 +1,8 @@
 """Experiment rl-lag: PPO trained with the error along the path charged."""
 import pytest
 
-from locolab import exp_rl_lag as rg, logs, rl_analysis, runner
-from _close import check_regenerated_rollouts, need
+from locolab import exp_rl_lag as rg, logs, rl_analysis
+from _close import check_regenerated_rollouts, need, quick_regenerate
 
 
 def test_task_list():
@@ -70,16 +70,11 @@ def test_lag_runs_train_on_another_reward_than_ppof(tmp_path):
 
 
 def test_quick_run_through_the_runner(tmp_path):
-    from locolab import manifest
-    before = manifest.load()
-    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
-        runner.regenerate(rg.NAME, quick=True, root=tmp_path)
-    out = runner.outputs_for(rg.NAME, True, tmp_path)
+    _, out = quick_regenerate(tmp_path, rg.NAME)
     rows = rg.load(out.data.parent.parent)
     assert list(rows.controller) == ["ppoex10-s0"] and list(rows.trajectory) == ["0"]
     assert rows.lag_weight.iloc[0] == 10.0 == rows.lead_weight.iloc[0] and rows.steps.iloc[0] > 0
     assert (out.models / "ppoex10-s0.zip").exists()
-    assert manifest.load() == before                       # a quick run records nothing
 
 
 def test_centred_average_keeps_the_slow_part_and_removes_one_period_of_sway():

@@ -10,7 +10,7 @@ from locolab import exp_rl_obstacles as eo, logs, planar_snake as ps, rl_analysi
 from locolab.errors import DataMissing, UsageError
 from locolab.runner import outputs_for
 from locolab.snake_tracking import TEST_TRAJECTORIES, SnakeTrackingEnv
-from _close import need
+from _close import need, quick_regenerate
 
 
 def _run(model, steps=150):
@@ -193,13 +193,8 @@ def test_trained_slice_matches_committed_run(tmp_path, task):
 
 
 def test_quick_run_through_the_runner(tmp_path):
-    from locolab import manifest, runner
-    before = manifest.load()
-    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
-        runner.regenerate(eo.NAME, quick=True, root=tmp_path)
-    out = runner.outputs_for(eo.NAME, True, tmp_path)
+    _, out = quick_regenerate(tmp_path, eo.NAME)
     assert sorted(p.name for p in out.data.glob("*.parquet") if not p.name.startswith("ppoo-s0-")) == [
         "eval-ppo-s0-d16-f0-0.parquet", "eval-ppoo-s0-d16-f0-0.parquet", "ppo-s0.parquet", "ppoo-s0.parquet"]
     rows = eo.load(out.data)
     assert set(rows.controller) == {"ppo-s0", "ppoo-s0"} and (rows.posts == 22).all()
-    assert manifest.load() == before                       # a quick run records nothing

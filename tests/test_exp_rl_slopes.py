@@ -5,9 +5,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from locolab import exp_rl_slopes as rs, rl_analysis, runner, snake_tracking as st
+from locolab import exp_rl_slopes as rs, rl_analysis, snake_tracking as st
 from locolab.errors import UsageError
-from _close import check_regenerated_rollouts, need
+from _close import check_regenerated_rollouts, need, quick_regenerate
 
 
 def _slide(rise_x: float, rise_y: float, bent: bool = False, seconds: float = 0.5) -> np.ndarray:
@@ -178,13 +178,8 @@ def test_trained_slice_matches_committed_run(tmp_path, task):
 
 
 def test_quick_run_through_the_runner(tmp_path):
-    from locolab import manifest
-    before = manifest.load()
-    with pytest.warns(UserWarning, match="outside"):       # the quick model lies outside models/
-        runner.regenerate(rs.NAME, quick=True, root=tmp_path)
-    out = runner.outputs_for(rs.NAME, True, tmp_path)
+    _, out = quick_regenerate(tmp_path, rs.NAME)
     rows = rs.load(out.data.parent.parent)                  # <root>/data/rl-slopes
     assert set(rows.controller) == {"los", "ppos-s0"} and len(rows) == 2
     assert (rows.rise_x_deg == 10.0).all() and (rows.cause != "end").all()   # nobody climbs 10 deg
     assert (out.models / "ppos-s0.zip").exists()
-    assert manifest.load() == before                       # a quick run records nothing
