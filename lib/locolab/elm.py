@@ -17,6 +17,9 @@ With stop_mse set (experiment elm-stop, the paper's Sec. VI "MSE as a dynamic st
 ends early: at the first controller step at least one gait period into it at which the mean squared RLS error
 of the phase's last gait period of updates is below stop_mse, and at 5 + T1 at the latest; phase 2 then
 lasts as long as phase 1 did (the paper's equal stages).
+With train_cuts set (experiment elm-cut, beyond the paper), the power is also cut for cut_s at each of those
+times (s after the start of phase 1) during training: the servos go limp, the controller keeps computing,
+RLS does not learn (phase "train_cut"); then training goes on where its schedule is, from the rest pose.
 """
 from __future__ import annotations
 
@@ -34,7 +37,7 @@ PERIOD_S = 0.0082
 JITTER = 0.15
 NORM_S = 5.0
 NOISE_SD = 0.01
-PHASES = {"norm": 0, "train1": 1, "train2": 2, "run": 3, "cut": 4, "recover": 5}
+PHASES = {"norm": 0, "train1": 1, "train2": 2, "run": 3, "cut": 4, "recover": 5, "train_cut": 6}
 MIXES = ("linear", "cosine", "early")
 EARLY_ZERO = 0.6         # "early": the teacher's share reaches zero at this fraction of phase 2
 
@@ -164,6 +167,7 @@ class EpisodeConfig:
     knee_spring: tuple | None = None         # (rest angle rad, stiffness N m/rad) of the knee springs; None: the MJCF's
     stop_mse: float | None = None            # rad^2: end phase 1 by the MSE rule above (train1_s its cap); None: never
     hip_kp_nm_rad: float | None = None       # hip flexion servo stiffness (N m/rad); None: the MJCF's 40
+    train_cuts: tuple = ()                   # s after the start of phase 1: a cut_s power cut during training
 
     def to_dict(self) -> dict:
         """The fields; servo_speed_rad_s, w_scale, knee_stance_rad, knee_spring, stop_mse and hip_kp_nm_rad only
@@ -173,11 +177,40 @@ class EpisodeConfig:
         for k in ("servo_speed_rad_s", "knee_stance_rad", "knee_spring", "stop_mse", "hip_kp_nm_rad"):
             if d[k] is None:
                 del d[k]
+        if d["train_cuts"]:
+            d["train_cuts"] = [float(c) for c in d["train_cuts"]]
+        else:
+            del d["train_cuts"]
         if d["w_scale"] == 1.0:
             del d["w_scale"]
         if "knee_spring" in d:
             d["knee_spring"] = list(d["knee_spring"])
         return d
+
+
+def check_train_cuts(cfg: EpisodeConfig) -> None:
+    """Each training cut (s after the start of phase 1) must lie inside training, end at least a gait-evaluation
+    window (5 s) before phase 1 ends if it starts in phase 1 (that window is the teacher's reference cycle),
+    and not overlap another; not with stop_mse (whose phase 1 has no fixed length)."""
+    from .gait_eval import WINDOW_S
+    cuts = cfg.train_cuts
+    where = f"ELM: train_cuts={cuts!r}"
+    if not isinstance(cuts, tuple):
+        raise UsageError(f"{where}: expected a tuple of times (s after the start of training phase 1)")
+    if cuts and cfg.stop_mse is not None:
+        raise UsageError(f"{where}: training cuts cannot be combined with stop_mse")
+    for c in cuts:
+        if isinstance(c, bool) or not isinstance(c, (int, float, np.integer, np.floating)) or not np.isfinite(c):
+            raise UsageError(f"{where}: {c!r} is not a finite number of seconds")
+        if c < 0 or c + cfg.cut_s > cfg.train1_s + cfg.train2_s:
+            raise UsageError(f"{where}: the cut at {c!r} s does not fit in training "
+                             f"(0 to {cfg.train1_s + cfg.train2_s:g} s, each cut {cfg.cut_s:g} s)")
+        if c < cfg.train1_s and c + cfg.cut_s > cfg.train1_s - WINDOW_S:
+            raise UsageError(f"{where}: the cut at {c!r} s overlaps the last {WINDOW_S:g} s of phase 1, the "
+                             "teacher's reference cycle of the evaluation")
+    s = sorted(cuts)
+    if any(b < a + cfg.cut_s for a, b in zip(s, s[1:])):
+        raise UsageError(f"{where}: cuts overlap (each lasts {cfg.cut_s:g} s)")
 
 
 def run_episode(cfg: EpisodeConfig):
@@ -195,6 +228,7 @@ def run_episode(cfg: EpisodeConfig):
     if cfg.stop_mse is not None and not (isinstance(cfg.stop_mse, (int, float)) and not isinstance(cfg.stop_mse, bool)
                                          and np.isfinite(cfg.stop_mse) and cfg.stop_mse > 0):
         raise UsageError(f"ELM: stop_mse must be a positive number of rad^2 (or None), got {cfg.stop_mse!r}")
+    check_train_cuts(cfg)
     period_steps = int(round(gait.period_s / PERIOD_S))      # one gait period of controller steps (72)
     stage1_mse: list[float] = []
     stop_now = False
@@ -224,9 +258,12 @@ def run_episode(cfg: EpisodeConfig):
             if ctrl.mean is None:
                 ctrl.set_normalization(np.array(norm_samples), "normalisation phase")
             training = t < t3
+            in_cut = training and any(c <= t - t1 < c + cfg.cut_s for c in cfg.train_cuts)
             noise = rng.normal(0.0, NOISE_SD if t < t2 else cfg.noise2_sd, N_SENSORS) if training else None
             x = ctrl.features(s, noise)
-            if training:
+            if in_cut:
+                phase, u = "train_cut", y          # limp: the command is ignored, RLS does not learn
+            elif training:
                 yhat = ctrl.output()
                 e = ctrl.rls.update(x, y, check=False)
                 mse = float(np.mean(e * e))
@@ -242,9 +279,9 @@ def run_episode(cfg: EpisodeConfig):
             else:
                 u = ctrl.output()
                 phase = "run" if t < t4 else ("cut" if t < t5 else "recover")
-        if phase == "cut" and robot.powered:
+        if phase in ("cut", "train_cut") and robot.powered:
             robot.set_power(False)
-        elif phase == "recover" and not robot.powered:
+        elif phase not in ("cut", "train_cut") and not robot.powered:
             robot.set_power(True)
         sent = robot.command(u)
         if k % cfg.log_every == 0:

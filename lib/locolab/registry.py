@@ -32,6 +32,7 @@ PLUGINS = (
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",
+    "locolab.exp_elm_cut",
 )
 
 
