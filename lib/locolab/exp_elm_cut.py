@@ -9,6 +9,8 @@ cut is placed once in phase 1 (2 s in: the teacher restarts the cycle alone) or 
 phase 2 (teacher's share 0.9 ... 0.3 when it starts). Against it, the same seeds trained the paper's way.
 Every run is judged by exp_elm's evaluation (30 s run, 1 s power cut, 10 s of recovery; gait_eval).
 Seeds 920-979, used for nothing else (the placements were first tried on seeds 800-919, not committed).
+The placement that did best there, p2+2s, chosen before seeds 920-979 were run, is also run on the paper
+experiment's reported trot seeds 0-9 (exp_elm's trot-H50-B5-T10-s0..s9 are the same runs without the cut).
 
 Tasks: <cut>-s<seed>; data/elm-cut/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th
 step) and summary.parquet.
@@ -26,6 +28,8 @@ DATA = paths.DATA / NAME
 H, B = 50, 5                     # the paper's trot controller
 TRAIN_S = 10.0                   # s per stage (the paper's trot)
 SEEDS = range(920, 980)
+REPORTED_SEEDS = range(10)       # exp_elm's trot seeds
+CHOSEN = "p2+2s"                 # chosen on the exploration seeds 800-919, run on REPORTED_SEEDS too
 COMPACT_EVERY = 18               # the runs' logs keep every 18th controller step (4 per gait period; the data budget)
 # name -> start of the training cut, s after the start of phase 1 (None: the paper's training, no cut)
 CUTS = {"none": None, "p1+2s": 2.0, "p2+1s": 11.0, "p2+2s": 12.0, "p2+3s": 13.0, "p2+5s": 15.0, "p2+7s": 17.0}
@@ -55,6 +59,9 @@ def tasks(quick: bool) -> list[dict]:
             if at is not None:
                 t["train_cuts"] = [at]
             out.append(t)
+    for seed in REPORTED_SEEDS:
+        out.append(dict(id=task_id(CHOSEN, seed), seed=int(seed), experiment="cut", cut=CHOSEN, gait="trot", H=H,
+                        B=B, train_s=TRAIN_S, full=False, compact_every=COMPACT_EVERY, train_cuts=[CUTS[CHOSEN]]))
     if quick:        # one cut in each phase, shortened
         out = [dict(t, run_s=6.0, recover_s=6.0) for t in out
                if t["seed"] == SEEDS[0] and t["cut"] in ("p1+2s", "p2+2s")]
@@ -88,6 +95,7 @@ registry.experiment(Experiment(
     tasks, run, finalize,
     config={"controller_H_B": [H, B], "train_s_per_stage": TRAIN_S, "seeds": f"{SEEDS[0]}-{SEEDS[-1]}",
             "cuts_s_after_phase1_start": {k: v for k, v in CUTS.items()}, "cut_s": exp_elm.CUT_S,
+            "reported_seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]} with {CHOSEN} only",
             "freq_hz": exp_elm.FREQ_HZ},
     notebook="06-elm-gait"))
 
@@ -105,6 +113,7 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     from scipy.stats import binomtest
     from .elm_figures import stable_counts
     s = load_summary() if summary is None else summary
+    s = s[s["seed"].isin(SEEDS)]
     base = s[s["cut"] == "none"].set_index("seed")["stable"]
     rows = []
     for cut, at in CUTS.items():
@@ -122,7 +131,20 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-TABLE_COLS = ["cut", "cut_at_s", "teacher_share", "seeds", "stable_seeds", "paper_value"]
+def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The reported trot seeds 0-9, seed by seed: the outcome trained the paper's way (exp_elm's trot runs) and
+    with the CHOSEN training cut."""
+    s = load_summary() if summary is None else summary
+    e = exp_elm.load_summary() if elm_summary is None else elm_summary
+    paper_runs = e[e["experiment"] == "trot"].set_index("seed")["kind"]
+    cut = s[(s["cut"] == CHOSEN) & s["seed"].isin(REPORTED_SEEDS)].set_index("seed")["kind"]
+    out = pd.DataFrame({"seed": list(REPORTED_SEEDS)})
+    out["paper_training"] = paper_runs.reindex(out["seed"]).to_numpy()
+    out[f"with_cut_{CHOSEN}"] = cut.reindex(out["seed"]).to_numpy()
+    return out
+
+
+TABLE_COLS = ["cut", "cut_at_s", "teacher_share", "seeds", "n", "stable_seeds", "paper_value"]
 
 
 @registry.table(NAME, "ELM trot trained with a power cut during training: stable seeds per cut placement",
@@ -130,5 +152,41 @@ TABLE_COLS = ["cut", "cut_at_s", "teacher_share", "seeds", "stable_seeds", "pape
 def elm_cut_table() -> pd.DataFrame:
     r = rates()
     pv = "not in the paper (its training has no power cut; its controllers return after one)"
-    return pd.DataFrame({"cut": r["cut"], "cut_at_s": r["cut_at_s"], "teacher_share": r["teacher_share"],
-                         "seeds": r["seeds"], "stable_seeds": r["stable"], "paper_value": pv})[TABLE_COLS]
+    t = pd.DataFrame({"cut": r["cut"], "cut_at_s": r["cut_at_s"], "teacher_share": r["teacher_share"],
+                      "seeds": [f"{SEEDS[0]}-{SEEDS[-1]}"] * len(r), "n": r["seeds"], "stable_seeds": r["stable"],
+                      "paper_value": pv})
+    rep = reported()
+    for col, cut in (("paper_training", "none"), (f"with_cut_{CHOSEN}", CHOSEN)):
+        t.loc[len(t)] = {"cut": cut, "cut_at_s": "-" if CUTS[cut] is None else f"{CUTS[cut]:g}",
+                         "teacher_share": "-" if CUTS[cut] is None else f"{teacher_share_at(CUTS[cut]):.1f}",
+                         "seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]}", "n": len(rep),
+                         "stable_seeds": int((rep[col] == "stable").sum()),
+                         "paper_value": "the issue's target: every seed stable"}
+    return t[TABLE_COLS]
+
+
+def plot(summary: pd.DataFrame | None = None):
+    """Per cut placement, the 60 seeds by outcome (gait_eval's kinds), stacked; the paper's training first."""
+    import matplotlib.pyplot as plt
+    from .gait_eval import KINDS
+    s = load_summary() if summary is None else summary
+    s = s[s["seed"].isin(SEEDS)]
+    colors = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
+    names = [c for c in CUTS if (s["cut"] == c).any()]
+    labels = ["paper: no cut" if c == "none" else
+              f"{c}\n(share {teacher_share_at(CUTS[c]):.1f})" for c in names]
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    bottom = np.zeros(len(names))
+    for kind in KINDS:
+        n = np.array([int(((s["cut"] == c) & (s["kind"] == kind)).sum()) for c in names])
+        ax.bar(range(len(names)), n, bottom=bottom, color=colors[kind], label=kind.replace("_", " "))
+        bottom += n
+    ax.set_xticks(range(len(names)), labels, fontsize=8)
+    ax.set_ylabel(f"seeds (of {len(SEEDS)})")
+    ax.set_xlabel("where the 1 s training cut starts: p1/p2 = training phase 1/2, s into it "
+                  "(the teacher's share of the command then)", fontsize=8)
+    ax.set_title(f"ELM trot H = {H}, B = {B}, {TRAIN_S:g} s stages, seeds {SEEDS[0]}-{SEEDS[-1]}: "
+                 "outcome after the 30 s run and the evaluation's power cut", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right", ncol=4)
+    fig.tight_layout()
+    return fig
