@@ -17,11 +17,12 @@
 REGENERATE = False
 
 # %%
-from locolab import elm_figures, exp_elm, exp_elm_body, exp_elm_stop, figures, paper, runner, tables
+from locolab import elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_stop, figures, paper, runner, tables
 if REGENERATE:
     runner.regenerate("elm")
     runner.regenerate("elm-stop", workers=2)
     runner.regenerate("elm-body", workers=2)
+    runner.regenerate("elm-cut", workers=2)
 summary = exp_elm.load_summary()
 
 # %% [markdown]
@@ -152,6 +153,47 @@ print(elm_figures.failure_causes(summary).to_string(index=False))
 # and only 26 seeds keep their outcome). So the fall is
 # how a failure to come back shows, not why it happens: the learned cycle does not restart from rest,
 # whether or not the restart kicks the robot over. The body in every other run has no speed limit.
+
+# %% [markdown]
+# ### Can training teach the restart? A power cut during training
+# Nothing in the paper's training shows the readout a restart: the teacher drives a cycle that never
+# stops, so the first time the controller meets a robot at rest with its motors coming back on is the
+# evaluation's cut. The experiment `elm-cut` (beyond the paper) puts one cut of the same length (1 s) into
+# training (`elm.EpisodeConfig(train_cuts=...)`): the servos go limp, RLS pauses, and training goes on
+# from the rest pose with the teacher's share its schedule has reached. The cut starts once, at one of six
+# places: 2 s into phase 1 (the teacher restarts the cycle alone, and RLS learns from it), or 1, 2, 3, 5 or
+# 7 s into phase 2 (the teacher's share 0.9 ... 0.3 then, so the controller takes part in the restart).
+# Against it, the same seeds trained the paper's way (`none`). The trot controller (H = 50, B = 5, 10 s
+# stages) on 60 seeds, 920-979, used for nothing else. The placements were first tried on seeds 800-919
+# (not committed), where a cut 2 s into phase 2 did best (103 of 110 stable against 82 of 110 without
+# the cut); it was chosen there and then also run on the reported seeds 0-9 (the last two rows).
+# `only_cut` and `only_none` count the seeds stable with one of the two trainings only; `p_mcnemar` is
+# McNemar's exact test on those seeds.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+cut = exp_elm_cut.load_summary()
+tables.save(exp_elm_cut.elm_cut_table(), "elm-cut")
+print(exp_elm_cut.rates(cut).to_string(index=False))
+print()
+print(exp_elm_cut.reported(cut).to_string(index=False))
+
+# %%
+fig = exp_elm_cut.plot(cut)
+figures.save(fig, "elm_cut");
+
+# %% [markdown]
+# A cut in training is no cure either. On the fresh seeds four of the six placements are stable on more
+# seeds than the paper's training (50-52 of 60 against 44) and take *no return* down from 9 seeds to
+# 3-6, but each of those differences is within what 60 seeds cannot tell apart (p = 0.10-0.29). Two
+# placements are worse: 7 s into phase 2, when the controller carries 70 % of the restart (39 of 60), and
+# 1 s into it (34 of 60, p = 0.08, the worst on the exploration seeds too, which we cannot explain). And
+# the placement that looked best on the exploration seeds keeps less than it promised: 50 of 60 on the
+# fresh seeds, and on the reported seeds 0-9 it mends the two erratic seeds (4 and 9) but breaks four that
+# the paper's training got right (2 and 3 do not return, 6 is erratic, 8 freezes): 6 of 10 against 8. So
+# the pattern of the sensitivity sweep holds once more: the training change moves the failures to other
+# seeds, and one controller in four to seven fails whichever way it is trained. A restart in the training
+# data is not what the failing controllers lack; the target, every seed stable, stays unmet.
 
 # %% [markdown]
 # ### Where a frozen controller stops: the knee's dead zone
@@ -447,7 +489,9 @@ render.show_clip(clip)
 #   noise, the period's jitter; the sensitivity table above) moves the failures to other seeds but does
 #   not remove them, and a servo speed limit stops the robot falling over at the restart without making
 #   more seeds come back; nor does taking the knee's dead zone away (a teacher that visits it, or
-#   pretensioned knee springs), nor halving the hidden layer's input weights. The walk
+#   pretensioned knee springs), nor halving the hidden layer's input weights, nor a power cut during
+#   training that shows the readout a restart (`elm-cut`: 50-52 of 60 fresh seeds at its best placements
+#   against 44, not significant, and 6 of the reported 10 against 8). The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
