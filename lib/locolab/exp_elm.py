@@ -158,17 +158,24 @@ def read_summary(data_dir, columns: list, experiment: str) -> pd.DataFrame:
     return logs.read_table(p, columns, finite=False)
 
 
-def summary_frame(data_dir) -> pd.DataFrame:
+def runs_frame(data_dir, columns: list, evals, row) -> pd.DataFrame:
+    """One row per run file of data_dir/runs, sorted by id: its id, seed, kind and stable, the evaluation's
+    values of `evals` (nan where it logged none) and row(task, meta)'s own fields; `columns` in order."""
     rows = []
     for meta in run_metadata(data_dir):
         t, ev = meta["task"], meta["eval"]
-        rows.append({"id": t["id"], "experiment": t["experiment"], "gait": t["gait"], "H": t["H"], "B": t["B"],
-                     "N": meta["N"], "train_s": float(t["train_s"]), "seed": t["seed"], "kind": ev["kind"],
-                     "stable": bool(ev["stable"]), "variant": t.get("variant", "paper"),
-                     "run_upright": bool(ev["run_upright"]), "rec_upright": bool(ev["rec_upright"]),
-                     **eval_values(ev, EVAL_COLS)})
-    df = pd.DataFrame(rows, columns=SUMMARY_COLS)
-    return df.sort_values("id").reset_index(drop=True)
+        rows.append({"id": t["id"], "seed": t["seed"], "kind": ev["kind"], "stable": bool(ev["stable"]),
+                     **eval_values(ev, evals), **row(t, meta)})
+    return pd.DataFrame(rows, columns=columns).sort_values("id").reset_index(drop=True)
+
+
+def summary_frame(data_dir) -> pd.DataFrame:
+    def row(t, meta):
+        ev = meta["eval"]
+        return {"experiment": t["experiment"], "gait": t["gait"], "H": t["H"], "B": t["B"], "N": meta["N"],
+                "train_s": float(t["train_s"]), "variant": t.get("variant", "paper"),
+                "run_upright": bool(ev["run_upright"]), "rec_upright": bool(ev["rec_upright"])}
+    return runs_frame(data_dir, SUMMARY_COLS, EVAL_COLS, row)
 
 
 def finalize(summaries, out, frame=None) -> list:

@@ -72,16 +72,12 @@ def run(task: dict, out) -> dict:
 
 
 def summary_frame(data_dir) -> pd.DataFrame:
-    rows = []
-    for meta in exp_elm.run_metadata(data_dir):
-        t, ev = meta["task"], meta["eval"]
+    def row(t, meta):
         knee, hip = BODY_PARAMS[t["body"]]
-        rows.append({"id": t["id"], "body": t["body"], "knee_spring_nm_rad": knee, "hip_kp_nm_rad": hip,
-                     "H": t["H"], "B": t["B"], "N": meta["N"], "seed": t["seed"], "kind": ev["kind"],
-                     "stable": bool(ev["stable"]),
-                     **exp_elm.eval_values(ev, ("train_mse_last_period", "run_shape_corr", "run_speed_m_s",
-                                                "teacher_speed_m_s"))})
-    return pd.DataFrame(rows, columns=SUMMARY_COLS).sort_values("id").reset_index(drop=True)
+        return {"body": t["body"], "knee_spring_nm_rad": knee, "hip_kp_nm_rad": hip, "H": t["H"], "B": t["B"],
+                "N": meta["N"]}
+    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "run_speed_m_s",
+                                                        "teacher_speed_m_s"), row)
 
 
 def finalize(summaries, out) -> list:

@@ -74,16 +74,12 @@ def run(task: dict, out) -> dict:
 
 
 def summary_frame(data_dir) -> pd.DataFrame:
-    rows = []
-    for meta in exp_elm.run_metadata(data_dir):
-        t, ev = meta["task"], meta["eval"]
+    def row(t, meta):
         at = CUTS[t["cut"]]
-        rows.append({"id": t["id"], "cut": t["cut"], "cut_at_s": np.nan if at is None else at,
-                     "teacher_share_at_cut": teacher_share_at(at), "seed": t["seed"], "kind": ev["kind"],
-                     "stable": bool(ev["stable"]), "rec_upright": bool(ev["rec_upright"]),
-                     **exp_elm.eval_values(ev, ("train_mse_last_period", "run_shape_corr", "rec_shape_corr",
-                                                "run_speed_m_s"))})
-    return pd.DataFrame(rows, columns=SUMMARY_COLS).sort_values("id").reset_index(drop=True)
+        return {"cut": t["cut"], "cut_at_s": np.nan if at is None else at, "teacher_share_at_cut": teacher_share_at(at),
+                "rec_upright": bool(meta["eval"]["rec_upright"])}
+    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "rec_shape_corr",
+                                                        "run_speed_m_s"), row)
 
 
 def finalize(summaries, out) -> list:

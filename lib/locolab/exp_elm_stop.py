@@ -63,16 +63,12 @@ def run(task: dict, out) -> dict:
 
 def summary_frame(data_dir) -> pd.DataFrame:
     """One row per run: its rule, the stage length it trained for (s; the rule's is measured), outcome."""
-    rows = []
-    for meta in exp_elm.run_metadata(data_dir):
-        t, ev, ph = meta["task"], meta["eval"], meta["t_phases"]
+    def row(t, meta):
         tau = t.get("stop_mse")
-        stage = float(ph[1] - ph[0])            # stage 1 (stage 2 is as long)
-        rows.append({"id": t["id"], "H": t["H"], "B": t["B"], "N": meta["N"], "rule": rule_name(tau, stage),
-                     "stop_mse": np.nan if tau is None else float(tau), "stage_s": stage, "seed": t["seed"],
-                     "kind": ev["kind"], "stable": bool(ev["stable"]),
-                     **exp_elm.eval_values(ev, ("train_mse_last_period", "run_shape_corr", "run_speed_m_s"))})
-    return pd.DataFrame(rows, columns=SUMMARY_COLS).sort_values("id").reset_index(drop=True)
+        stage = float(meta["t_phases"][1] - meta["t_phases"][0])     # stage 1 (stage 2 is as long)
+        return {"H": t["H"], "B": t["B"], "N": meta["N"], "rule": rule_name(tau, stage),
+                "stop_mse": np.nan if tau is None else float(tau), "stage_s": stage}
+    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "run_speed_m_s"), row)
 
 
 def finalize(summaries, out) -> list:
