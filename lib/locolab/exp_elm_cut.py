@@ -12,7 +12,12 @@ Seeds 920-979, used for nothing else (the placements were first tried on seeds 8
 The placement that did best there, p2+2s, chosen before seeds 920-979 were run, is also run on the paper
 experiment's reported trot seeds 0-9 (exp_elm's trot-H50-B5-T10-s0..s9 are the same runs without the cut).
 
-Tasks: <cut>-s<seed>; data/elm-cut/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th
+Second part, on the evaluation's cut (every controller trained the paper's way): does a controller come
+back or not, whatever the moment of the cut? The 30 s run is lengthened by LATE_S (0 to 4/5 of a gait
+period, so the power goes at five phases of the cycle), on the held-out trot seeds 300-329 and the
+reported 0-9; lengthened by 0 the run is exp_elm's own (heldout-H50-B5-T10-s<seed>, trot-H50-B5-T10-s<seed>).
+
+Tasks: <cut>-s<seed> and late<ms>ms-s<seed>; data/elm-cut/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th
 step) and summary.parquet.
 """
 from __future__ import annotations
@@ -33,7 +38,10 @@ CHOSEN = "p2+2s"                 # chosen on the exploration seeds 800-919, run 
 COMPACT_EVERY = 18               # the runs' logs keep every 18th controller step (4 per gait period; the data budget)
 # name -> start of the training cut, s after the start of phase 1 (None: the paper's training, no cut)
 CUTS = {"none": None, "p1+2s": 2.0, "p2+1s": 11.0, "p2+2s": 12.0, "p2+3s": 13.0, "p2+5s": 15.0, "p2+7s": 17.0}
-SUMMARY_COLS = ["id", "cut", "cut_at_s", "teacher_share_at_cut", "seed", "kind", "stable", "rec_upright",
+# the second part: the evaluation's cut later by these times (s): 0, 1/5 ... 4/5 of the 1.7 Hz gait period
+LATE_S = tuple(round(k / 5 / exp_elm.FREQ_HZ, 3) for k in range(5))
+LATE_SEEDS = tuple(range(300, 330)) + tuple(REPORTED_SEEDS)
+SUMMARY_COLS = ["id", "cut", "cut_at_s", "teacher_share_at_cut", "late_s", "seed", "kind", "stable", "rec_upright",
                 "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
 
 
@@ -50,6 +58,10 @@ def task_id(cut: str, seed: int) -> str:
     return f"{cut}-s{seed}"
 
 
+def late_id(late_s: float, seed: int) -> str:
+    return f"late{round(late_s * 1000)}ms-s{seed}"
+
+
 def tasks(quick: bool) -> list[dict]:
     out = []
     for cut, at in CUTS.items():
@@ -62,6 +74,11 @@ def tasks(quick: bool) -> list[dict]:
     for seed in REPORTED_SEEDS:
         out.append(dict(id=task_id(CHOSEN, seed), seed=int(seed), experiment="cut", cut=CHOSEN, gait="trot", H=H,
                         B=B, train_s=TRAIN_S, full=False, compact_every=COMPACT_EVERY, train_cuts=[CUTS[CHOSEN]]))
+    for late in LATE_S:
+        for seed in LATE_SEEDS:
+            out.append(dict(id=late_id(late, seed), seed=int(seed), experiment="cut", cut="none", gait="trot", H=H,
+                            B=B, train_s=TRAIN_S, full=False, compact_every=COMPACT_EVERY, run_s=30.0 + late,
+                            late_s=late))
     if quick:        # one cut in each phase, shortened
         out = [dict(t, run_s=6.0, recover_s=6.0) for t in out
                if t["seed"] == SEEDS[0] and t["cut"] in ("p1+2s", "p2+2s")]
@@ -77,7 +94,7 @@ def summary_frame(data_dir) -> pd.DataFrame:
     def row(t, meta):
         at = CUTS[t["cut"]]
         return {"cut": t["cut"], "cut_at_s": np.nan if at is None else at, "teacher_share_at_cut": teacher_share_at(at),
-                "rec_upright": bool(meta["eval"]["rec_upright"])}
+                "late_s": float(t.get("late_s", 0.0)), "rec_upright": bool(meta["eval"]["rec_upright"])}
     return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "rec_shape_corr",
                                                         "run_speed_m_s"), row)
 
@@ -92,6 +109,7 @@ registry.experiment(Experiment(
     config={"controller_H_B": [H, B], "train_s_per_stage": TRAIN_S, "seeds": f"{SEEDS[0]}-{SEEDS[-1]}",
             "cuts_s_after_phase1_start": {k: v for k, v in CUTS.items()}, "cut_s": exp_elm.CUT_S,
             "reported_seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]} with {CHOSEN} only",
+            "late_s": list(LATE_S), "late_seeds": "300-329 and 0-9",
             "freq_hz": exp_elm.FREQ_HZ},
     notebook="06-elm-gait"))
 
@@ -101,6 +119,31 @@ def load_summary(data_dir=None) -> pd.DataFrame:
     return exp_elm.read_summary(data_dir or DATA, SUMMARY_COLS, NAME)
 
 
+def training_runs(summary: pd.DataFrame) -> pd.DataFrame:
+    """The first part's runs (training cuts and their baseline), without the late-cut runs."""
+    return summary[~summary["id"].str.startswith("late")]
+
+
+def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The second part's runs: one row per seed, the outcome (gait_eval's kind) with the evaluation's cut
+    LATE_S later (columns late_<ms>ms), the number of those stable, and the seed's class: "always" (stable at
+    every moment of the cut), "never", "sometimes"; "no 30 s gait" where no run keeps the gait through
+    the 30 s (fixed point or erratic before any cut)."""
+    s = load_summary() if summary is None else summary
+    s = s[s["id"].str.startswith("late")]
+    piv = s.pivot_table(index="seed", columns="late_s", values="kind", aggfunc="first")
+    piv = piv.reindex(index=list(LATE_SEEDS), columns=list(LATE_S))
+    out = pd.DataFrame({"seed": piv.index})
+    for late in LATE_S:
+        out[f"late_{round(late * 1000)}ms"] = piv[late].to_numpy()
+    kinds = piv.to_numpy()
+    out["stable"] = (kinds == "stable").sum(axis=1)
+    ran = ((kinds == "stable") | (kinds == "no_return")).all(axis=1)
+    out["returns"] = np.where(~ran, "no 30 s gait", np.where(out["stable"] == len(LATE_S), "always",
+                                                              np.where(out["stable"] == 0, "never", "sometimes")))
+    return out
+
+
 def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Per cut placement: when it starts (s into training), the teacher's share then, stable / seeds with a 95 %
     Wilson interval, the failures by kind; and against the paper's training on the same seeds, the seeds
@@ -108,7 +151,7 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     test; a large p: no detectable difference)."""
     from scipy.stats import binomtest
     from .elm_figures import stable_counts
-    s = load_summary() if summary is None else summary
+    s = training_runs(load_summary() if summary is None else summary)
     s = s[s["seed"].isin(SEEDS)]
     base = s[s["cut"] == "none"].set_index("seed")["stable"]
     rows = []
@@ -130,7 +173,7 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
 def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The reported trot seeds 0-9, seed by seed: the outcome trained the paper's way (exp_elm's trot runs) and
     with the CHOSEN training cut."""
-    s = load_summary() if summary is None else summary
+    s = training_runs(load_summary() if summary is None else summary)
     e = exp_elm.load_summary() if elm_summary is None else elm_summary
     paper_runs = e[e["experiment"] == "trot"].set_index("seed")["kind"]
     cut = s[(s["cut"] == CHOSEN) & s["seed"].isin(REPORTED_SEEDS)].set_index("seed")["kind"]
@@ -165,7 +208,7 @@ def plot(summary: pd.DataFrame | None = None):
     """Per cut placement, the 60 seeds by outcome (gait_eval's kinds), stacked; the paper's training first."""
     import matplotlib.pyplot as plt
     from .gait_eval import KINDS
-    s = load_summary() if summary is None else summary
+    s = training_runs(load_summary() if summary is None else summary)
     s = s[s["seed"].isin(SEEDS)]
     colors = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
     names = [c for c in CUTS if (s["cut"] == c).any()]
