@@ -57,8 +57,13 @@ def test_teacher_share_at_the_cut():
 def test_task_list():
     full = ec.tasks(False)
     ids = [t["id"] for t in full]
-    assert len(ids) == len(set(ids)) == len(ec.CUTS) * len(ec.SEEDS) + len(ec.REPORTED_SEEDS)
-    assert sum("train_cuts" not in t for t in full) == len(ec.SEEDS)          # the paper's training, once per seed
+    n_late = len(ec.LATE_S) * len(ec.LATE_SEEDS)
+    assert len(ids) == len(set(ids)) == len(ec.CUTS) * len(ec.SEEDS) + len(ec.REPORTED_SEEDS) + n_late
+    assert sum("train_cuts" not in t for t in full) == len(ec.SEEDS) + n_late  # the paper's training
+    late = [t for t in full if t["id"].startswith("late")]
+    assert len(late) == n_late and all(t["cut"] == "none" and t["run_s"] == 30.0 + t["late_s"] for t in late)
+    assert ec.LATE_S[0] == 0.0 and max(ec.LATE_S) < 1 / exp_elm.FREQ_HZ       # within one gait period
+    full = [t for t in full if not t["id"].startswith("late")]
     rep = [t for t in full if t["seed"] in ec.REPORTED_SEEDS]
     assert {t["cut"] for t in rep} == {ec.CHOSEN} and {t["seed"] for t in rep} == set(exp_elm.SWEEPS["trot"]["seeds"])
     used = set()
@@ -75,7 +80,7 @@ def test_task_list():
     assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
 
 
-@pytest.mark.parametrize("task_id", ["p2+2s-s921", "none-s922", "p2+2s-s4"])
+@pytest.mark.parametrize("task_id", ["p2+2s-s921", "none-s922", "p2+2s-s4", "late235ms-s306"])
 def test_regenerated_task_matches_committed(tmp_path, task_id):
     check_elm_run(tmp_path, ec.NAME, task_id, ec.DATA)
 
@@ -86,7 +91,8 @@ def test_summary_rates_and_table_are_the_runs():
     assert sorted(s["id"]) == sorted(t["id"] for t in ec.tasks(False))
     r = ec.rates(s)
     assert list(r["cut"]) == list(ec.CUTS)
-    fresh = s[s["seed"].isin(ec.SEEDS)]
+    fresh = ec.training_runs(s)
+    fresh = fresh[fresh["seed"].isin(ec.SEEDS)]
     base = r.set_index("cut").loc["none"]
     for row in r.itertuples():
         g = fresh[fresh["cut"] == row.cut]
@@ -96,13 +102,38 @@ def test_summary_rates_and_table_are_the_runs():
     assert base["only_cut"] == base["only_none"] == 0
     rep = ec.reported(s)
     trot = exp_elm.load_summary().query("experiment == 'trot'").set_index("seed")["kind"]
-    assert list(rep["paper_training"]) == list(trot.reindex(rep["seed"]))
+    assert list(rep["paper_training_data_elm"]) == list(trot.reindex(rep["seed"]))
+    here = s[s["id"].isin([f"late0ms-s{i}" for i in ec.REPORTED_SEEDS])].set_index("seed")["kind"]
+    assert list(rep["paper_training"]) == list(here.reindex(rep["seed"]))
     cut = s[(s["cut"] == ec.CHOSEN) & s["seed"].isin(ec.REPORTED_SEEDS)].set_index("seed")["kind"]
     assert list(rep[f"with_cut_{ec.CHOSEN}"]) == list(cut.reindex(rep["seed"])) and rep.notna().all().all()
     t = ec.elm_cut_table()
     assert list(t.columns) == ec.TABLE_COLS and len(t) == len(r) + 2
     assert list(t["stable_seeds"])[:len(r)] == list(r["stable"])
-    assert list(t["stable_seeds"])[len(r):] == [int((rep[c] == "stable").sum()) for c in rep.columns[1:]]
+    assert list(t["stable_seeds"])[len(r):] == [int((rep[c] == "stable").sum()) for c in rep.columns[2:]]
+
+
+def test_late_cuts_classify_each_seed_by_its_five_outcomes():
+    need(ec.DATA / "summary.parquet")
+    s = ec.load_summary()
+    late = ec.late_runs(s)
+    cols = [f"late_{round(x * 1000)}ms" for x in ec.LATE_S]
+    assert list(late["seed"]) == list(ec.LATE_SEEDS) and late[cols].notna().all().all()
+    k = late[cols].to_numpy()
+    assert (late["stable"] == (k == "stable").sum(axis=1)).all()
+    for row, kinds in zip(late.itertuples(), k):
+        ran = set(kinds) <= {"stable", "no_return"}
+        expect = ("no 30 s gait" if not ran else "always" if row.stable == len(cols)
+                  else "never" if row.stable == 0 else "sometimes")
+        assert row.returns == expect
+    per_moment, classes = ec.late_summary(late)
+    assert classes.sum() == len(ec.LATE_SEEDS)
+    ran = late[late["returns"] != "no 30 s gait"]
+    assert (per_moment["seeds"] == len(ran)).all()
+    assert per_moment["returned"].sum() == ran["stable"].sum()
+    # a late cut changes nothing before it: the 30 s run's own outcome (fixed point, erratic) is the same
+    assert all(len(set(kinds) - {"stable", "no_return"}) <= 1 and (set(kinds) <= {"stable", "no_return"}
+               or len(set(kinds)) == 1) for kinds in k)
 
 
 def test_missing_data_is_a_clear_error(tmp_path):

@@ -131,6 +131,7 @@ def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     the 30 s (fixed point or erratic before any cut)."""
     s = load_summary() if summary is None else summary
     s = s[s["id"].str.startswith("late")]
+    s = s.assign(late_s=s["late_s"].astype(np.float64).round(3))      # stored as float32
     piv = s.pivot_table(index="seed", columns="late_s", values="kind", aggfunc="first")
     piv = piv.reindex(index=list(LATE_SEEDS), columns=list(LATE_S))
     out = pd.DataFrame({"seed": piv.index})
@@ -142,6 +143,17 @@ def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     out["returns"] = np.where(~ran, "no 30 s gait", np.where(out["stable"] == len(LATE_S), "always",
                                                               np.where(out["stable"] == 0, "never", "sometimes")))
     return out
+
+
+def late_summary(late: pd.DataFrame | None = None) -> tuple[pd.DataFrame, pd.Series]:
+    """Of the seeds whose controller keeps the gait through the 30 s run: per moment of the evaluation's cut
+    (s later than exp_elm's), how many come back; and the seeds per class of late_runs ("always" ...)."""
+    late = late_runs() if late is None else late
+    ran = late[late["returns"] != "no 30 s gait"]
+    rows = [{"late_s": x, "late_period": round(x * exp_elm.FREQ_HZ, 2), "seeds": len(ran),
+             "returned": int((ran[f"late_{round(x * 1000)}ms"] == "stable").sum())} for x in LATE_S]
+    classes = late["returns"].value_counts().reindex(["always", "sometimes", "never", "no 30 s gait"], fill_value=0)
+    return pd.DataFrame(rows), classes
 
 
 def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
@@ -171,15 +183,17 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
 
 
 def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """The reported trot seeds 0-9, seed by seed: the outcome trained the paper's way (exp_elm's trot runs) and
-    with the CHOSEN training cut."""
-    s = training_runs(load_summary() if summary is None else summary)
+    """The reported trot seeds 0-9, seed by seed: the outcome trained the paper's way as committed in
+    data/elm (exp_elm's trot runs, written on another machine), the same runs as this experiment's machine
+    computed them (its late0ms runs: the same configuration), and with the CHOSEN training cut."""
+    s = load_summary() if summary is None else summary
     e = exp_elm.load_summary() if elm_summary is None else elm_summary
-    paper_runs = e[e["experiment"] == "trot"].set_index("seed")["kind"]
-    cut = s[(s["cut"] == CHOSEN) & s["seed"].isin(REPORTED_SEEDS)].set_index("seed")["kind"]
+    rep = s["seed"].isin(REPORTED_SEEDS)
     out = pd.DataFrame({"seed": list(REPORTED_SEEDS)})
-    out["paper_training"] = paper_runs.reindex(out["seed"]).to_numpy()
-    out[f"with_cut_{CHOSEN}"] = cut.reindex(out["seed"]).to_numpy()
+    for col, runs in (("paper_training_data_elm", e[e["experiment"] == "trot"]),
+                      ("paper_training", s[rep & (s["id"].str.startswith(f"late{round(LATE_S[0] * 1000)}ms-"))]),
+                      (f"with_cut_{CHOSEN}", s[rep & (s["cut"] == CHOSEN)])):
+        out[col] = runs.set_index("seed")["kind"].reindex(out["seed"]).to_numpy()
     return out
 
 
@@ -195,7 +209,7 @@ def elm_cut_table() -> pd.DataFrame:
                       "seeds": [f"{SEEDS[0]}-{SEEDS[-1]}"] * len(r), "n": r["seeds"], "stable_seeds": r["stable"],
                       "paper_value": pv})
     rep = reported()
-    for col, cut in (("paper_training", "none"), (f"with_cut_{CHOSEN}", CHOSEN)):
+    for col, cut in (("paper_training", "none"), (f"with_cut_{CHOSEN}", CHOSEN)):     # both on this machine
         t.loc[len(t)] = {"cut": cut, "cut_at_s": "-" if CUTS[cut] is None else f"{CUTS[cut]:g}",
                          "teacher_share": "-" if CUTS[cut] is None else f"{teacher_share_at(CUTS[cut]):.1f}",
                          "seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]}", "n": len(rep),

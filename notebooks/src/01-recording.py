@@ -28,7 +28,7 @@ from locolab import exp_recording as er, figures, kinesthetic_log as kl, logs, p
 from locolab import operator as op, recording_figures as rf, snake_robot as sr, snake_worlds as sw
 
 pd.set_option("display.width", 160)
-if REGENERATE:  # about 5 minutes on one core: 10 recordings, 50 replays
+if REGENERATE:  # a few minutes on one core: 10 recordings, 50 replays
     from locolab import runner
     runner.regenerate("recording", command="notebook 01-recording REGENERATE=True")
 
@@ -97,8 +97,8 @@ if fig is not None:
 # and sideways over it with a travelling wave of lifting (pitch) and sideways (yaw) bends; they differ in
 # where the motion starts and how it travels: *head-to-tail* (the kink starts at the head), *tail-to-head*
 # (starts at the tail — the paper's bullet repeats "head to tail" by mistake), *pinch* (the middle first,
-# then the sides), *roll* (every joint nearly in step — a lag of 0.45 rad per pitch/yaw pair, slow at
-# 0.15 Hz — so the arched body mostly rolls about its own axis; a pure roll, all in step, jams against
+# then the sides), *roll* (every joint nearly in step — a lag of 0.45 rad per pitch/yaw pair, at
+# 0.15 Hz on the beam and 0.3 Hz on the ledge — so the arched body mostly rolls about its own axis; a pure roll, all in step, jams against
 # the 9 cm face in our simulation), *flop* (the front is
 # raised high and swung toward the obstacle, flopped down onto it, then a wave brings the rest). On the
 # ledge, head-to-tail and tail-to-head also begin by raising the section where they start (front, tail)
@@ -110,9 +110,10 @@ if fig is not None:
 # put up first. No motion we tried put the middle onto the ledge first (see the end). The
 # numbers of each (tempo, amplitudes, phase lag) were found with `python -m locolab.operator_tuning`
 # against the success criterion, on seeds the trials never use; they are in `locolab/operator_tuned.py`.
-# On the beam the search kept its first, hand-found candidate for four approaches, so they share tempo
-# and amplitudes and differ in their phase profile (and flop's raise-and-drop). Three pairs (beam roll,
-# ledge roll, ledge pinch) went through a second, stricter search, because a choice scored on 3 + 6 runs
+# On the beam the search kept its first, hand-found candidate for three approaches (flop, head-to-tail,
+# tail-to-head), so they share tempo and amplitudes and differ in their phase profile (and flop's
+# raise-and-drop). Four pairs (beam roll, ledge roll, ledge pinch, and later beam pinch) went through a
+# second, stricter search, because a choice scored on 3 + 6 runs
 # did not hold on the trials (beam roll: 6/6 in tuning, 2/5 in the trials): a candidate must get over
 # in 7 of 8 seeded replays of its direct run (A) before it is recorded by 3 operator seeds, each live
 # run and 2 replays counting (B, of 9); a roll must also turn the body at least 3 times about its own
@@ -306,5 +307,6 @@ print(f"data/recording: {size_mb:.0f} MB (budget 60 MB)")
 #   patch friction (rolling 6 mm, torsion 5 mm) is a modelling choice that matters for stability.
 # - **Trials** differ by the seeded variation above; the paper's differed by whatever the lab did. The
 #   paper's beam/roll row has 4 trials; we ran 5 everywhere.
-# - Replays run at real time here like the paper's; the replay code accepts a speed-up (`speedup=`).
+# - Replays play a recording at its own pace (1×, in simulated time) like the paper's; the replay code
+#   accepts a speed-up (`speedup=`).
 #   Replay speed: `python -m locolab bench recording` (target ≥ 50× real time on one core).

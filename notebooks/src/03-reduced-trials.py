@@ -245,8 +245,9 @@ if fig is not None:
 #   swing (yaw amplitude 1.0 and 1.2 rad against the beam's 0.7); that swing crosses every gap up to 10
 #   cm, where their beam intents stop at 6 cm. Tail to head's swing is also a fast sideways gait: over the
 #   wide gaps it travels up to 13 m along the trench before its recording ends, which is why the world is
-#   60 m long. For flop the search chose worse numbers than the beam's (2 of 6 against 1 of 6 on the
-#   tuning seeds; on the trial seeds it crosses up to 4 cm, against 10): six replays, from three
+#   60 m long. For flop the search chose worse numbers than the beam's (on the tuning seeds 2 of 6 against
+#   the beam numbers' 1 of 6, which the table does not show: its best_score is each search's best, on
+#   both rows; on the trial seeds it crosses up to 4 cm, against 10): six replays, from three
 #   recordings, are still too few to rank candidates whose outcome turns on the operator's recording.
 #   Pinch kept its beam numbers (5 of 6, the best).
 # - So up to about 10 cm, two body diameters, the beam's approaches transfer to a gap, and their intent
@@ -372,7 +373,8 @@ figures.save(fig, "03-robust-lift");
 # Beyond the paper, on ledges of other heights: the recordings climb a band of heights, mostly below
 # the 6 in they were made on, up to 7.5 in for pinch. One lift scale extends that band to 8 in for pinch,
 # but not for every approach. Recording again with the same intent does not raise the ceiling. From
-# other start poses: the beam climbs forgive a start 1 to 12 cm from the face and turned up to ±20°; the
+# other start poses: the beam climbs forgive nearly every start 1 to 12 cm from the face and turned up to
+# ±20° (65 to 69 of 70 replays each; flop fails at 12 cm, head to tail at 2 cm, pinch turned +20°); the
 # ledge throws do not (flop wants the common gap and heading, head to tail the heading, tail to head's
 # outcome jumps from one gap to the next), and ledge pinch climbs from every start pose tried. One
 # optimised number, the lift scale searched on tuning seeds, makes ledge flop climb from 49 of 70 start

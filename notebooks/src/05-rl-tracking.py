@@ -239,7 +239,7 @@ print(cmp_[["run", "hours_per_1e6_steps"]].round(3).to_string(index=False))
 # reach the end of every rollout (`rollouts_completed`), the two-environment ones of half of them, but
 # with larger maximum errors. Beware the comparison of errors: a rollout that eq. 6 ends early has its
 # maximum taken over the steps before it ended, which flatters the failed ones. Neither layout meets the
-# paper's maximum x errors. The committed runs of Fig 3, Table 2 and the error table stay the
+# paper's maximum x errors on all four paths. The committed runs of Fig 3, Table 2 and the error table stay the
 # two-environment ones, the layout the paper's single 2048-step rollout is closest to; the four-environment
 # layout trades a different policy for speed (the ratio of the two training rates is in `bench rl`). The
 # training hours above come from different sessions, machines, code versions and machine loads, so only
@@ -315,8 +315,8 @@ print(ra.whole_path_errors(["ppofl-s0", "ppofl-s1"]).round(3).to_string(index=Fa
 # steps is −3.1. On the test paths the gain is not reliable. `ppofl-s0` tracks closer in x than `ppof-s0`
 # (0.057–0.116 m against 0.092–0.125 m); `ppofl-s1` does worse than `ppof-s1` on the +22.5° and combined
 # paths (0.176 and 0.419 m in x against 0.159 and 0.063 m; on the combined path it ends 0.39 m from the
-# reference point). Both track so close on 0° and −22.5° that eq. 6's pass rule ends those rollouts 4–20 mm
-# from the reference point (`end_e_d_m`). Let go on past it (last table), `ppofl-s1` is under the paper's
+# reference point). Both track so close on 0° and −22.5° that eq. 6's pass rule ends those rollouts within
+# 15 mm of the reference point (`end_e_d_m`). Let go on past it (last table), `ppofl-s1` is under the paper's
 # maxima on 0° in both x and y (0.090 / 0.037 m against 0.093 / 0.040 m), `ppofl-s0` under its x maximum
 # on 0° and −22.5° and its y maximum on the combined path; neither is under both on more than one path. So
 # a larger training budget is not what separates our PPO from the paper's numbers: it raises the reward and
@@ -389,13 +389,13 @@ print(done[done.controller.isin(pairs)].round(2).to_string(index=False))
 
 # %% [markdown]
 # The filter, not the layout, is what raises the training reward: on the paper's layout it gives the
-# highest of any PPO we trained, −20.6 (SD 2.1) over three seeds against −28.6 (SD 2.9) without it
+# highest of any PPO we trained for 10⁶ steps, −20.6 (SD 2.1) over three seeds against −28.6 (SD 2.9) without it
 # (the paper: −18.1; `ppon-s2` alone −18.7). It does not bring the test errors down. No `ppon` run is under
 # the paper's maximum errors on any test trajectory (the table of every run, above): their y errors are
 # the larger ones (mean of the four maxima 0.063–0.104 m, against 0.048–0.063 m without the filter), and
 # of their twelve test rollouts six fail — five by passing the reference point (`ppon-s1` on −22.5° at
 # step 304 of 305), and `ppon-s2` on the combined path by losing it (e_d reaches 0.5 m at step 331 of
-# 369, on the last straight piece). So a higher training reward, eq. 6's average over the training trajectories, does not mean lower
+# 368, on the last straight piece). So a higher training reward, eq. 6's average over the training trajectories, does not mean lower
 # maximum errors on the test paths, and the target stays unmet with the filter on either layout.
 
 # %% [markdown]
@@ -451,7 +451,7 @@ print(whole_1[whole_1.cause == "passed"].round(3).to_string(index=False))
 #   or the combined path. Where x is under, y is above: `ppo1u-s3` is under the paper's x maxima on 0°,
 #   +22.5° and −22.5° (0.081, 0.083, 0.074 m) and above its y maxima on all four paths (0.062–0.080 m).
 # - **On other grounds** (the last table, from experiment `rl-friction` below) both carry over better than
-#   SB3's update: 13, 26 and 15 of 36 rollouts reach the end with the filter, 10–16 without it (six seeds),
+#   SB3's update: 15, 26 and 13 of 36 rollouts reach the end with the filter, 10–16 without it (six seeds),
 #   against 6–10 for `ppo` and 9–11 for `ppof`. `ppo1-s1`'s 26 is the level of LOS (24) and of the
 #   policies trained on random grounds (`ppor`, 25–28), without ever seeing another ground.
 #
@@ -953,8 +953,8 @@ fig = rf.plot(("ppovr-s0", "ppovr-s1", "ppovr-s2", "los", "ppov-s0", "ppov-s1", 
 # - On the MJCF's ground their mean maximum errors over the four test paths are 0.080–0.144 m in x and
 #   0.071–0.120 m in y. That is better than `ppor` (0.165–0.219 and 0.127–0.161) but not as good as PPO
 #   trained on that ground alone (0.071–0.120 and 0.048–0.063).
-# - `ppov`, the same state on the MJCF's ground alone, has the best training reward of any PPO layout
-#   here: −24.7 (SD 3.8 over seeds), against −28.6 for `ppo-s0..s2` and the paper's −18.1. Every seed
+# - `ppov`, the same state on the MJCF's ground alone, has the best training reward of the four layouts
+#   of this section: −24.7 (SD 3.8 over seeds), against −28.6 for `ppo-s0..s2` and the paper's −18.1. Every seed
 #   reaches the end of all four test paths (`ppo-s0..s2`: 1–3 of 4). Its maximum errors are not smaller,
 #   though: 0.099–0.157 m in x and 0.063–0.085 m in y. On the other grounds it does little better than the
 #   paper's state (12–18 of 36 against 6–10), and it loses the reference point in all 36 rollouts with the
@@ -1037,7 +1037,7 @@ figures.save(fig, "rl-joints-bodies");
 #   mean over the rollouts) against 0.099 / 0.059 m.
 # - **12 joints learn more slowly.** Mean training reward −41.0 (SD 4.1), its last logged value −13.6
 #   against −7.9 for 8 joints: with 25 actions the same 10⁶ steps buy less. 11 of 12 rollouts reach the
-#   end, with the largest PPO errors here, 0.183 / 0.087 m. A run also costs more: 15 min on this machine,
+#   end, with the largest PPO errors of the sizes whose rollouts reach the end, 0.183 / 0.087 m. A run also costs more: 15 min on this machine,
 #   against 9–10 for 4 and 6 joints.
 # - **LOS gains from a longer body on a straight path**: on 12 joints it tracks 0° with 0.079 / 0.021 m,
 #   under the paper's PPO maxima there, the only rollout of this section that is. On the turns its

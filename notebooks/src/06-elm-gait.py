@@ -166,7 +166,10 @@ print(elm_figures.failure_causes(summary).to_string(index=False))
 # Against it, the same seeds trained the paper's way (`none`). The trot controller (H = 50, B = 5, 10 s
 # stages) on 60 seeds, 920-979, used for nothing else. The placements were first tried on seeds 800-919
 # (not committed), where a cut 2 s into phase 2 did best (103 of 110 stable against 82 of 110 without
-# the cut); it was chosen there and then also run on the reported seeds 0-9 (the last two rows).
+# the cut); it was chosen there and then also run on the reported seeds 0-9 (the last two rows, and the
+# second table: `paper_training_data_elm` is the trot experiment above, written on another machine;
+# `paper_training` the same runs as the machine that wrote `data/elm-cut` computes them; see "A seed's
+# outcome rests on the last bits of its floats" at the end).
 # `only_cut` and `only_none` count the seeds stable with one of the two trainings only; `p_mcnemar` is
 # McNemar's exact test on those seeds.
 
@@ -189,11 +192,42 @@ figures.save(fig, "elm_cut");
 # placements are worse: 7 s into phase 2, when the controller carries 70 % of the restart (39 of 60), and
 # 1 s into it (34 of 60, p = 0.08, the worst on the exploration seeds too, which we cannot explain). And
 # the placement that looked best on the exploration seeds keeps less than it promised: 50 of 60 on the
-# fresh seeds, and on the reported seeds 0-9 it mends the two erratic seeds (4 and 9) but breaks four that
-# the paper's training got right (2 and 3 do not return, 6 is erratic, 8 freezes): 6 of 10 against 8. So
+# fresh seeds, and on the reported seeds 0-9 (both trainings on the same machine) it mends seed 9 but
+# breaks four that the paper's training got right (2 and 3 do not return, 6 is erratic, 8 freezes): 6 of
+# 10 against 9. So
 # the pattern of the sensitivity sweep holds once more: the training change moves the failures to other
 # seeds, and one controller in four to seven fails whichever way it is trained. A restart in the training
 # data is not what the failing controllers lack; the issue's target, every seed stable, stays unmet.
+
+# %% [markdown]
+# ### Is *no return* a property of the controller, or of the moment of the cut?
+# The evaluation cuts the power once, at the end of the 30 s run, wherever the gait cycle is then. The
+# second part of `elm-cut` trains every controller the paper's way and cuts the power later by 0, 1/5,
+# 2/5, 3/5 or 4/5 of a gait period (the run lengthened by 0 to 0.47 s), on the held-out seeds 300-329 and
+# the reported 0-9. Up to the cut the five runs of a seed are one and the same run. `returns`: *always*
+# (back at every one of the five moments), *sometimes*, *never*, or *no 30 s gait* (fixed point or
+# erratic before any cut).
+
+# %%
+# NBVAL_CHECK_OUTPUT
+late = exp_elm_cut.late_runs(cut)
+print(late.to_string(index=False))
+per_moment, classes = exp_elm_cut.late_summary(late)
+print()
+print(per_moment.to_string(index=False))
+print()
+print(classes.to_string())
+
+# %% [markdown]
+# At any one moment 30 to 33 of the 36 controllers that trot through the 30 s come back, the rate the
+# single cut of the other experiments measures. But only 22 come back at all five moments, 13 come back at
+# some and not at others, and one (seed 304) never does. So a *no return* is mostly not a controller that
+# cannot restart: it is a controller that cannot restart from *some* poses, and whether the one cut of an
+# evaluation hits such a pose is chance. The rate of the single-cut experiments (about five in six) is the
+# chance that one cut works; the share of controllers that come back from a cut anywhere in the cycle is
+# lower, about three in five here. The paper's test, one cut per controller, cannot tell the two apart.
+# Seed 9 shows it on the reported seeds: on this experiment's machine it trots the 30 s and does not come
+# back at the end of the run, yet comes back when the cut comes 1/5, 2/5 or 3/5 of a period later.
 
 # %% [markdown]
 # ### Where a frozen controller stops: the knee's dead zone
@@ -216,7 +250,7 @@ for rest, g in fp.groupby("spring_rest_rad", sort=False):
 # the encoders can see, so the loop through the knee has no gain left to push the robot back into its
 # cycle. The teacher never goes there (its knee command stays at or below −0.30 rad), so nothing in training
 # tells the readout what to do in that range. The dead zone is not the only way to freeze: the others
-# stop with the knee flexed, nearly half of them the small controllers (H ≤ 32) of the minimal-H,
+# stop with the knee flexed, half of them the small controllers (H ≤ 32) of the minimal-H,
 # minimal-B and map sweeps. But it is the commonest single pose, and the paper's real robot has the same
 # kind of knee.
 #
@@ -329,7 +363,8 @@ print(exp_elm_stop.paired(stop).to_string(index=False))
 #
 # So the MSE works as the paper suggests in one sense: a rule on it adapts the training time per seed and,
 # at a well-chosen threshold, is never clearly worse than a fixed time of the same mean length, sometimes
-# better. None of the differences is significant at 40 seeds, and the threshold has to be
+# better. Apart from τ = 10⁻⁴ stopping H = 250 too early, none of the differences is significant at 40
+# seeds, and the threshold has to be
 # tuned per controller, which is what a stopping criterion was meant to avoid. The error the RLS makes
 # while the teacher drives does not measure what fails later: whether the closed loop, with the
 # controller's own errors fed back through the body, stays on the cycle. That is the paper's own argument
@@ -475,7 +510,9 @@ render.show_clip(clip)
 # * **Power cut.** 1 s of limp servos. Without resistance to back-driving our robot collapsed on its belly
 #   and flipped when the power came back; we model the non-back-drivable servo gearboxes as a 1.5 N m
 #   friction on the hip and abduction joints while unpowered (our choice). The robot then stands, stops
-#   moving, and the controller must restart the cycle from rest.
+#   moving, and the controller must restart the cycle from rest. Like the paper we cut once per run;
+#   cut at five moments of the gait cycle instead (`elm-cut`), 22 of the 36 controllers that trot the
+#   30 s come back from every one, 30 to 33 from any one.
 # * **Not every seed works.** The paper reports one working controller per configuration; we run
 #   several seeds (W_hidden, noise and jitter) and classify every run. At H = 50, B = 5, 8 of the 10
 #   seeds trot stably and come back after the cut; seeds 4 and 9 are *erratic* during the 30 s run
@@ -491,7 +528,7 @@ render.show_clip(clip)
 #   more seeds come back; nor does taking the knee's dead zone away (a teacher that visits it, or
 #   pretensioned knee springs), nor halving the hidden layer's input weights, nor a power cut during
 #   training that shows the readout a restart (`elm-cut`: 50-52 of 60 fresh seeds at its best placements
-#   against 44, not significant, and 6 of the reported 10 against 8). The walk
+#   against 44, not significant, and 6 of the reported 10 against 9 on the same machine). The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
@@ -511,7 +548,7 @@ render.show_clip(clip)
 #   (2 of 5 seeds are stable at 1.18 s, and two seeds fail even at 10 s). The looser "first stable value"
 #   reading gives smaller values.
 # * **MSE as a stopping rule.** As the paper argues, runs that end training with a higher MSE fail more
-#   often (erratic and fixed-point runs: a median MSE over the last training period several times that of
+#   often (erratic and fixed-point runs: a median MSE over the last training period 10–15 times that of
 #   stable ones, table above), but the ranges overlap, and *no return* runs end training with the MSE of
 #   stable ones, so the MSE alone does not predict a single run.
 # * **Does N alone decide?** Stability rises with N, as the paper says, up to N ≈ 150, and then stays at
