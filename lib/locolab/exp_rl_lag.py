@@ -17,7 +17,11 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
 - ppoalong10-s0..s2: ppoexy10's weights, trained under a pass rule that does not favour one side
   (SnakeTrackingEnv(pass_rule="along"): passed once e_x < 0, on either side of the path), since every
   variant above keeps to the point's right, where eq. 6's rule (e_x < 0 and e_y < 0) cannot end an episode;
-- ppoalong30-s0..s2: the same rule with every weight 30 (eq. 6's distance term 31 times as heavy).
+- ppoalong30-s0..s2: the same rule with every weight 30 (eq. 6's distance term 31 times as heavy);
+- ppow2-s0..s2: eq. 6 alone and its rule, with the serpenoid wave twice as fast (SnakeTrackingEnv(omega=0.2),
+  a 2.0 s period against our 4.0 s; the paper gives no value): ppof's policies hold the wave's amplitudes and
+  phase lags near their bounds to keep up with the point, where the faster wave leaves speed to spare at
+  smaller amplitudes, so less sway. It is trained and judged with that wave.
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -42,7 +46,9 @@ QUICK_STEPS = 4096
 VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0},
             "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0},
             "ppoalong10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"},
-            "ppoalong30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"}}
+            "ppoalong30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"},
+            # eq. 6 alone, with the serpenoid's wave twice as fast (omega, rad per step; ours elsewhere 0.1)
+            "ppow2": {"omega": 0.2}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
@@ -54,6 +60,13 @@ def weights_of(controller: str) -> dict:
     reference runs (eq. 6 alone)."""
     kw = VARIANTS.get(controller.split("-")[0], {})
     return {k: float(kw.get(k, 0.0)) for k in ("lag_weight", "lead_weight", "cross_weight")}
+
+
+def omega_of(controller: str) -> float:
+    """The wave frequency (rad per control step) a controller was trained and is judged with: its variant's
+    omega, else serpenoid.OMEGA_RAD_PER_STEP."""
+    from .serpenoid import OMEGA_RAD_PER_STEP
+    return float(VARIANTS.get(controller.split("-")[0], {}).get("omega", OMEGA_RAD_PER_STEP))
 
 
 def pass_rule_of(controller: str) -> str:
@@ -97,7 +110,10 @@ def controller(name: str, models_dir: Path | None = None):
     from . import rl_analysis
     if name.split("-")[0] not in VARIANTS:
         return rl_analysis.controller(name)
-    return rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
+    act = rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
+    if "omega" in VARIANTS[name.split("-")[0]]:
+        act.omega = omega_of(name)          # rl_analysis.rollout drives the robot with the wave it trained with
+    return act
 
 
 def mean_offset(df: pd.DataFrame) -> dict:

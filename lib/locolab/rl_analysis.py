@@ -60,10 +60,12 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground. drive: SnakeTrackingEnv(drive=...), "eq5" the
     paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs.
     effort: eval_columns(effort=True), the commands held over the step that ends on the row (row 0: the
-    reset's) and the servos' mechanical power sum |force x joint velocity| (W) at its end."""
+    reset's) and the servos' mechanical power sum |force x joint velocity| (W) at its end. The wave's frequency
+    is act.omega where it has one (rad per control step), else the default."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
-                           n_joints=n, obstacles=obstacles, drive=drive, cpg_obs=getattr(act, "cpg_obs", False))
+                           n_joints=n, obstacles=obstacles, drive=drive, cpg_obs=getattr(act, "cpg_obs", False),
+                           omega=getattr(act, "omega", sp.OMEGA_RAD_PER_STEP))
     env.set_friction(*friction)
     env.set_slope(*slope)
     obs, _ = env.reset(seed=0)

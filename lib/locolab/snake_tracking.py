@@ -170,6 +170,18 @@ def check_weight(name: str, w) -> float:
     return f
 
 
+OMEGA_RANGE = (0.02, 0.5)             # rad per control step: periods of 20 s to 0.8 s
+
+
+def check_omega(omega) -> float:
+    """The wave's angular frequency (rad per control step), a number in OMEGA_RANGE; UsageError otherwise."""
+    f = _to_float(omega)
+    lo, hi = OMEGA_RANGE
+    if not (math.isfinite(f) and lo <= f <= hi):
+        raise UsageError(f"SnakeTrackingEnv: omega={omega!r}: expected rad per control step in [{lo:g}, {hi:g}]")
+    return f
+
+
 def wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -226,7 +238,9 @@ class SnakeTrackingEnv(gym.Env):
     amplitudes, phase differences and offset; with eq. 5 the parameters themselves. lag_weight (beyond the
     paper, training only) and lead_weight add lag_reward, cross_weight cross_reward, to every step that does not
     fail; 0 is eq. 6. pass_rule (beyond the paper, training only): "eq6" (the paper's: passed when e_x < 0 and
-    e_y < 0) or "along" (passed when e_x < 0, on either side of the path; failure_kind)."""
+    e_y < 0) or "along" (passed when e_x < 0, on either side of the path; failure_kind). omega (beyond the paper,
+    which gives no value): the wave's angular frequency in eq. 5, rad per control step; ours
+    serpenoid.OMEGA_RAD_PER_STEP (0.1, a 4.0 s period) unless set (eq. 5's drive only)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -236,13 +250,17 @@ class SnakeTrackingEnv(gym.Env):
                  n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
-                 pass_rule: str = "eq6"):
+                 pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
             raise UsageError(f"SnakeTrackingEnv: pass_rule={pass_rule!r}; expected one of {', '.join(PASS_RULES)}")
         self.drive = drive
         self.pass_rule = pass_rule
+        self.omega = check_omega(omega)
+        if self.omega != sp.OMEGA_RAD_PER_STEP and (drive != "eq5" or speed_obs):
+            raise UsageError(f"SnakeTrackingEnv: omega={omega!r} needs drive='eq5' and no speed_obs (the CPG and "
+                             "the speed window are set for the default wave)")
         self.lag_weight = check_weight("lag_weight", lag_weight)
         self.lead_weight = check_weight("lead_weight", lead_weight)
         self.cross_weight = check_weight("cross_weight", cross_weight)
@@ -429,7 +447,7 @@ class SnakeTrackingEnv(gym.Env):
         self.k = 0
         if self.cpg is not None:
             self.cpg.reset(self.params)
-        self._ctrl[:] = sp.joint_angles(self.params, 0)[::-1]
+        self._ctrl[:] = sp.joint_angles(self.params, 0, self.omega)[::-1]
         self._com_hist.clear()
         if self.speed_obs:
             self._com_hist.append(com)
@@ -439,7 +457,7 @@ class SnakeTrackingEnv(gym.Env):
     def step(self, action):
         self.params = sp.update(self.params, action, self._low, self._high, self._delta)
         if self.cpg is None:
-            self._ctrl[:] = sp.joint_angles(self.params, self.k)[::-1]   # ctrl[0] = joint behind the head = i=8
+            self._ctrl[:] = sp.joint_angles(self.params, self.k, self.omega)[::-1]   # ctrl[0]: joint behind the head (i=8)
         else:
             self._ctrl[:] = self.cpg.angles(self.k)[::-1]       # the CPG's output now; it then moves toward params
             self.cpg.step(self.params)
