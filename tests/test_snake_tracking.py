@@ -202,6 +202,30 @@ def test_failure_kind_names_each_rule():
         st.failure_kind(0.1, -0.01, 0.01, "either")
 
 
+def test_omega_sets_the_waves_frequency_and_the_default_is_ours():
+    """omega (rad per control step) is eq. 5's wave frequency: the joints get sp.joint_angles(params, k, omega);
+    omega = 0.1 is the default environment to the bit."""
+    from locolab import serpenoid as sp
+    runs = {}
+    for omega in (None, sp.OMEGA_RAD_PER_STEP, 0.2):
+        env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], **({} if omega is None else {"omega": omega}))
+        env.reset(seed=0)
+        qs = []
+        for k in range(1, 6):
+            env.step(np.zeros(17))
+            assert np.array_equal(env.data.ctrl, sp.joint_angles(env.params, k - 1, omega or 0.1)[::-1])   # set before the step
+            qs.append(env.data.qpos.copy())
+        runs[omega] = np.array(qs)
+    assert np.array_equal(runs[None], runs[sp.OMEGA_RAD_PER_STEP]) and not np.allclose(runs[None], runs[0.2])
+
+
+@pytest.mark.parametrize("bad,kw", [(0.0, {}), (-0.1, {}), (1.0, {}), (float("nan"), {}), ("fast", {}), (None, {}),
+                                    (0.2, {"drive": "cpg"}), (0.2, {"speed_obs": True})])
+def test_bad_omega_is_a_clear_error(bad, kw):
+    with pytest.raises(UsageError, match="omega"):
+        st.SnakeTrackingEnv(omega=bad, **kw)
+
+
 def test_pass_rule_along_ends_an_episode_ahead_on_the_side_eq6_lets_go_on():
     """Robot 0.2 m ahead and to the right of the reference (e_x < 0, e_y > 0): eq. 6 goes on, "along" ends it."""
     out = {}
