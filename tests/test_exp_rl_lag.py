@@ -100,3 +100,12 @@ def test_sway_split_decomposes_each_maximum():
     assert (df.max_abs_m <= df.max_abs_slow_m + df.max_abs_sway_m + 1e-12).all()
     ref = rg.errors().query("controller == 'ppof-s0' and trajectory == '0'").iloc[0]
     assert df.max_abs_m.tolist() == pytest.approx([ref.max_err_x_m, ref.max_err_y_m], abs=1e-6)
+
+
+def test_open_loop_waves_measure_the_wave_they_are_given():
+    w = rg.open_loop_waves(omegas=(0.1, 0.2), alphas=(0.3,), betas=(0.9,), steps=120, skip=40)
+    assert list(w["omega_rad_per_step"]) == [0.1, 0.2]
+    assert w["period_s"].tolist() == pytest.approx([4.02, 2.01], abs=0.01)       # 2 pi / omega control steps of 64 ms
+    assert (w[["sway_y_m", "sway_x_m"]] >= 0).all().all() and (w["speed_m_s"] > 0).all()
+    # the same shape of wave at twice the frequency crawls faster (the notebook's reason for ppow2)
+    assert w["speed_m_s"].iloc[1] > 1.5 * w["speed_m_s"].iloc[0]

@@ -140,8 +140,8 @@ def evaluate(name: str, act, data_dir: Path, trajectories=None) -> dict:
 
 registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
-    "ways, the error across it too, and that under a pass rule for either side; 3 seeds each) beside the same "
-    "settings without",
+    "ways, the error across it too, and that under a pass rule for either side), and with eq. 6 alone and a "
+    "wave twice as fast; 3 seeds each; beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED)},
     notebook="05-rl-tracking"))
@@ -168,6 +168,7 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
               cross_weight=("cross_weight", "first"),
               mean_e_x_m=("mean_e_x_m", "mean"), mean_e_y_m=("mean_e_y_m", "mean")).reset_index()
     e.insert(4, "train_pass_rule", e["controller"].map(pass_rule_of))
+    e.insert(5, "omega_rad_per_step", e["controller"].map(omega_of))
     return e.merge(t, on="controller", how="left", validate="one_to_one")
 
 
@@ -179,6 +180,7 @@ def errors(root: Path | None = None) -> pd.DataFrame:
     out = df[["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "cause", "max_err_x_m",
               "max_err_y_m", "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
     out.insert(4, "train_pass_rule", out["controller"].map(pass_rule_of))
+    out.insert(5, "omega_rad_per_step", out["controller"].map(omega_of))
     out["paper_max_err_x_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][0])
     out["paper_max_err_y_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][1])
     return out
@@ -212,6 +214,36 @@ def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoexy10-s0", "ppoalong
     axes[0].legend(fontsize=7, loc="lower left", ncol=3)
     axes[1].set_xlabel("t (s)")
     return fig
+
+
+def open_loop_waves(omegas=(0.1, 0.2), alphas=(0.3, 0.5, 1.0), betas=(0.6, 0.9, 1.2), steps: int = 250,
+                    skip: int = 100) -> pd.DataFrame:
+    """The serpenoid wave open loop (every alpha_i = alpha, beta_i = beta, gamma = 0, held by the zero action)
+    on the 0 deg path, per wave frequency omega (rad per control step): the centre of mass's mean speed (m/s)
+    over control steps skip..steps, and its largest sway across and along the path about a straight-line
+    fit over those steps (m). Simulated here."""
+    import numpy as np
+    from .snake_tracking import FRAME_SKIP, SnakeTrackingEnv
+    rows = []
+    for omega in omegas:
+        env = SnakeTrackingEnv(trajectory=[(0.0, 5.0)], omega=omega)
+        for alpha in alphas:
+            for beta in betas:
+                env.reset(seed=0)
+                env.params = np.array([alpha] * 8 + [beta] * 8 + [0.0])
+                xy = []
+                for _ in range(steps):
+                    env.step(np.zeros(17))
+                    xy.append(env.com_xy())
+                xy = np.array(xy[skip:])
+                k = np.arange(len(xy))
+                sway = [float(np.abs(c - np.polyval(np.polyfit(k, c, 1), k)).max()) for c in (xy[:, 1], xy[:, 0])]
+                dt = FRAME_SKIP * float(env.model.opt.timestep)
+                rows.append({"omega_rad_per_step": omega, "period_s": round(2 * np.pi / omega * dt, 2),
+                             "alpha_rad": alpha, "beta_rad": beta,
+                             "speed_m_s": float((xy[-1, 0] - xy[0, 0]) / ((len(xy) - 1) * dt)),
+                             "sway_y_m": sway[0], "sway_x_m": sway[1]})
+    return pd.DataFrame(rows)
 
 
 def centred_average(x, n: int):
