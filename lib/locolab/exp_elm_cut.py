@@ -10,22 +10,24 @@ phase 2 (teacher's share 0.9 ... 0.3 when it starts). Against it, the same seeds
 Every run is judged by exp_elm's evaluation (30 s run, 1 s power cut, 10 s of recovery; gait_eval).
 Seeds 920-979, used for nothing else (the placements were first tried on seeds 800-919, not committed).
 The placement that did best there, p2+2s, chosen before seeds 920-979 were run, is also run on the paper
-experiment's reported trot seeds 0-9 (exp_elm's trot-H50-B5-T10-s0..s9 are the same runs without the cut).
+experiment's reported trot seeds 0-9, beside the same seeds trained the paper's way on the same machine (the
+late0ms runs below; data/elm's own were written on another machine, whose arithmetic differs: `reported`).
 
 Second part, on the evaluation's cut (every controller trained the paper's way): does a controller come
 back or not, whatever the moment of the cut? The 30 s run is lengthened by LATE_S (0 to 4/5 of a gait
 period, so the power goes at five phases of the cycle), on the held-out trot seeds 300-329 and the
-reported 0-9; lengthened by 0 the run is exp_elm's own (heldout-H50-B5-T10-s<seed>, trot-H50-B5-T10-s<seed>).
+reported 0-9; lengthened by 0 the run has the configuration of exp_elm's own (heldout-H50-B5-T10-s<seed>,
+trot-H50-B5-T10-s<seed>).
 
-Tasks: <cut>-s<seed> and late<ms>ms-s<seed>; data/elm-cut/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th
-step) and summary.parquet.
+Tasks: <cut>-s<seed> and late<ms>ms-s<seed>; data/elm-cut/runs/<task id>.parquet (exp_elm's compact log,
+every COMPACT_EVERY-th step) and summary.parquet.
 """
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-from . import elm, exp_elm, paper, paths, registry
+from . import elm, exp_elm, paths, registry
 from .registry import Experiment
 
 NAME = "elm-cut"
