@@ -109,3 +109,14 @@ def test_open_loop_waves_measure_the_wave_they_are_given():
     assert (w[["sway_y_m", "sway_x_m"]] >= 0).all().all() and (w["speed_m_s"] > 0).all()
     # the same shape of wave at twice the frequency crawls faster (the notebook's reason for ppow2)
     assert w["speed_m_s"].iloc[1] > 1.5 * w["speed_m_s"].iloc[0]
+
+
+def test_wave_at_bounds_reads_the_committed_rollouts_parameters():
+    import numpy as np
+    w = rg.wave_at_bounds(("ppo-s0",), "0").iloc[0]
+    ev = rl_analysis.load_eval("ppo-s0", "0")
+    p = ev[[f"p{i}" for i in range(17)]].to_numpy(np.float64)[50:]
+    assert w.steps == len(p) and w.omega_rad_per_step == 0.1
+    assert w.mean_alpha_rad == pytest.approx(p[:, :8].mean(), abs=1e-6)
+    assert w.alpha_at_bound == pytest.approx(((p[:, :8] <= 0.01) | (p[:, :8] >= 0.99)).mean(), abs=1e-9)
+    assert w.beta_at_bound == pytest.approx((np.abs(p[:, 8:16]) >= 1.19).mean(), abs=1e-9)

@@ -216,6 +216,28 @@ def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoexy10-s0", "ppoalong
     return fig
 
 
+def wave_at_bounds(controllers=("ppo-s0", "ppof-s0", "ppof-s2"), trajectory: str = "0", skip: int = 50) -> pd.DataFrame:
+    """How a controller sets the wave on a test path (simulated here, deterministic, under eq. 6's rule), over
+    its control steps from `skip` on: the mean amplitude alpha and phase lag beta (rad, over the 8 joints), and
+    the share of alpha values at a bound (within 0.01 rad of 0 or 1) and of beta values at their bound
+    (|beta| within 0.01 of 1.2; serpenoid's ranges); the steps counted."""
+    import numpy as np
+    from . import rl_analysis as ra, serpenoid as sp
+    from .snake_tracking import TEST_TRAJECTORIES
+    rows = []
+    for name in controllers:
+        df = ra.rollout(controller(name), TEST_TRAJECTORIES[trajectory])
+        p = df[[f"p{i}" for i in range(2 * sp.N_JOINTS + 1)]].to_numpy()[skip:]
+        a, b = p[:, :sp.N_JOINTS], p[:, sp.N_JOINTS:2 * sp.N_JOINTS]
+        lo, hi = sp.ALPHA_RANGE_RAD
+        rows.append({"controller": name, "trajectory": trajectory, "steps": len(p),
+                     "omega_rad_per_step": omega_of(name), "mean_alpha_rad": float(a.mean()) if len(p) else np.nan,
+                     "alpha_at_bound": float(((a <= lo + 0.01) | (a >= hi - 0.01)).mean()) if len(p) else np.nan,
+                     "mean_beta_rad": float(b.mean()) if len(p) else np.nan,
+                     "beta_at_bound": float((np.abs(b) >= sp.BETA_RANGE_RAD[1] - 0.01).mean()) if len(p) else np.nan})
+    return pd.DataFrame(rows)
+
+
 def open_loop_waves(omegas=(0.1, 0.2), alphas=(0.3, 0.5, 1.0), betas=(0.6, 0.9, 1.2), steps: int = 250,
                     skip: int = 100) -> pd.DataFrame:
     """The serpenoid wave open loop (every alpha_i = alpha, beta_i = beta, gamma = 0, held by the zero action)
