@@ -10,7 +10,7 @@ def test_task_list():
     evals = [t for t in full if "algo" not in t]
     assert [t["controller"] for t in evals] == list(rg.REFERENCE)
     train = [t for t in full if "algo" in t]
-    prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2")
+    prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes for s in (0, 1, 2)]
     assert all(t["steps"] == 1_000_000 and t["hp"]["update"] == "numpy" for t in train)
     assert [t["hp"]["env_kwargs"] for t in train] == (
@@ -18,7 +18,8 @@ def test_task_list():
         + [{"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0}] * 3
         + [{"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"}] * 3
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"}] * 3
-        + [{"omega": 0.2}] * 3)
+        + [{"omega": 0.2}] * 3
+        + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along", "omega": 0.2}] * 3)
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
         (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), (10.0, 10.0, 0.0), (10.0, 10.0, 10.0)]
     assert [rg.pass_rule_of(t) for t in ("ppof-s0", "ppoexy10-s1", "ppoalong10-s2")] == ["eq6", "eq6", "along"]

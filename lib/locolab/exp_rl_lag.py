@@ -21,7 +21,9 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
 - ppow2-s0..s2: eq. 6 alone and its rule, with the serpenoid wave twice as fast (SnakeTrackingEnv(omega=0.2),
   a 2.0 s period against our 4.0 s; the paper gives no value): ppof's policies hold the wave's amplitudes and
   phase lags near their bounds to keep up with the point, where the faster wave leaves speed to spare at
-  smaller amplitudes, so less sway. It is trained and judged with that wave.
+  smaller amplitudes, so less sway. It is trained and judged with that wave;
+- ppow2along30-s0..s2: that wave with ppoalong30's weights and pass rule (ppow2 keeps its y errors under
+  the paper's on the straight paths, but a wider margin behind the point than ppof).
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -48,7 +50,10 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
             "ppoalong10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"},
             "ppoalong30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"},
             # eq. 6 alone, with the serpenoid's wave twice as fast (omega, rad per step; ours elsewhere 0.1)
-            "ppow2": {"omega": 0.2}}
+            "ppow2": {"omega": 0.2},
+            # ... and with ppoalong30's weights and pass rule
+            "ppow2along30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along",
+                             "omega": 0.2}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
