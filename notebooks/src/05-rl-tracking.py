@@ -551,7 +551,7 @@ for e_x in (0.10, 0.05, -0.05):
 # NBVAL_CHECK_OUTPUT
 lag = rlg.lag_table()
 tables.save(lag, "rl-lag")
-print(lag[["controller", "lag_weight", "lead_weight", "cross_weight", "train_pass_rule", "mean_e_x_m", "mean_e_y_m", "reached_end", "passed", "lost",
+print(lag[["controller", "lag_weight", "lead_weight", "cross_weight", "train_pass_rule", "omega_rad_per_step", "mean_e_x_m", "mean_e_y_m", "reached_end", "passed", "lost",
            "below_paper", "whole_below_paper", "worst_err_x_m", "worst_err_y_m", "speed_m_s"]].round(3).to_string(index=False))
 err_lag = rlg.errors()
 print(err_lag.pivot_table(index="controller", columns="trajectory", values=["max_err_x_m", "max_err_y_m"],
@@ -610,7 +610,7 @@ figures.save(fig, "rl-lag-training");
 # The next change is to the rule itself. `SnakeTrackingEnv(pass_rule="along")` counts a pass once e_x < 0,
 # on either side of the path (`st.failure_kind`), so no side of the point is safe to run ahead on.
 # `ppoalong10` trains under it with `ppoexy10`'s weights and `ppoalong30` with all three weights at 30.
-# The rollouts are judged as above, under eq. 6's own rule. Their rows are the last six of the tables above:
+# The rollouts are judged as above, under eq. 6's own rule. Their rows are the `ppoalong` ones of the tables above:
 # * **The side bias goes.** A run's mean e_y over its four rollouts is −0.005 to +0.002 m for `ppoalong10`
 #   and −0.011 to +0.013 m for `ppoalong30`, against +0.01 to +0.07 m for the three charged variants under
 #   eq. 6's rule; a single rollout's lies on either side of the path (−0.04 to +0.03 m).
@@ -647,6 +647,52 @@ print(sway.pivot_table(index=["controller", "trajectory"], columns="error", sort
 # (0.047 / 0.028, 0.072 / 0.048 and 0.054 / 0.039 m), and so is `ppoalong30-s2` on 0° and −22.5°, while
 # `ppo-s0`'s x errors stay over on ±22.5° (0.121 and 0.088 m against 0.099 and 0.076 m): the margin belongs
 # to the policy, the sway to the point measured.
+
+# %% [markdown]
+# ### A faster wave
+# The sway is set by how the body undulates, and that is partly our choice: the paper gives no value for
+# eq. 5's ω, and ours, 0.1 rad per control step, is a 4.0 s period. How do the policies set the wave? Over
+# the 0° rollout, after its first 50 steps (simulated here): the mean amplitude and phase lag, and the share
+# of them at their bounds (α ∈ [0, 1], |β| ≤ 1.2 rad):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rlg.wave_at_bounds(("ppo-s0", "ppof-s0", "ppof-s2", "ppoalong10-s1", "ppow2-s0", "ppow2-s1", "ppow2-s2",
+                          "ppow2along30-s0", "ppow2along30-s1", "ppow2along30-s2")).round(3).to_string(index=False))
+
+# %% [markdown]
+# WAVE_BOUNDS_TEXT
+#
+# The same wave held open loop (every α_i = α, β_i = β, γ = 0) at our ω and at twice it, the centre of
+# mass's speed and its largest sway about a straight line (simulated here):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rlg.open_loop_waves().round(3).to_string(index=False))
+
+# %% [markdown]
+# OPEN_LOOP_TEXT
+#
+# `ppow2-s0..s2` train with eq. 6 alone and its rule, and `ppow2along30-s0..s2` with `ppoalong30`'s weights
+# and pass rule, both with the wave at ω = 0.2 (`SnakeTrackingEnv(omega=0.2)`, a 2.0 s period); everything
+# else is `ppof`'s, and each is judged with the wave it trained with. Their rows are the last six of the
+# tables of `rl-lag` above. Their maximum errors beside the paper's, and how much of each is sway:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+fast = err_lag[err_lag["omega_rad_per_step"] > 0.1]
+print(fast[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "paper_max_err_x_m",
+            "paper_max_err_y_m", "below_paper", "whole_below_paper"]].round(3).to_string(index=False))
+sway_fast = rlg.sway_split(("ppow2-s0", "ppow2-s1", "ppow2-s2", "ppow2along30-s0", "ppow2along30-s1", "ppow2along30-s2"))
+print(sway_fast.pivot_table(index=["controller", "trajectory"], columns="error", sort=False,
+                            values=["max_abs_m", "max_abs_sway_m", "paper_max_m"]).round(3).to_string())
+
+# %%
+fig = rlg.plot_offsets(("ppof-s0", "ppow2-s0", "ppow2along30-s0"), "0")
+figures.save(fig, "rl-lag-offsets-fast-wave");
+
+# %% [markdown]
+# FAST_TEXT
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
