@@ -595,8 +595,8 @@ figures.save(fig, "rl-lag-training");
 #   combined path the x maxima are 0.062, 0.106 and 0.077 m against 0.079 m, over the part of the path each
 #   rollout ran. The y maxima are 0.069–0.101 m on 0° and +22.5°, against 0.040 and 0.052 m; let go on
 #   past the point, `ppoexy10-s1` ends −22.5° at 0.057 / 0.0562 m, a quarter of a millimetre over the
-#   paper's 0.056 m in y. 7 of its 12 rollouts reach the end (5 passes). Not one rollout of any variant is
-#   under the paper's maxima in both x and y, under eq. 6's rule or let go on past the reference point.
+#   paper's 0.056 m in y. 7 of its 12 rollouts reach the end (5 passes). Not one rollout of these three variants
+#   is under the paper's maxima in both x and y, under eq. 6's rule or let go on past the reference point.
 #
 # So the margin behind the reference point is what eq. 6 pays for, and a heavier price on the error removes
 # it. Whatever the price, every variant keeps to the point's right (mean e_y > 0): the pass rule counts a
@@ -661,7 +661,10 @@ print(rlg.wave_at_bounds(("ppo-s0", "ppof-s0", "ppof-s2", "ppoalong10-s1", "ppow
                           "ppow2along30-s0", "ppow2along30-s1", "ppow2along30-s2")).round(3).to_string(index=False))
 
 # %% [markdown]
-# WAVE_BOUNDS_TEXT
+# The policies drive the wave to its limits. At our ω, half to three quarters of the amplitudes sit at a
+# bound (0 or 1 rad) and the phase lags at their largest, 1.2 rad, 88–100 % of the time: a bang-bang wave.
+# The runs at twice our ω (below) do the same, with larger amplitudes (mean 0.63–0.91 rad against
+# 0.41–0.57).
 #
 # The same wave held open loop (every α_i = α, β_i = β, γ = 0) at our ω and at twice it, the centre of
 # mass's speed and its largest sway about a straight line (simulated here):
@@ -671,7 +674,11 @@ print(rlg.wave_at_bounds(("ppo-s0", "ppof-s0", "ppof-s2", "ppoalong10-s1", "ppow
 print(rlg.open_loop_waves().round(3).to_string(index=False))
 
 # %% [markdown]
-# OPEN_LOOP_TEXT
+# At our ω the fastest of these waves makes 0.15 m/s (α 0.5, β 0.6), 1.5 times the reference point's
+# 0.1 m/s, and those that make 0.08–0.13 m/s sway 1.5–4.3 cm across the path. At twice ω most of the same
+# shapes crawl about twice as fast, and the reference speed comes with a middling amplitude and the
+# largest lag (α 0.5, β 1.2: 0.10 m/s), which sways 0.7 cm. So a faster wave offers speed to spare and a
+# wave that sways less.
 #
 # `ppow2-s0..s2` train with eq. 6 alone and its rule, and `ppow2along30-s0..s2` with `ppoalong30`'s weights
 # and pass rule, both with the wave at ω = 0.2 (`SnakeTrackingEnv(omega=0.2)`, a 2.0 s period); everything
@@ -685,14 +692,33 @@ print(fast[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "
             "paper_max_err_y_m", "below_paper", "whole_below_paper"]].round(3).to_string(index=False))
 sway_fast = rlg.sway_split(("ppow2-s0", "ppow2-s1", "ppow2-s2", "ppow2along30-s0", "ppow2along30-s1", "ppow2along30-s2"))
 print(sway_fast.pivot_table(index=["controller", "trajectory"], columns="error", sort=False,
-                            values=["max_abs_m", "max_abs_sway_m", "paper_max_m"]).round(3).to_string())
+                            values=["max_abs_m", "max_abs_slow_m", "max_abs_sway_m", "paper_max_m"]).round(3).to_string())
 
 # %%
 fig = rlg.plot_offsets(("ppof-s0", "ppow2-s0", "ppow2along30-s0"), "0")
 figures.save(fig, "rl-lag-offsets-fast-wave");
 
 # %% [markdown]
-# FAST_TEXT
+# * **Eq. 6 alone (`ppow2`): every rollout reaches the end, and the margin stays.** All 12 rollouts reach
+#   the end of their path (`ppof`, the same settings at our ω: 8 of 12). The y maxima are under the paper's
+#   in 5 of the 9 straight-path rollouts, all three of `ppow2-s0`'s (0.020, 0.043 and 0.044 m). But the
+#   x maxima are over in 8 of 9 (under only for `ppow2-s1` on 0°, 0.082 m): the runs keep 0.06–0.10 m
+#   behind the point on average (mean e_x per run), as eq. 6 pays them to.
+# * **With the charges and the pass rule for either side (`ppow2along30`): three rollouts under both
+#   maxima.** All 12 reach the end (`ppoalong30`, the same at our ω: 7 of 12), with a mean margin of
+#   0.04–0.05 m per run. `ppow2along30-s0` ends 0° at 0.057 / 0.027 m against the paper's 0.093 /
+#   0.040 m; `-s2` ends 0° at 0.086 / 0.031 m and +22.5° at 0.095 / 0.051 m against 0.099 / 0.052 m. At
+#   our ω, `rl-lag` had one such rollout in 24 (`ppoalong30-s2` on −22.5°); in experiment `rl`, `ppo4n-s1`
+#   reaches the end of 0° and +22.5° under both. On −22.5° `ppow2along30-s0` misses by 2 mm in each
+#   (0.078 / 0.058 m against 0.076 / 0.056 m) and `-s2` in x (0.087 m). On the combined path every run is
+#   over (0.114–0.132 m in x, 0.060–0.104 m in y). No run is under both maxima on all four paths, so the
+#   target is still not met, but `ppow2along30-s2` is under them on two paths and within 1.1 cm in x on
+#   a third.
+# * **Where the gain comes from.** Not from undulating less: these policies still drive the wave to its
+#   bounds, with larger amplitudes than at our ω, and their sway in y is 1.2–4.2 cm (`ppo-s0`'s: 2.9–3.3
+#   cm). It comes from the slow part: the robot holds the path better (the slow part of the y error is
+#   0.7–4.5 cm) and every rollout gets to the end. A policy that used the faster wave's headroom to
+#   undulate with smaller amplitudes would sway less, but none of the six learned to.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1198,6 +1224,8 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   wheelless snake move forward under lateral undulation; its values set the speed (≈0.1 m/s here).
 # - **Interface details the paper leaves open** — ω, the parameter bounds and increments, the
 #   reference speed, the look-ahead and the lead — are stated above; different values change the numbers.
+#   ω most of all: with the wave twice as fast (`rl-lag`'s `ppow2` runs) every PPO test rollout reaches the
+#   end of its path.
 # - **Tracked point**: centre of mass rather than the head (see the set-up); the head's path is drawn.
 # - **Why our x errors stay above the paper's**: eq. 6 ends an episode with −100 as soon as the robot is
 #   ahead of *and* left of the reference (e_x < 0 and e_y < 0). The learned policy therefore keeps the
@@ -1212,7 +1240,9 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   side of the point where the rule cannot end an episode, and their y maxima grow above the paper's.
 #   Trained under a pass rule for either side, they keep to neither side but keep their margin, and one
 #   rollout of 24 (`ppoalong30-s2` on −22.5°) is under both maxima; in y the centre of mass's sway with the
-#   undulation alone is 3 cm (`ppo-s0`) to 7 cm, against the paper's maxima of 4–5.6 cm.
+#   undulation alone is 3 cm (`ppo-s0`) to 7 cm, against the paper's maxima of 4–5.6 cm. With the same
+#   training and the wave twice as fast (`ppow2along30`), three rollouts of 12 are under both (on 0° and
+#   +22.5°) and every rollout reaches the end; no run is under both on all four paths.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
