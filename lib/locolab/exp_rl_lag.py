@@ -20,8 +20,8 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
 - ppoalong30-s0..s2: the same rule with every weight 30 (eq. 6's distance term 31 times as heavy);
 - ppow2-s0..s2: eq. 6 alone and its rule, with the serpenoid wave twice as fast (SnakeTrackingEnv(omega=0.2),
   a 2.0 s period against our 4.0 s; the paper gives no value): ppof's policies hold the wave's amplitudes and
-  phase lags near their bounds to keep up with the point, where the faster wave leaves speed to spare at
-  smaller amplitudes, so less sway. It is trained and judged with that wave;
+  phase lags at their bounds (wave_at_bounds), where a faster wave could keep up with the point at smaller
+  amplitudes and less sway (open_loop_waves). It is trained and judged with that wave;
 - ppow2along30-s0..s2: that wave with ppoalong30's weights and pass rule (ppow2 keeps its y errors under
   the paper's on the straight paths, but a wider margin behind the point than ppof).
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
