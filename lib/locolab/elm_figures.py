@@ -417,6 +417,13 @@ def leg_stalls(task_id: str, window_s: float = 1.0, frac: float = 0.3) -> pd.Dat
     return pd.DataFrame(rows, columns=["run_s", "hip_sd_ratio", "knee_rad", "knee_minus_rest_rad"])
 
 
+def mcnemar_p(only_a: int, only_b: int) -> float:
+    """McNemar's exact two-sided p on paired outcomes: a binomial test of the only_a seeds stable under one
+    condition only against the only_b stable under the other only; 1 when no seed differs."""
+    from scipy.stats import binomtest
+    return float(binomtest(only_a, only_a + only_b).pvalue) if only_a + only_b else 1.0
+
+
 def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
     """Wilson score interval for k successes of n."""
     if n == 0:

@@ -170,7 +170,7 @@ def paired(summary: pd.DataFrame | None = None, reference: str = "mjcf") -> pd.D
     """Each body against the MJCF's, run by run: the same seed (W_hidden, w_bias, jitter, noise) and
     controller on both, B = 0 and the trot controller apart; stable on each, stable on only one, and
     McNemar's exact two-sided p on those discordant runs (a binomial test)."""
-    from scipy.stats import binomtest
+    from .elm_figures import mcnemar_p
     s = load_summary() if summary is None else summary
     ref = s[s["body"] == reference].set_index(["H", "B", "seed"])["stable"]
     rows = []
@@ -184,7 +184,7 @@ def paired(summary: pd.DataFrame | None = None, reference: str = "mjcf") -> pd.D
                 continue
             r = r.astype(bool)
             only_body, only_ref = int((o & ~r).sum()), int((~o & r).sum())
-            p = binomtest(only_body, only_body + only_ref).pvalue if only_body + only_ref else 1.0
+            p = mcnemar_p(only_body, only_ref)
             rows.append({"body": body, "controllers": label, "runs": len(o), f"stable_{reference}": int(r.sum()),
                          "stable_body": int(o.sum()), "only_body": only_body, f"only_{reference}": only_ref,
                          "p_mcnemar": float(p)})

@@ -163,8 +163,7 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     Wilson interval, the failures by kind; and against the paper's training on the same seeds, the seeds
     stable with the cut only and without it only, with McNemar's exact two-sided p on those (a binomial
     test; a large p: no detectable difference)."""
-    from scipy.stats import binomtest
-    from .elm_figures import stable_counts
+    from .elm_figures import mcnemar_p, stable_counts
     s = training_runs(load_summary() if summary is None else summary)
     s = s[s["seed"].isin(SEEDS)]
     base = s[s["cut"] == "none"].set_index("seed")["stable"]
@@ -176,7 +175,7 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
         r = g.set_index("seed")["stable"]
         b = base.reindex(r.index)
         only_cut, only_none = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
-        p = binomtest(only_cut, only_cut + only_none).pvalue if only_cut + only_none else 1.0
+        p = mcnemar_p(only_cut, only_none)
         rows.append({"cut": cut, "cut_at_s": "-" if at is None else f"{at:g}",
                      "teacher_share": "-" if at is None else f"{teacher_share_at(at):.1f}",
                      **stable_counts(g), "only_cut": only_cut, "only_none": only_none,

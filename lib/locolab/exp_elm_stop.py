@@ -126,7 +126,7 @@ def paired(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """Each threshold of the rule against the fixed stage length nearest its mean stage length (in ratio), seed
     by seed: stable under each, stable under only one of them, and McNemar's exact two-sided p on those
     discordant seeds (a binomial test; a large p: no detectable difference)."""
-    from scipy.stats import binomtest
+    from .elm_figures import mcnemar_p
     s = load_summary() if summary is None else summary
     rows = []
     for (H, B), g in s.groupby(["H", "B"], sort=False):
@@ -139,7 +139,7 @@ def paired(summary: pd.DataFrame | None = None) -> pd.DataFrame:
             T = min(FIXED_S, key=lambda T: abs(np.log(T / mean)))
             f = fixed[fixed["rule"] == rule_name(None, T)].set_index("seed")["stable"].reindex(r.index)
             only_rule, only_fixed = int((r & ~f).sum()), int((~r & f).sum())
-            p = binomtest(only_rule, only_rule + only_fixed).pvalue if only_rule + only_fixed else 1.0
+            p = mcnemar_p(only_rule, only_fixed)
             rows.append({"H": int(H), "B": int(B), "rule": rule_name(tau, 0), "stage_s_mean": round(mean, 2),
                          "fixed": rule_name(None, T), "seeds": len(r), "stable_rule": int(r.sum()),
                          "stable_fixed": int(f.sum()), "only_rule": only_rule, "only_fixed": only_fixed,
