@@ -64,6 +64,8 @@ MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
 SLOPE_LIMIT_DEG = 30.0                # supported ground inclines (set_slope), each direction
 PASS_RULES = ("eq6", "along")          # when the reference counts as passed: eq. 6's (e_x < 0 and e_y < 0), or e_x < 0 alone
+TRAIN_PATHS = ("straight", "turns")    # the training paths: the paper's straight lines, or polylines of its angles
+TURN_PIECES = (1, 2, 3)               # train_paths="turns": pieces per path, drawn uniformly
 DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
 
 
@@ -182,6 +184,21 @@ def check_omega(omega) -> float:
     return f
 
 
+def sample_path(rng: np.random.Generator, kind: str = "straight") -> list[tuple[float, float]]:
+    """A training path [(angle_deg, length_m), ...] drawn from rng. "straight" (the paper's): one piece, its
+    angle from TRAIN_ANGLES_DEG and length from TRAIN_LENGTHS_M. "turns" (beyond the paper): a length from
+    TRAIN_LENGTHS_M split into n equal pieces (n from TURN_PIECES), each at an angle drawn from TRAIN_ANGLES_DEG
+    (two pieces may share one: a straight stretch)."""
+    if kind == "straight":
+        a = TRAIN_ANGLES_DEG[int(rng.integers(len(TRAIN_ANGLES_DEG)))]
+        return [(a, TRAIN_LENGTHS_M[int(rng.integers(len(TRAIN_LENGTHS_M)))])]
+    if kind != "turns":
+        raise UsageError(f"sample_path: kind={kind!r}; expected one of {', '.join(TRAIN_PATHS)}")
+    n = TURN_PIECES[int(rng.integers(len(TURN_PIECES)))]
+    l = TRAIN_LENGTHS_M[int(rng.integers(len(TRAIN_LENGTHS_M)))]
+    return [(TRAIN_ANGLES_DEG[int(rng.integers(len(TRAIN_ANGLES_DEG)))], l / n) for _ in range(n)]
+
+
 def wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -240,7 +257,10 @@ class SnakeTrackingEnv(gym.Env):
     fail; 0 is eq. 6. pass_rule (beyond the paper, training only): "eq6" (the paper's: passed when e_x < 0 and
     e_y < 0) or "along" (passed when e_x < 0, on either side of the path; failure_kind). omega (beyond the paper,
     which gives no value): the wave's angular frequency in eq. 5, rad per control step; ours
-    serpenoid.OMEGA_RAD_PER_STEP (0.1, a 4.0 s period) unless set (eq. 5's drive only)."""
+    serpenoid.OMEGA_RAD_PER_STEP (0.1, a 4.0 s period) unless set (eq. 5's drive only). train_paths (beyond
+    the paper, training only; a fixed `trajectory` overrides it): "straight" (the paper's: one piece at one of
+    TRAIN_ANGLES_DEG, TRAIN_LENGTHS_M long) or "turns" (sample_path: 1-3 equal pieces, each at its own angle
+    of TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -250,13 +270,16 @@ class SnakeTrackingEnv(gym.Env):
                  n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
-                 pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP):
+                 pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight"):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
             raise UsageError(f"SnakeTrackingEnv: pass_rule={pass_rule!r}; expected one of {', '.join(PASS_RULES)}")
+        if train_paths not in TRAIN_PATHS:
+            raise UsageError(f"SnakeTrackingEnv: train_paths={train_paths!r}; expected one of {', '.join(TRAIN_PATHS)}")
         self.drive = drive
         self.pass_rule = pass_rule
+        self.train_paths = train_paths
         self.omega = check_omega(omega)
         if self.omega != sp.OMEGA_RAD_PER_STEP and (drive != "eq5" or speed_obs):
             raise UsageError(f"SnakeTrackingEnv: omega={omega!r} needs drive='eq5' and no speed_obs (the CPG and "
@@ -426,9 +449,7 @@ class SnakeTrackingEnv(gym.Env):
         super().reset(seed=seed)
         spec = (options or {}).get("trajectory", self.fixed)
         if spec is None:
-            a = TRAIN_ANGLES_DEG[int(self.np_random.integers(len(TRAIN_ANGLES_DEG)))]
-            l = TRAIN_LENGTHS_M[int(self.np_random.integers(len(TRAIN_LENGTHS_M)))]
-            spec = [(a, l)]
+            spec = sample_path(self.np_random, self.train_paths)
         if self.friction_range is not None:
             lo, hi = np.log(self.friction_range)
             self.set_friction(*np.exp(self.np_random.uniform(lo, hi, size=2)))
