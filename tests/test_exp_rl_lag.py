@@ -10,7 +10,8 @@ def test_task_list():
     evals = [t for t in full if "algo" not in t]
     assert [t["controller"] for t in evals] == list(rg.REFERENCE)
     train = [t for t in full if "algo" in t]
-    prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30")
+    prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30",
+                "ppow2turns30")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes for s in (0, 1, 2)]
     assert all(t["steps"] == 1_000_000 and t["hp"]["update"] == "numpy" for t in train)
     assert [t["hp"]["env_kwargs"] for t in train] == (
@@ -19,11 +20,15 @@ def test_task_list():
         + [{"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"}] * 3
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"}] * 3
         + [{"omega": 0.2}] * 3
-        + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along", "omega": 0.2}] * 3)
+        + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along", "omega": 0.2}] * 3
+        + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along", "omega": 0.2,
+            "train_paths": "turns"}] * 3)
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
         (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), (10.0, 10.0, 0.0), (10.0, 10.0, 10.0)]
     assert [rg.pass_rule_of(t) for t in ("ppof-s0", "ppoexy10-s1", "ppoalong10-s2")] == ["eq6", "eq6", "along"]
     assert [rg.omega_of(t) for t in ("ppof-s0", "ppoalong10-s2", "ppow2-s1")] == [0.1, 0.1, 0.2]
+    assert [rg.train_paths_of(t) for t in ("ppof-s0", "ppow2along30-s1", "ppow2turns30-s2")] == [
+        "straight", "straight", "turns"]
     assert rg.weights_of("ppow2-s0") == {"lag_weight": 0.0, "lead_weight": 0.0, "cross_weight": 0.0}
 
 

@@ -424,3 +424,27 @@ def test_eight_joints_asked_for_is_the_papers_environment():
 def test_bad_number_of_joints_is_a_clear_error(bad):
     with pytest.raises(UsageError, match="n_joints"):
         st.SnakeTrackingEnv(n_joints=bad)
+
+
+def test_train_paths_straight_is_the_papers_draw_and_turns_are_polylines_of_its_angles():
+    """sample_path: "straight" draws one piece (angle, then length) from the paper's sets; "turns" 1-3 equal
+    pieces, each at a training angle, adding up to a training length; the environment's reset uses them."""
+    rng = np.random.default_rng(7)
+    a = st.TRAIN_ANGLES_DEG[int(rng.integers(len(st.TRAIN_ANGLES_DEG)))]
+    l = st.TRAIN_LENGTHS_M[int(rng.integers(len(st.TRAIN_LENGTHS_M)))]
+    assert st.sample_path(np.random.default_rng(7)) == [(a, l)]
+    rng = np.random.default_rng(1)
+    paths = [st.sample_path(rng, "turns") for _ in range(300)]
+    assert {len(p) for p in paths} == set(st.TURN_PIECES)
+    for p in paths:
+        assert all(ang in st.TRAIN_ANGLES_DEG for ang, _ in p) and len({ln for _, ln in p}) == 1
+        assert min(abs(sum(ln for _, ln in p) - L) for L in st.TRAIN_LENGTHS_M) < 1e-12
+    assert any(len({ang for ang, _ in p}) > 1 for p in paths)      # some turn
+    for kind in st.TRAIN_PATHS:
+        env = st.SnakeTrackingEnv(train_paths=kind)
+        env.reset(seed=3)
+        assert env.path.pieces == st.sample_path(np.random.default_rng(env.np_random_seed), kind)
+    with pytest.raises(UsageError, match="train_paths"):
+        st.SnakeTrackingEnv(train_paths="curvy")
+    with pytest.raises(UsageError, match="kind"):
+        st.sample_path(rng, "curvy")

@@ -85,6 +85,11 @@ def pass_rule_of(controller: str) -> str:
     return VARIANTS.get(controller.split("-")[0], {}).get("pass_rule", "eq6")
 
 
+def train_paths_of(controller: str) -> str:
+    """The paths a controller was trained on (snake_tracking.TRAIN_PATHS): "straight" unless its variant says."""
+    return VARIANTS.get(controller.split("-")[0], {}).get("train_paths", "straight")
+
+
 def train_hp(prefix: str) -> dict:
     """The overrides of ppo.yml for a VARIANTS prefix: ppof's numpy update and that variant's weights."""
     return {"update": "numpy", "env_kwargs": dict(VARIANTS[prefix])}
@@ -170,7 +175,7 @@ def load(root: Path | None = None) -> pd.DataFrame:
 def lag_table(root: Path | None = None) -> pd.DataFrame:
     """One row per controller, of the four test trajectories: outcome counts and worst errors
     (exp_rl_friction.outcome_counts), the weights and pass rule it was trained with and the mean e_x, e_y (m)
-    over the four (every rollout is judged under eq. 6's rule)."""
+    over the four (every rollout is judged under eq. 6's rule), its wave frequency and training paths."""
     from .exp_rl_friction import outcome_counts
     df = load(root)
     g = df.groupby(["controller"], sort=False)
@@ -180,11 +185,12 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
               mean_e_x_m=("mean_e_x_m", "mean"), mean_e_y_m=("mean_e_y_m", "mean")).reset_index()
     e.insert(4, "train_pass_rule", e["controller"].map(pass_rule_of))
     e.insert(5, "omega_rad_per_step", e["controller"].map(omega_of))
+    e.insert(6, "train_paths", e["controller"].map(train_paths_of))
     return e.merge(t, on="controller", how="left", validate="one_to_one")
 
 
 def errors(root: Path | None = None) -> pd.DataFrame:
-    """Per controller and trajectory: the weights and pass rule it was trained with, how the rollout ended (under
+    """Per controller and trajectory: the weights, pass rule, wave frequency and paths it was trained with, how the rollout ended (under
     eq. 6's rule), the maximum x and y errors (m), the mean e_x and e_y (m) and the paper's PPO maxima beside them."""
     from . import paper
     df = load(root)
@@ -192,6 +198,7 @@ def errors(root: Path | None = None) -> pd.DataFrame:
               "max_err_y_m", "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
     out.insert(4, "train_pass_rule", out["controller"].map(pass_rule_of))
     out.insert(5, "omega_rad_per_step", out["controller"].map(omega_of))
+    out.insert(6, "train_paths", out["controller"].map(train_paths_of))
     out["paper_max_err_x_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][0])
     out["paper_max_err_y_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][1])
     return out
