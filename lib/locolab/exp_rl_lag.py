@@ -26,7 +26,9 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   the paper's on the straight paths, but a wider margin behind the point than ppof);
 - ppow2turns30-s0..s2: ppow2along30, trained on paths that turn (SnakeTrackingEnv(train_paths="turns"):
   1-3 pieces at the paper's training angles, so corners of up to 90 deg), since every variant above trained on
-  straight lines only and is furthest from the paper's maxima on the combined path, after its corners.
+  straight lines only and is furthest from the paper's maxima on the combined path, after its corners;
+- ppow3turns30-s0..s2: the same with the wave three times as fast as ours (omega = 0.3, a 1.3 s period), where
+  the open-loop wave reaches the reference speed at smaller amplitudes still (open_loop_waves).
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -59,7 +61,10 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
                              "omega": 0.2},
             # ... and trained on paths that turn (SnakeTrackingEnv(train_paths="turns"))
             "ppow2turns30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along",
-                             "omega": 0.2, "train_paths": "turns"}}
+                             "omega": 0.2, "train_paths": "turns"},
+            # ... with the wave three times as fast as ours
+            "ppow3turns30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along",
+                             "omega": 0.3, "train_paths": "turns"}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
