@@ -1,7 +1,7 @@
 """Experiment rl-lag: PPO trained with the error along the path charged."""
 import pytest
 
-from locolab import exp_rl_lag as rg, logs, rl_analysis
+from locolab import exp_rl_lag as rg, logs, rl_analysis, snake_tracking as st
 from _close import check_regenerated_rollouts, need, quick_regenerate
 
 
@@ -128,3 +128,14 @@ def test_wave_at_bounds_reads_the_committed_rollouts_parameters():
     assert w.mean_alpha_rad == pytest.approx(p[:, :8].mean(), abs=1e-6)
     assert w.alpha_at_bound == pytest.approx(((p[:, :8] <= 0.01) | (p[:, :8] >= 0.99)).mean(), abs=1e-9)
     assert w.beta_at_bound == pytest.approx((np.abs(p[:, 8:16]) >= 1.19).mean(), abs=1e-9)
+
+
+def test_piece_errors_split_the_combined_rollout_by_the_piece_holding_the_point():
+    need(rg.DATA / "ppow2along30-s2.parquet")
+    df = rg.piece_errors(("ppow2along30-s2",))
+    ref = rg.errors().query("controller == 'ppow2along30-s2' and trajectory == 'combined'").iloc[0]
+    assert ref.cause == "end" and list(df.angle_deg) == [a for a, _ in st.TEST_TRAJECTORIES["combined"]]
+    assert df.steps.sum() == 368 + 1                                   # every row of the rollout, reset included
+    assert (df.steps > 80).all()                                       # 0.6 m at 0.1 m/s: ~94 steps of 64 ms each
+    assert df.max_abs_e_x_m.max() == pytest.approx(ref.max_err_x_m, abs=1e-6)
+    assert df.max_abs_e_y_m.max() == pytest.approx(ref.max_err_y_m, abs=1e-6)

@@ -320,3 +320,30 @@ def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajector
                              "max_abs_slow_m": float(abs(slow).max()), "max_abs_sway_m": float(abs(e - slow).max()),
                              "paper_max_m": paper.RL["max_errors_m"][t][axis]})
     return pd.DataFrame(rows)
+
+
+
+def piece_errors(controllers=("ppow2along30-s2", "ppow2turns30-s0"), trajectory: str = "combined") -> pd.DataFrame:
+    """Where on a path of several pieces each maximum error falls (simulated here, deterministic, under eq. 6's
+    rule): per controller and piece of `trajectory` (the piece that holds the reference point, told apart by its
+    angle, vartheta), its angle (deg), the control steps it held the point, the maximum |e_x| and |e_y| (m) and
+    the mean e_x (m, the margin behind the point) over them."""
+    import numpy as np
+    from . import rl_analysis as ra
+    from .errors import UsageError
+    from .snake_tracking import TEST_TRAJECTORIES
+    spec = TEST_TRAJECTORIES[trajectory]
+    if any(a == b for (a, _), (b, _) in zip(spec, spec[1:])):
+        raise UsageError(f"piece_errors: trajectory {trajectory!r} has two pieces in a row at one angle")
+    rows = []
+    for name in controllers:
+        df = ra.rollout(controller(name), spec)
+        piece = np.concatenate([[0], np.cumsum(np.diff(df["vartheta_rad"].to_numpy()) != 0)])
+        for i, (angle, _) in enumerate(spec):
+            sel = df[piece == i]
+            if len(sel):
+                rows.append({"controller": name, "trajectory": trajectory, "piece": i, "angle_deg": angle,
+                             "steps": len(sel), "max_abs_e_x_m": float(sel["e_x_m"].abs().max()),
+                             "max_abs_e_y_m": float(sel["e_y_m"].abs().max()),
+                             "mean_e_x_m": float(sel["e_x_m"].mean())})
+    return pd.DataFrame(rows)
