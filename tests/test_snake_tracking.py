@@ -198,6 +198,9 @@ def test_failure_kind_names_each_rule():
     assert st.failure_kind(0.1, -0.01, -0.01, "along") == "passed"
     assert st.failure_kind(0.1, 0.01, -0.01, "along") is None
     assert st.failure_kind(0.5, 0.3, 0.4, "along") == "lost"
+    # pass_rule "none": only losing the reference ends an episode
+    assert st.failure_kind(0.1, -0.01, -0.01, "none") is None and st.failure_kind(0.1, -0.01, 0.01, "none") is None
+    assert st.failure_kind(0.5, -0.3, -0.4, "none") == "lost"
     with pytest.raises(UsageError, match="pass_rule"):
         st.failure_kind(0.1, -0.01, 0.01, "either")
 

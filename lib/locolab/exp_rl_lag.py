@@ -28,7 +28,10 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   1-3 pieces at the paper's training angles, so corners of up to 90 deg), since every variant above trained on
   straight lines only and is furthest from the paper's maxima on the combined path, after its corners;
 - ppow3turns30-s0..s2: the same with the wave three times as fast as ours (omega = 0.3, a 1.3 s period), where
-  the open-loop wave reaches the reference speed at smaller amplitudes still (open_loop_waves).
+  the open-loop wave reaches the reference speed at smaller amplitudes still (open_loop_waves);
+- ppow2free30-s0..s2: ppow2turns30 trained with no pass at all (SnakeTrackingEnv(pass_rule="none"): only
+  losing the point ends an episode), since under either pass rule the policies keep a margin of 5-8 cm behind
+  the point, and being ahead of it is then charged by the lead weight alone.
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -64,7 +67,10 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
                              "omega": 0.2, "train_paths": "turns"},
             # ... with the wave three times as fast as ours
             "ppow3turns30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along",
-                             "omega": 0.3, "train_paths": "turns"}}
+                             "omega": 0.3, "train_paths": "turns"},
+            # ppow2turns30 trained without a pass: only losing the point (0.5 m) ends an episode
+            "ppow2free30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "none",
+                            "omega": 0.2, "train_paths": "turns"}}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",

@@ -31,6 +31,7 @@ it, -v (max(-e_x, 0) C)^2 / B, the same way (lag_reward); cross_weight = u > 0 c
 path, -u (e_y C)^2 / B (cross_reward). With w = v = u eq. 6's distance term is (1 + w) times as heavy.
 With pass_rule = "along" (beyond the paper) the reference counts as passed once e_x < 0, on either side of
 the path: eq. 6's rule never ends an episode while the robot is ahead of the point on its right (e_y > 0).
+With pass_rule = "none" (the same) no pass ends an episode: only losing the point does.
 """
 from __future__ import annotations
 
@@ -63,7 +64,7 @@ LENGTH_RANGE_M = (0.2, 5.0)           # supported range of a piece's length
 MAX_PIECES = 8
 FRICTION_FACTOR_RANGE = (0.05, 20.0)  # supported factors on the ground friction (set_friction)
 SLOPE_LIMIT_DEG = 30.0                # supported ground inclines (set_slope), each direction
-PASS_RULES = ("eq6", "along")          # when the reference counts as passed: eq. 6's (e_x < 0 and e_y < 0), or e_x < 0 alone
+PASS_RULES = ("eq6", "along", "none")  # when the reference counts as passed: eq. 6's (e_x < 0 and e_y < 0), e_x < 0 alone, never
 TRAIN_PATHS = ("straight", "turns")    # the training paths: the paper's straight lines, or polylines of its angles
 TURN_PIECES = (1, 2, 3)               # train_paths="turns": pieces per path, drawn uniformly
 DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
@@ -206,12 +207,13 @@ def wrap(a: float) -> float:
 def failure_kind(e_d_m: float, e_x_m: float, e_y_m: float, pass_rule: str = "eq6") -> str | None:
     """Eq. 6's failure rule: "lost" when the position error e_d reaches FAIL_ERR_M (0.5 m), "passed" when the
     robot is past the reference point (e_x < 0 and e_y < 0, m); None while the episode goes on.
-    pass_rule="along" (beyond the paper, training only): passed when e_x < 0 on either side of the path."""
+    pass_rule="along" (beyond the paper, training only): passed when e_x < 0 on either side of the path;
+    "none" (the same): never passed, only lost."""
     if pass_rule not in PASS_RULES:
         raise UsageError(f"failure_kind: pass_rule={pass_rule!r}; expected one of {', '.join(PASS_RULES)}")
     if e_d_m >= FAIL_ERR_M:
         return "lost"
-    if e_x_m < 0.0 and (e_y_m < 0.0 or pass_rule == "along"):
+    if pass_rule != "none" and e_x_m < 0.0 and (e_y_m < 0.0 or pass_rule == "along"):
         return "passed"
     return None
 
@@ -255,12 +257,12 @@ class SnakeTrackingEnv(gym.Env):
     amplitudes, phase differences and offset; with eq. 5 the parameters themselves. lag_weight (beyond the
     paper, training only) and lead_weight add lag_reward, cross_weight cross_reward, to every step that does not
     fail; 0 is eq. 6. pass_rule (beyond the paper, training only): "eq6" (the paper's: passed when e_x < 0 and
-    e_y < 0) or "along" (passed when e_x < 0, on either side of the path; failure_kind). omega (beyond the paper,
-    which gives no value): the wave's angular frequency in eq. 5, rad per control step; ours
+    e_y < 0), "along" (passed when e_x < 0, on either side of the path) or "none" (never passed; failure_kind).
+    omega (beyond the paper, which gives no value): the wave's angular frequency in eq. 5, rad per control step; ours
     serpenoid.OMEGA_RAD_PER_STEP (0.1, a 4.0 s period) unless set (eq. 5's drive only). train_paths (beyond
     the paper, training only; a fixed `trajectory` overrides it): "straight" (the paper's: one piece at one of
-    TRAIN_ANGLES_DEG, TRAIN_LENGTHS_M long) or "turns" (sample_path: 1-3 equal pieces, each at its own angle
-    of TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner)."""
+    TRAIN_ANGLES_DEG, TRAIN_LENGTHS_M long) or "turns" (sample_path: 1-3 equal pieces, each at an angle drawn
+    from TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
