@@ -141,3 +141,9 @@ def test_piece_errors_split_the_combined_rollout_by_the_piece_holding_the_point(
     assert (df.steps > 80).all()                                       # 0.6 m at 0.1 m/s: ~94 steps of 64 ms each
     assert df.max_abs_e_x_m.max() == pytest.approx(ref.max_err_x_m, abs=1e-6)
     assert df.max_abs_e_y_m.max() == pytest.approx(ref.max_err_y_m, abs=1e-6)
+    # let go on past the point, a rollout that eq. 6 ends by a pass covers every piece, with its whole_* maxima
+    whole = rg.piece_errors(("ppof-s1",), end_on_pass=False)
+    ref = rg.errors().query("controller == 'ppof-s1' and trajectory == 'combined'").iloc[0]
+    assert ref.cause == "passed" and len(whole) == 4 and whole.steps.sum() == 368 + 1
+    assert whole.max_abs_e_x_m.max() == pytest.approx(ref.whole_max_err_x_m, abs=1e-6)
+    assert whole.max_abs_e_y_m.max() == pytest.approx(ref.whole_max_err_y_m, abs=1e-6)

@@ -203,11 +203,13 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
 
 def errors(root: Path | None = None) -> pd.DataFrame:
     """Per controller and trajectory: the weights, pass rule, wave frequency and paths it was trained with, how the rollout ended (under
-    eq. 6's rule), the maximum x and y errors (m), the mean e_x and e_y (m) and the paper's PPO maxima beside them."""
+    eq. 6's rule), the maximum x and y errors (m), the mean e_x and e_y (m), the same rollout's ending and maxima
+    let go on past the reference point (whole_*) and the paper's PPO maxima beside them."""
     from . import paper
     df = load(root)
     out = df[["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "cause", "max_err_x_m",
-              "max_err_y_m", "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_below_paper"]].copy()
+              "max_err_y_m", "mean_e_x_m", "mean_e_y_m", "below_paper", "whole_cause", "whole_max_err_x_m",
+              "whole_max_err_y_m", "whole_below_paper"]].copy()
     out.insert(4, "train_pass_rule", out["controller"].map(pass_rule_of))
     out.insert(5, "omega_rad_per_step", out["controller"].map(omega_of))
     out.insert(6, "train_paths", out["controller"].map(train_paths_of))
@@ -224,23 +226,24 @@ def plot_training(data_dir: Path = DATA):
 
 
 def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoexy10-s0", "ppoalong10-s0", "ppoalong30-s0"),
-                 trajectory: str = "0"):
+                 trajectory: str = "0", end_on_pass: bool = True):
     """e_x and e_y (m) of each controller's rollout on `trajectory` against time (simulated here,
-    deterministic), with the paper's maxima as bands: where each keeps the reference point."""
+    deterministic), with the paper's maxima as bands: where each keeps the reference point. end_on_pass=False:
+    let go on past the reference point (rl_analysis.rollout)."""
     import matplotlib.pyplot as plt
     from . import paper, rl_analysis as ra
     from .snake_tracking import TEST_TRAJECTORIES
     fig, axes = plt.subplots(2, 1, figsize=(8, 4.6), sharex=True)
     for name in controllers:
-        df = ra.rollout(controller(name), TEST_TRAJECTORIES[trajectory])
+        df = ra.rollout(controller(name), TEST_TRAJECTORIES[trajectory], end_on_pass=end_on_pass)
         for ax, col in zip(axes, ("e_x_m", "e_y_m")):
             ax.plot(df["t_s"], df[col], lw=1, label=name)
     for ax, lim, lab in zip(axes, paper.RL["max_errors_m"][trajectory], ("e_x (m)", "e_y (m)")):
         ax.axhspan(-lim, lim, color="0.9", zorder=0, label="paper's maximum")
         ax.axhline(0.0, color="k", lw=0.5)
         ax.set_ylabel(lab)
-    axes[0].set_title(f"{trajectory}: the reference point seen from the robot (e_x > 0 ahead, e_y > 0 left)",
-                      fontsize=9)
+    axes[0].set_title(f"{trajectory}: the reference point seen from the robot (e_x > 0 ahead, e_y > 0 left)"
+                      + ("" if end_on_pass else ", let go on past it"), fontsize=9)
     axes[0].legend(fontsize=7, loc="lower left", ncol=3)
     axes[1].set_xlabel("t (s)")
     return fig
@@ -308,8 +311,10 @@ def centred_average(x, n: int):
     return (c[hi] - c[lo]) / (hi - lo)
 
 
-def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajectories=("0", "+22.5", "-22.5")):
-    """Where each maximum error comes from (simulated here, deterministic, under eq. 6's rule): per controller,
+def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajectories=("0", "+22.5", "-22.5"),
+               end_on_pass: bool = True):
+    """Where each maximum error comes from (simulated here, deterministic, under eq. 6's rule, or let go on past
+    the reference point with end_on_pass=False): per controller,
     trajectory and axis, the maximum |e| (m), that of its slow part (the centred average over one serpenoid
     period, snake_tracking.SPEED_WINDOW_STEPS, 4.03 s: drift and margin) and that of the sway about it (the
     undulation), beside the paper's maximum."""
@@ -319,7 +324,7 @@ def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajector
     for name in controllers:
         act = controller(name)
         for t in trajectories:
-            df = ra.rollout(act, TEST_TRAJECTORIES[t])
+            df = ra.rollout(act, TEST_TRAJECTORIES[t], end_on_pass=end_on_pass)
             for axis, col in enumerate(("e_x_m", "e_y_m")):
                 e = df[col].to_numpy()
                 slow = centred_average(e, SPEED_WINDOW_STEPS)
@@ -330,9 +335,10 @@ def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajector
 
 
 
-def piece_errors(controllers=("ppow2along30-s2", "ppow2turns30-s0"), trajectory: str = "combined") -> pd.DataFrame:
+def piece_errors(controllers=("ppow2along30-s2", "ppow2turns30-s0"), trajectory: str = "combined",
+                 end_on_pass: bool = True) -> pd.DataFrame:
     """Where on a path of several pieces each maximum error falls (simulated here, deterministic, under eq. 6's
-    rule): per controller and piece of `trajectory` (the piece that holds the reference point, told apart by its
+    rule, or let go on past the reference point with end_on_pass=False): per controller and piece of `trajectory` (the piece that holds the reference point, told apart by its
     angle, vartheta), its angle (deg), the control steps it held the point, the maximum |e_x| and |e_y| (m) and
     the mean e_x (m, the margin behind the point) over them."""
     import numpy as np
@@ -344,7 +350,7 @@ def piece_errors(controllers=("ppow2along30-s2", "ppow2turns30-s0"), trajectory:
         raise UsageError(f"piece_errors: trajectory {trajectory!r} has two pieces in a row at one angle")
     rows = []
     for name in controllers:
-        df = ra.rollout(controller(name), spec)
+        df = ra.rollout(controller(name), spec, end_on_pass=end_on_pass)
         piece = np.concatenate([[0], np.cumsum(np.diff(df["vartheta_rad"].to_numpy()) != 0)])
         for i, (angle, _) in enumerate(spec):
             sel = df[piece == i]
