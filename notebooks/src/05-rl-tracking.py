@@ -711,14 +711,134 @@ figures.save(fig, "rl-lag-offsets-fast-wave");
 #   our ω, `rl-lag` had one such rollout in 24 (`ppoalong30-s2` on −22.5°); in experiment `rl`, `ppo4n-s1`
 #   reaches the end of 0° and +22.5° under both. On −22.5° `ppow2along30-s0` misses by 2 mm in each
 #   (0.078 / 0.058 m against 0.076 / 0.056 m) and `-s2` in x (0.087 m). On the combined path every run is
-#   over (0.114–0.132 m in x, 0.060–0.104 m in y). No run is under both maxima on all four paths, so the
-#   target is still not met, but `ppow2along30-s2` is under them on two paths and within 1.1 cm in x on
-#   a third.
+#   over (0.114–0.132 m in x, 0.060–0.104 m in y). No run of these six is under both maxima on all four
+#   paths, but `ppow2along30-s2` is under them on two paths and within 1.1 cm in x on a third.
 # * **Where the gain comes from.** Not from undulating less: these policies still drive the wave to its
 #   bounds, with larger amplitudes than at our ω, and their sway in y is 1.2–4.2 cm (`ppo-s0`'s: 2.9–3.3
 #   cm). It comes from the slow part: the robot holds the path better (the slow part of the y error is
 #   0.7–4.5 cm) and every rollout gets to the end. A policy that used the faster wave's headroom to
 #   undulate with smaller amplitudes would sway less, but none of the six learned to.
+
+# %% [markdown]
+# ### Paths that turn
+# Every run above trained on the paper's straight lines, and on the combined path every one is over the
+# paper's x maximum, most by the widest margin of its four paths. Where on that path (simulated here; the
+# piece is the one that holds the reference point):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rlg.piece_errors(("ppow2along30-s2",)).round(3).to_string(index=False))
+
+# %% [markdown]
+# `ppow2along30-s2` holds its margin on the first two pieces and loses it after the second corner, where the
+# path turns by 45° (from +22.5° to −22.5°): its x error reaches 0.117 m there, against 0.057–0.085 m on
+# the other pieces. A policy that has never met a corner has to learn one at test time.
+# `SnakeTrackingEnv(train_paths="turns")` trains on paths that turn (`st.sample_path`): each is one of the
+# paper's lengths (1–2 m) split into 1, 2 or 3 equal pieces, each at one of its seven training angles drawn
+# anew, so a corner turns by up to 90° and one path in three has a single piece. The combined test path is not
+# among them (its ±22.5° are not training angles, its pieces are 0.6 m). Three paths drawn as training
+# draws them:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+import numpy as np
+rng = np.random.default_rng(0)
+for _ in range(3):
+    print([(a, round(l, 3)) for a, l in st.sample_path(rng, "turns")])
+
+# %% [markdown]
+# `ppow2turns30-s0..s2` is `ppow2along30` trained on such paths, and `ppow3turns30-s0..s2` the same with the
+# wave three times as fast as ours (ω = 0.3, a 1.3 s period), where the open-loop wave comes to the reference
+# speed at a smaller amplitude still (α 0.3, β 1.2: 0.11 m/s with 0.4 cm of sway; `rlg.open_loop_waves`).
+# Their errors on the four paths, where the combined path's maxima fall, and how much of each is sway:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+turns = err_lag[err_lag["train_paths"].eq("turns") & err_lag["train_pass_rule"].eq("along")]
+print(turns[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "paper_max_err_x_m",
+             "paper_max_err_y_m", "below_paper", "whole_below_paper"]].round(3).to_string(index=False))
+print(rlg.piece_errors(("ppow2turns30-s0", "ppow3turns30-s2")).round(3).to_string(index=False))
+sway_turns = rlg.sway_split(("ppow2turns30-s0", "ppow3turns30-s2"), ("0", "+22.5", "-22.5", "combined"))
+print(sway_turns.pivot_table(index=["controller", "trajectory"], columns="error", sort=False,
+                             values=["max_abs_m", "max_abs_slow_m", "max_abs_sway_m", "paper_max_m"]).round(3).to_string())
+
+# %%
+fig = rlg.plot_offsets(("ppow2along30-s2", "ppow2turns30-s0", "ppow3turns30-s2"), "combined")
+figures.save(fig, "rl-lag-offsets-turns");
+
+# %% [markdown]
+# * **On the combined path the corner is no longer where the errors peak, and the x maximum comes down, not
+#   under.** The rollouts that reach the end of it have x maxima of 0.095 and 0.099 m (`ppow2turns30`) and
+#   0.093–0.100 m (`ppow3turns30`), against 0.114–0.132 m for `ppow2along30` and the paper's 0.079 m:
+#   about where `ppof-s0` is (0.092 m), which trained at our ω and with eq. 6 alone. Eq. 6 ends
+#   `ppow2turns30-s2`'s rollout by a pass after 132 steps (0.065 / 0.036 m); let go on, it loses the path
+#   (0.106 / 0.133 m). Per piece the x maxima are now 0.066–0.095 m, and what is left is the margin: the mean
+#   e_x per piece is 0.05–0.08 m, and the slow part of the x maximum 0.072–0.082 m for the two runs shown,
+#   with a sway of 3 cm about it.
+# * **The y maxima on the combined path fall under the paper's.** They are 0.037–0.053 m for
+#   `ppow3turns30` and 0.048 and 0.063 m for `ppow2turns30` (paper: 0.056 m; `ppow2along30`: 0.060–0.104 m):
+#   four of the five rollouts that reach the end are under.
+# * **The straight paths: 8 of 18 rollouts reach the end under both maxima** (`ppow2along30`: 3 of 9), and
+#   2 more that eq. 6 ends by a pass are under both let go on. `ppow2turns30-s2` is under both on all three
+#   straight paths (0.071 / 0.026, 0.063 / 0.050 and 0.065 / 0.054 m; on +22.5° let go on past the point).
+#   `ppow3turns30-s2` is under on 0° and +22.5° (0.080 / 0.034 and 0.080 / 0.031 m) and misses −22.5° by
+#   4 mm in x and 0.1 mm in y (0.081 / 0.0561 m against 0.076 / 0.056 m).
+# * **The faster wave does not sway less.** `ppow3turns30`'s sway is 1.7–3.9 cm in x and 1.4–4.1 cm in y
+#   (`rlg.sway_split` over its four paths), about as at ω = 0.2; its policies again hold a quarter to two
+#   thirds of the amplitudes at a bound on 0° (`rlg.wave_at_bounds`).
+#
+# No run of these six is under both maxima on all four paths. Training on corners answers the combined path's y error,
+# and leaves its x error to the margin that both pass rules keep: 5–8 cm behind the point, so that the
+# sway does not carry the robot past it.
+
+# %% [markdown]
+# ### Training without a pass
+# Both pass rules end an episode with −100 the moment the robot is past the point, so a policy that sways
+# 2–4 cm keeps a few centimetres more than that behind it. `SnakeTrackingEnv(pass_rule="none")` ends a
+# training episode only when the point is lost (0.5 m); being ahead of it is charged by the lead weight
+# (30), as being behind it is by the lag weight. `ppow2free30-s0..s2` is `ppow2turns30` trained so. Judged
+# under eq. 6's own rule, it fails quickly: the robot now runs on top of the point, e_x and e_y both cross
+# zero, and eq. 6 counts a pass within 0.6–5.4 s on 11 of its 12 rollouts. So its rollouts are judged as
+# in *Does eq. 6's pass rule hide better tracking?*: let go on past the point to the end of the path
+# (`whole_*`), the paper's maxima beside them:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+free = err_lag[err_lag["train_paths"].eq("turns") & err_lag["train_pass_rule"].eq("none")]
+print(free[["controller", "trajectory", "cause", "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m",
+            "paper_max_err_x_m", "paper_max_err_y_m", "whole_below_paper"]].round(3).to_string(index=False))
+print(rlg.piece_errors(("ppow2free30-s2",), end_on_pass=False).round(3).to_string(index=False))
+sway_free = rlg.sway_split(("ppow2free30-s0", "ppow2free30-s1", "ppow2free30-s2"), ("0", "+22.5", "-22.5", "combined"),
+                           end_on_pass=False)
+print(sway_free.pivot_table(index=["controller", "trajectory"], columns="error", sort=False,
+                            values=["max_abs_m", "max_abs_slow_m", "max_abs_sway_m", "paper_max_m"]).round(3).to_string())
+
+# %%
+fig = rlg.plot_offsets(("ppow2turns30-s0", "ppow2free30-s2"), "combined", end_on_pass=False)
+figures.save(fig, "rl-lag-offsets-free");
+
+# %% [markdown]
+# * **The margin goes, and the x errors with it.** Let go on past the point, the mean e_x per piece of the
+#   combined path is 0.000–0.022 m for `ppow2free30-s2` (0.052–0.076 m for `ppow2turns30-s0`), and every
+#   one of the 12 rollouts is under the paper's x maximum: 0.057–0.058 m on the combined path against
+#   0.079 m, 0.055–0.077 m on the straight ones. Most of these maxima are now the start's: the reference
+#   point sets off 5 cm ahead of the robot at rest (`st.LEAD_M`) and is 0.055–0.062 m ahead before the first
+#   wave gets the body going (the largest x error falls in the first 3 steps on 9 of the 12 rollouts).
+# * **One run is under both maxima on all four paths.** `ppow2free30-s2` ends 0° at 0.058 / 0.036 m,
+#   +22.5° at 0.062 / 0.039 m, −22.5° at 0.057 / 0.045 m and the combined path at 0.058 / 0.053 m, against
+#   the paper's 0.093 / 0.040, 0.099 / 0.052, 0.076 / 0.056 and 0.079 / 0.056 m. It is one seed of three:
+#   `-s0` is under on −22.5° and the combined path and misses 0° by 4 mm in y (0.044 m) and +22.5° by
+#   0.6 mm (0.0526 m); `-s1` is under in x on all four and over in y on all four (0.055–0.087 m). y is
+#   again the limit, now with no margin in x to trade: the slow part of the y error is 1.0–4.9 cm, its sway
+#   2.2–4.4 cm.
+# * **Only let go on past the point.** Under eq. 6's own rule, which ends a rollout at its first pass, 11 of
+#   the 12 end within 0.6–5.4 s, and the one that reaches the end (`-s0` on +22.5°) is over in y by 0.6 mm.
+#   A policy that tracks the point closely crosses it, and eq. 6 calls that a pass. The paper's figures show
+#   its robot following each path to the end; it does not say whether a pass could end its test runs.
+#
+# So the margin behind the point, which every run trained under a pass rule keeps, is what the pass costs in
+# training, not what the robot needs: trained on paths that turn, with the errors charged both ways and no
+# pass, the x errors fall to the start's and one run of three meets all eight of the paper's maxima.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1242,7 +1362,12 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   rollout of 24 (`ppoalong30-s2` on −22.5°) is under both maxima; in y the centre of mass's sway with the
 #   undulation alone is 3 cm (`ppo-s0`) to 7 cm, against the paper's maxima of 4–5.6 cm. With the same
 #   training and the wave twice as fast (`ppow2along30`), three rollouts of 12 are under both (on 0° and
-#   +22.5°) and every rollout reaches the end; no run is under both on all four paths.
+#   +22.5°) and every rollout reaches the end; no run is under both on all four paths. Trained on paths that
+#   turn as well (`ppow2turns30`, `ppow3turns30`), the combined path's y maxima come under the paper's and
+#   its x maxima down to 0.093–0.100 m; the margin stays. Trained with no pass at all (`ppow2free30`), the
+#   margin goes: let go on past the point, one run of three (`ppow2free30-s2`) is under both maxima on all
+#   four paths, but under eq. 6's rule its rollouts end by a pass within seconds. So the issue's target is met
+#   only in that sense: by one seed of three, and not under the rule that ends a rollout at a pass.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
