@@ -29,7 +29,8 @@ def test_task_list():
             "train_paths": "turns"}] * 3)
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
         (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), (10.0, 10.0, 0.0), (10.0, 10.0, 10.0)]
-    assert [rg.pass_rule_of(t) for t in ("ppof-s0", "ppoexy10-s1", "ppoalong10-s2")] == ["eq6", "eq6", "along"]
+    assert [rg.pass_rule_of(t) for t in ("ppof-s0", "ppoexy10-s1", "ppoalong10-s2", "ppow2free30-s0")] == [
+        "eq6", "eq6", "along", "none"]
     assert [rg.omega_of(t) for t in ("ppof-s0", "ppoalong10-s2", "ppow2-s1")] == [0.1, 0.1, 0.2]
     assert [rg.train_paths_of(t) for t in ("ppof-s0", "ppow2along30-s1", "ppow2turns30-s2")] == [
         "straight", "straight", "turns"]

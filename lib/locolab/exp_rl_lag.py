@@ -202,9 +202,10 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
 
 
 def errors(root: Path | None = None) -> pd.DataFrame:
-    """Per controller and trajectory: the weights, pass rule, wave frequency and paths it was trained with, how the rollout ended (under
-    eq. 6's rule), the maximum x and y errors (m), the mean e_x and e_y (m), the same rollout's ending and maxima
-    let go on past the reference point (whole_*) and the paper's PPO maxima beside them."""
+    """Per controller and trajectory: the weights, pass rule, wave frequency and paths it was trained with, how
+    the rollout ended (under eq. 6's rule), the maximum x and y errors (m), the mean e_x and e_y (m), the same
+    rollout's ending and maxima let go on past the reference point (whole_*) and the paper's PPO maxima beside
+    them."""
     from . import paper
     df = load(root)
     out = df[["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "cause", "max_err_x_m",
@@ -334,13 +335,13 @@ def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajector
     return pd.DataFrame(rows)
 
 
-
 def piece_errors(controllers=("ppow2along30-s2", "ppow2turns30-s0"), trajectory: str = "combined",
                  end_on_pass: bool = True) -> pd.DataFrame:
     """Where on a path of several pieces each maximum error falls (simulated here, deterministic, under eq. 6's
-    rule, or let go on past the reference point with end_on_pass=False): per controller and piece of `trajectory` (the piece that holds the reference point, told apart by its
-    angle, vartheta), its angle (deg), the control steps it held the point, the maximum |e_x| and |e_y| (m) and
-    the mean e_x (m, the margin behind the point) over them."""
+    rule, or let go on past the reference point with end_on_pass=False): per controller and piece of
+    `trajectory` (the piece that holds the reference point, told apart by its angle, vartheta), its angle (deg),
+    the control steps it held the point, the maximum |e_x| and |e_y| (m) and the mean e_x (m, the margin behind
+    the point) over them."""
     import numpy as np
     from . import rl_analysis as ra
     from .errors import UsageError
