@@ -12,7 +12,8 @@ def test_task_list():
     train = [t for t in full if "algo" in t]
     prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30",
                 "ppow2turns30", "ppow3turns30", "ppow2free30")
-    assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes for s in (0, 1, 2)]
+    assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes
+                                        for s in ((0, 1, 2, 3, 4, 5) if p == "ppow2free30" else (0, 1, 2))]
     assert all(t["steps"] == 1_000_000 and t["hp"]["update"] == "numpy" for t in train)
     assert [t["hp"]["env_kwargs"] for t in train] == (
         [{"lag_weight": 10.0}] * 3 + [{"lag_weight": 10.0, "lead_weight": 10.0}] * 3
@@ -26,7 +27,7 @@ def test_task_list():
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along", "omega": 0.3,
             "train_paths": "turns"}] * 3
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "none", "omega": 0.2,
-            "train_paths": "turns"}] * 3)
+            "train_paths": "turns"}] * 6)
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
         (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), (10.0, 10.0, 0.0), (10.0, 10.0, 10.0)]
     assert [rg.pass_rule_of(t) for t in ("ppof-s0", "ppoexy10-s1", "ppoalong10-s2", "ppow2free30-s0")] == [

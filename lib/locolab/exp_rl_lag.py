@@ -31,7 +31,8 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   the open-loop wave reaches the reference speed at smaller amplitudes still (open_loop_waves);
 - ppow2free30-s0..s2: ppow2turns30 trained with no pass at all (SnakeTrackingEnv(pass_rule="none"): only
   losing the point ends an episode), since under either pass rule the policies keep a margin of 5-8 cm behind
-  the point, and being ahead of it is then charged by the lead weight alone.
+  the point, and being ahead of it is then charged by the lead weight alone; and seeds 3-5 (MORE_SEEDS), since
+  one of the first three is under the paper's maxima on all four paths.
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -71,7 +72,8 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
             # ppow2turns30 trained without a pass: only losing the point (0.5 m) ends an episode
             "ppow2free30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "none",
                             "omega": 0.2, "train_paths": "turns"}}
-TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in TRAIN_SEEDS)
+MORE_SEEDS = {"ppow2free30": (3, 4, 5)}   # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs
+TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
            "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
@@ -171,7 +173,8 @@ registry.experiment(Experiment(
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass); 3 seeds "
     "each; beside the same settings without",
     tasks, run, finalize,
-    config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED)},
+    config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED),
+            "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},
     notebook="05-rl-tracking"))
 
 
