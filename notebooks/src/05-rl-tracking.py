@@ -205,7 +205,8 @@ print(ra.seed_spread().round(3).to_string(index=False))
 # the test paths under the paper's maxima (the target: both errors below, on a rollout that reaches the
 # end) summed over its runs and for its best run, the training minutes per 10⁶ steps (on whichever
 # machine trained it), and the rollouts on the nine grounds of experiment `rl-friction` that reach the end.
-# No layout has a run under the paper's maxima on more than two of the four paths.
+# No layout has a run under the paper's maxima on more than two of the four paths. (The rewards and pass
+# rules of experiment `rl-lag` further down go further; see *Training without a pass*.)
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -682,12 +683,13 @@ print(rlg.open_loop_waves().round(3).to_string(index=False))
 #
 # `ppow2-s0..s2` train with eq. 6 alone and its rule, and `ppow2along30-s0..s2` with `ppoalong30`'s weights
 # and pass rule, both with the wave at ω = 0.2 (`SnakeTrackingEnv(omega=0.2)`, a 2.0 s period); everything
-# else is `ppof`'s, and each is judged with the wave it trained with. Their rows are the last six of the
-# tables of `rl-lag` above. Their maximum errors beside the paper's, and how much of each is sway:
+# else is `ppof`'s, and each is judged with the wave it trained with. Their rows are the `ppow2` and
+# `ppow2along30` ones of the tables of `rl-lag` above. Their maximum errors beside the paper's, and how much
+# of each is sway:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-fast = err_lag[err_lag["omega_rad_per_step"] > 0.1]
+fast = err_lag[err_lag["omega_rad_per_step"].gt(0.1) & err_lag["train_paths"].eq("straight")]
 print(fast[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "paper_max_err_x_m",
             "paper_max_err_y_m", "below_paper", "whole_below_paper"]].round(3).to_string(index=False))
 sway_fast = rlg.sway_split(("ppow2-s0", "ppow2-s1", "ppow2-s2", "ppow2along30-s0", "ppow2along30-s1", "ppow2along30-s2"))
@@ -796,9 +798,10 @@ figures.save(fig, "rl-lag-offsets-turns");
 # Both pass rules end an episode with −100 the moment the robot is past the point, so a policy that sways
 # 2–4 cm keeps a few centimetres more than that behind it. `SnakeTrackingEnv(pass_rule="none")` ends a
 # training episode only when the point is lost (0.5 m); being ahead of it is charged by the lead weight
-# (30), as being behind it is by the lag weight. `ppow2free30-s0..s2` is `ppow2turns30` trained so. Judged
-# under eq. 6's own rule, it fails quickly: the robot now runs on top of the point, e_x and e_y both cross
-# zero, and eq. 6 counts a pass within 0.6–5.4 s on 11 of its 12 rollouts. So its rollouts are judged as
+# (30), as being behind it is by the lag weight. `ppow2free30` is `ppow2turns30` trained so, on six seeds
+# (0–5; three more than the other variants, since one of the first three met every maximum). Judged under
+# eq. 6's own rule, it fails quickly: the robot now runs on top of the point, e_x and e_y both cross zero,
+# and eq. 6 counts a pass within 0.5–12.4 s on 23 of its 24 rollouts. So its rollouts are judged as
 # in *Does eq. 6's pass rule hide better tracking?*: let go on past the point to the end of the path
 # (`whole_*`), the paper's maxima beside them:
 
@@ -808,7 +811,7 @@ free = err_lag[err_lag["train_paths"].eq("turns") & err_lag["train_pass_rule"].e
 print(free[["controller", "trajectory", "cause", "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m",
             "paper_max_err_x_m", "paper_max_err_y_m", "whole_below_paper"]].round(3).to_string(index=False))
 print(rlg.piece_errors(("ppow2free30-s2",), end_on_pass=False).round(3).to_string(index=False))
-sway_free = rlg.sway_split(("ppow2free30-s0", "ppow2free30-s1", "ppow2free30-s2"), ("0", "+22.5", "-22.5", "combined"),
+sway_free = rlg.sway_split(tuple(f"ppow2free30-s{i}" for i in range(6)), ("0", "+22.5", "-22.5", "combined"),
                            end_on_pass=False)
 print(sway_free.pivot_table(index=["controller", "trajectory"], columns="error", sort=False,
                             values=["max_abs_m", "max_abs_slow_m", "max_abs_sway_m", "paper_max_m"]).round(3).to_string())
@@ -820,25 +823,27 @@ figures.save(fig, "rl-lag-offsets-free");
 # %% [markdown]
 # * **The margin goes, and the x errors with it.** Let go on past the point, the mean e_x per piece of the
 #   combined path is 0.000–0.022 m for `ppow2free30-s2` (0.052–0.076 m for `ppow2turns30-s0`), and every
-#   one of the 12 rollouts is under the paper's x maximum: 0.057–0.058 m on the combined path against
-#   0.079 m, 0.055–0.077 m on the straight ones. Most of these maxima are now the start's: the reference
-#   point sets off 5 cm ahead of the robot at rest (`st.LEAD_M`) and is 0.055–0.062 m ahead before the first
-#   wave gets the body going (the largest x error falls in the first 3 steps on 9 of the 12 rollouts).
-# * **One run is under both maxima on all four paths.** `ppow2free30-s2` ends 0° at 0.058 / 0.036 m,
+#   one of the 24 rollouts is under the paper's x maximum: 0.056–0.062 m on the combined path against
+#   0.079 m, 0.053–0.077 m on the straight ones. Most of these maxima are now the start's: the reference
+#   point sets off 5 cm ahead of the robot at rest (`st.LEAD_M`) and is 0.053–0.062 m ahead before the first
+#   wave gets the body going (the largest x error falls in the first 3 steps on 15 of the 24 rollouts).
+# * **One run of six is under both maxima on all four paths.** `ppow2free30-s2` ends 0° at 0.058 / 0.036 m,
 #   +22.5° at 0.062 / 0.039 m, −22.5° at 0.057 / 0.045 m and the combined path at 0.058 / 0.053 m, against
-#   the paper's 0.093 / 0.040, 0.099 / 0.052, 0.076 / 0.056 and 0.079 / 0.056 m. It is one seed of three:
-#   `-s0` is under on −22.5° and the combined path and misses 0° by 4 mm in y (0.044 m) and +22.5° by
-#   0.6 mm (0.0526 m); `-s1` is under in x on all four and over in y on all four (0.055–0.087 m). y is
-#   again the limit, now with no margin in x to trade: the slow part of the y error is 1.0–4.9 cm, its sway
-#   2.2–4.4 cm.
-# * **Only let go on past the point.** Under eq. 6's own rule, which ends a rollout at its first pass, 11 of
-#   the 12 end within 0.6–5.4 s, and the one that reaches the end (`-s0` on +22.5°) is over in y by 0.6 mm.
+#   the paper's 0.093 / 0.040, 0.099 / 0.052, 0.076 / 0.056 and 0.079 / 0.056 m. Of the other five, `-s4`
+#   misses only 0°, by 0.6 mm in y (0.0406 m); `-s5` is under on the three straight paths and over in y on
+#   the combined one (0.072 m); `-s0` is under on −22.5° and the combined path and misses 0° by 4 mm in y
+#   and +22.5° by 0.6 mm; `-s3` is under on 0° and −22.5°; `-s1` is over in y on all four (0.055–0.087 m).
+#   In all, 14 of the 24 rollouts are under both. y is again the limit, now with no margin in x to trade:
+#   the slow part of the y error is 1.0–6.1 cm, its sway 1.9–4.4 cm.
+# * **Only let go on past the point.** Under eq. 6's own rule, which ends a rollout at its first pass, 23 of
+#   the 24 end within 0.5–12.4 s, and the one that reaches the end (`-s0` on +22.5°) is over in y by 0.6 mm.
 #   A policy that tracks the point closely crosses it, and eq. 6 calls that a pass. The paper's figures show
 #   its robot following each path to the end; it does not say whether a pass could end its test runs.
 #
 # So the margin behind the point, which every run trained under a pass rule keeps, is what the pass costs in
 # training, not what the robot needs: trained on paths that turn, with the errors charged both ways and no
-# pass, the x errors fall to the start's and one run of three meets all eight of the paper's maxima.
+# pass, the x errors fall to the start's and one run of six meets all eight of the paper's maxima (another
+# misses one of them by 0.6 mm).
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1344,8 +1349,8 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   wheelless snake move forward under lateral undulation; its values set the speed (≈0.1 m/s here).
 # - **Interface details the paper leaves open** — ω, the parameter bounds and increments, the
 #   reference speed, the look-ahead and the lead — are stated above; different values change the numbers.
-#   ω most of all: with the wave twice as fast (`rl-lag`'s `ppow2` runs) every PPO test rollout reaches the
-#   end of its path.
+#   ω most of all: with the wave twice as fast (`rl-lag`'s `ppow2` and `ppow2along30` runs) every PPO test
+#   rollout reaches the end of its path.
 # - **Tracked point**: centre of mass rather than the head (see the set-up); the head's path is drawn.
 # - **Why our x errors stay above the paper's**: eq. 6 ends an episode with −100 as soon as the robot is
 #   ahead of *and* left of the reference (e_x < 0 and e_y < 0). The learned policy therefore keeps the
@@ -1365,9 +1370,9 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   +22.5°) and every rollout reaches the end; no run is under both on all four paths. Trained on paths that
 #   turn as well (`ppow2turns30`, `ppow3turns30`), the combined path's y maxima come under the paper's and
 #   its x maxima down to 0.093–0.100 m; the margin stays. Trained with no pass at all (`ppow2free30`), the
-#   margin goes: let go on past the point, one run of three (`ppow2free30-s2`) is under both maxima on all
+#   margin goes: let go on past the point, one run of six (`ppow2free30-s2`) is under both maxima on all
 #   four paths, but under eq. 6's rule its rollouts end by a pass within seconds. So the issue's target is met
-#   only in that sense: by one seed of three, and not under the rule that ends a rollout at a pass.
+#   only in that sense: by one seed of six, and not under the rule that ends a rollout at a pass.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
