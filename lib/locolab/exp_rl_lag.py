@@ -171,7 +171,7 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass); 3 seeds "
-    "each; beside the same settings without",
+    "each (6 without a pass); beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED),
             "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},
