@@ -54,24 +54,21 @@ TRAIN_SEEDS = (0, 1, 2)
 REFERENCE = ("ppof-s0", "ppof-s1", "ppof-s2")   # the same settings and seeds with eq. 6 alone (experiment rl)
 QUICK_STEPS = 4096
 # run prefix -> the weights on the tracking errors and the pass rule it trains under (SnakeTrackingEnv keywords)
+_ALONG30 = {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"}
 VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "lead_weight": 10.0},
             "ppoexy10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0},
             "ppoalong10": {"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0, "pass_rule": "along"},
-            "ppoalong30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along"},
+            "ppoalong30": dict(_ALONG30),
             # eq. 6 alone, with the serpenoid's wave twice as fast (omega, rad per step; ours elsewhere 0.1)
             "ppow2": {"omega": 0.2},
             # ... and with ppoalong30's weights and pass rule
-            "ppow2along30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along",
-                             "omega": 0.2},
+            "ppow2along30": {**_ALONG30, "omega": 0.2},
             # ... and trained on paths that turn (SnakeTrackingEnv(train_paths="turns"))
-            "ppow2turns30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along",
-                             "omega": 0.2, "train_paths": "turns"},
+            "ppow2turns30": {**_ALONG30, "omega": 0.2, "train_paths": "turns"},
             # ... with the wave three times as fast as ours
-            "ppow3turns30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "along",
-                             "omega": 0.3, "train_paths": "turns"},
+            "ppow3turns30": {**_ALONG30, "omega": 0.3, "train_paths": "turns"},
             # ppow2turns30 trained without a pass: only losing the point (0.5 m) ends an episode
-            "ppow2free30": {"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "none",
-                            "omega": 0.2, "train_paths": "turns"}}
+            "ppow2free30": {**_ALONG30, "pass_rule": "none", "omega": 0.2, "train_paths": "turns"}}
 MORE_SEEDS = {"ppow2free30": (3, 4, 5)}   # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
@@ -79,28 +76,32 @@ COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajector
            "whole_cause", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]
 
 
+def _setting(controller: str, key: str, default):
+    """A controller's VARIANTS setting `key` (by its run prefix), else `default` (the reference runs: eq. 6's)."""
+    return VARIANTS.get(controller.split("-")[0], {}).get(key, default)
+
+
 def weights_of(controller: str) -> dict:
     """The weights a controller was trained with ({"lag_weight", "lead_weight", "cross_weight"}): all 0 for the
     reference runs (eq. 6 alone)."""
-    kw = VARIANTS.get(controller.split("-")[0], {})
-    return {k: float(kw.get(k, 0.0)) for k in ("lag_weight", "lead_weight", "cross_weight")}
+    return {k: float(_setting(controller, k, 0.0)) for k in ("lag_weight", "lead_weight", "cross_weight")}
 
 
 def omega_of(controller: str) -> float:
     """The wave frequency (rad per control step) a controller was trained and is judged with: its variant's
     omega, else serpenoid.OMEGA_RAD_PER_STEP."""
     from .serpenoid import OMEGA_RAD_PER_STEP
-    return float(VARIANTS.get(controller.split("-")[0], {}).get("omega", OMEGA_RAD_PER_STEP))
+    return float(_setting(controller, "omega", OMEGA_RAD_PER_STEP))
 
 
 def pass_rule_of(controller: str) -> str:
     """The pass rule a controller was trained under (snake_tracking.PASS_RULES): "eq6" unless its variant says."""
-    return VARIANTS.get(controller.split("-")[0], {}).get("pass_rule", "eq6")
+    return _setting(controller, "pass_rule", "eq6")
 
 
 def train_paths_of(controller: str) -> str:
     """The paths a controller was trained on (snake_tracking.TRAIN_PATHS): "straight" unless its variant says."""
-    return VARIANTS.get(controller.split("-")[0], {}).get("train_paths", "straight")
+    return _setting(controller, "train_paths", "straight")
 
 
 def train_hp(prefix: str) -> dict:
