@@ -319,10 +319,10 @@ def centred_average(x, n: int):
 def sway_split(controllers=("ppo-s0", "ppoexy10-s1", "ppoalong10-s1"), trajectories=("0", "+22.5", "-22.5"),
                end_on_pass: bool = True):
     """Where each maximum error comes from (simulated here, deterministic, under eq. 6's rule, or let go on past
-    the reference point with end_on_pass=False): per controller,
-    trajectory and axis, the maximum |e| (m), that of its slow part (the centred average over one serpenoid
-    period, snake_tracking.SPEED_WINDOW_STEPS, 4.03 s: drift and margin) and that of the sway about it (the
-    undulation), beside the paper's maximum."""
+    the reference point with end_on_pass=False): per controller, trajectory and axis, the maximum |e| (m), that
+    of its slow part (the centred average over snake_tracking.SPEED_WINDOW_STEPS, 4.03 s: one period of our
+    wave, two or three of the faster ones; drift and margin) and that of the sway about it (the undulation),
+    beside the paper's maximum."""
     from . import paper, rl_analysis as ra
     from .snake_tracking import SPEED_WINDOW_STEPS, TEST_TRAJECTORIES
     rows = []
