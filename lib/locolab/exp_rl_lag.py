@@ -32,7 +32,12 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
 - ppow2free30-s0..s2: ppow2turns30 trained with no pass at all (SnakeTrackingEnv(pass_rule="none"): only
   losing the point ends an episode), since under either pass rule the policies keep a margin of 5-8 cm behind
   the point, and being ahead of it is then charged by the lead weight alone; and seeds 3-5 (MORE_SEEDS), since
-  one of the first three is under the paper's maxima on all four paths.
+  one of the first three is under the paper's maxima on all four paths;
+- ppow2trail30-s0..s2: ppow2free30 aiming 3 cm behind the reference (SnakeTrackingEnv(trail_m=0.03): its state
+  and reward see the point moved 3 cm back along its piece; exp_rl_lag.trailing reads the test state the same
+  way), since ppow2free30 tracks the point so closely that eq. 6's rule ends its test rollouts by a pass, and its
+  e_x swings about 3 cm either side of the point;
+- ppow2trail30e6-s0..s2: the same, trained under eq. 6's own pass rule (of the reference itself).
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -68,7 +73,11 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
             # ... with the wave three times as fast as ours
             "ppow3turns30": {**_ALONG30, "omega": 0.3, "train_paths": "turns"},
             # ppow2turns30 trained without a pass: only losing the point (0.5 m) ends an episode
-            "ppow2free30": {**_ALONG30, "pass_rule": "none", "omega": 0.2, "train_paths": "turns"}}
+            "ppow2free30": {**_ALONG30, "pass_rule": "none", "omega": 0.2, "train_paths": "turns"},
+            # ppow2free30 aiming 3 cm behind the reference (SnakeTrackingEnv(trail_m=...)) ...
+            "ppow2trail30": {**_ALONG30, "pass_rule": "none", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03},
+            # ... and trained under eq. 6's own pass rule (of the reference itself)
+            "ppow2trail30e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03}}
 MORE_SEEDS = {"ppow2free30": (3, 4, 5)}   # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
@@ -97,6 +106,11 @@ def omega_of(controller: str) -> float:
 def pass_rule_of(controller: str) -> str:
     """The pass rule a controller was trained under (snake_tracking.PASS_RULES): "eq6" unless its variant says."""
     return _setting(controller, "pass_rule", "eq6")
+
+
+def trail_of(controller: str) -> float:
+    """How far behind the reference (m) a controller aims (SnakeTrackingEnv(trail_m=...)): 0 unless its variant says."""
+    return float(_setting(controller, "trail_m", 0.0))
 
 
 def train_paths_of(controller: str) -> str:
@@ -143,7 +157,23 @@ def controller(name: str, models_dir: Path | None = None):
     act = rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
     if "omega" in VARIANTS[name.split("-")[0]]:
         act.omega = omega_of(name)          # rl_analysis.rollout drives the robot with the wave it trained with
-    return act
+    return trailing(act, trail_of(name)) if trail_of(name) else act
+
+
+class trailing:
+    """act(obs) of a policy trained to aim trail_m (m) behind the reference: it reads the paper's state through
+    snake_tracking.trail_obs, as in training; the rollout and every error keep the reference itself."""
+
+    def __init__(self, act, trail_m: float):
+        self.act, self.trail_m = act, float(trail_m)
+        for k in ("n_joints", "speed_obs", "omega", "cpg_obs"):
+            if hasattr(act, k):
+                setattr(self, k, getattr(act, k))
+
+    def __call__(self, obs):
+        from .serpenoid import N_JOINTS
+        from .snake_tracking import dims, trail_obs
+        return self.act(trail_obs(obs, self.trail_m, dims(getattr(self, "n_joints", N_JOINTS))[1]))
 
 
 def mean_offset(df: pd.DataFrame) -> dict:
@@ -171,8 +201,8 @@ def evaluate(name: str, act, data_dir: Path, trajectories=None) -> dict:
 registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
-    "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass); 3 seeds "
-    "each (6 without a pass); beside the same settings without",
+    "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass; aiming 3 cm "
+    "behind the point); 3 seeds each (6 without a pass); beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED),
             "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},

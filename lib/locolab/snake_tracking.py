@@ -32,6 +32,9 @@ path, -u (e_y C)^2 / B (cross_reward). With w = v = u eq. 6's distance term is (
 With pass_rule = "along" (beyond the paper) the reference counts as passed once e_x < 0, on either side of
 the path: eq. 6's rule never ends an episode while the robot is ahead of the point on its right (e_y > 0).
 With pass_rule = "none" (the same) no pass ends an episode: only losing the point does.
+With trail_m = tau > 0 (beyond the paper) the controller aims tau behind the reference, along its piece: the
+state's e_x is e_x - tau and its e_d is recomputed from it (trail_obs), and the reward charges those; the
+episode's end (lost, passed), the info and every reported error keep the reference itself.
 """
 from __future__ import annotations
 
@@ -67,6 +70,7 @@ SLOPE_LIMIT_DEG = 30.0                # supported ground inclines (set_slope), e
 PASS_RULES = ("eq6", "along", "none")  # when the reference counts as passed: eq. 6's (e_x < 0 and e_y < 0), e_x < 0 alone, never
 TRAIN_PATHS = ("straight", "turns")    # the training paths: the paper's straight lines, or polylines of its angles
 TURN_PIECES = (1, 2, 3)               # train_paths="turns": pieces per path, drawn uniformly
+TRAIL_LIMIT_M = 0.2                   # trail_m: at most this far behind the reference
 DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
 
 
@@ -200,6 +204,27 @@ def sample_path(rng: np.random.Generator, kind: str = "straight") -> list[tuple[
     return [(TRAIN_ANGLES_DEG[int(rng.integers(len(TRAIN_ANGLES_DEG)))], l / n) for _ in range(n)]
 
 
+def check_trail(trail_m) -> float:
+    """trail_m (m): a finite distance in [0, TRAIL_LIMIT_M], else a UsageError naming it."""
+    f = _to_float(trail_m)
+    if not (math.isfinite(f) and 0.0 <= f <= TRAIL_LIMIT_M) or isinstance(trail_m, bool):
+        raise UsageError(f"trail_m={trail_m!r}: expected a distance (m) in [0, {TRAIL_LIMIT_M:g}] behind the reference")
+    return f
+
+
+def trail_obs(obs: np.ndarray, trail_m: float, act_dim: int) -> np.ndarray:
+    """The state `obs` (float32) as a controller aiming trail_m (m) behind the reference along its piece reads
+    it: e_x - trail_m, and e_d = |(e_x - trail_m, e_y)|, within the state's bounds; `obs` itself if trail_m is 0.
+    act_dim: the action size (the errors follow the 2n + 1 parameters)."""
+    if trail_m == 0.0:
+        return obs
+    o = np.array(obs, dtype=np.float32)
+    ex = float(o[act_dim + 1]) - trail_m
+    o[act_dim] = min(math.hypot(ex, float(o[act_dim + 2])), 10.0)
+    o[act_dim + 1] = max(ex, -10.0)
+    return o
+
+
 def wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -262,7 +287,8 @@ class SnakeTrackingEnv(gym.Env):
     serpenoid.OMEGA_RAD_PER_STEP (0.1, a 4.0 s period) unless set (eq. 5's drive only). train_paths (beyond
     the paper, training only; a fixed `trajectory` overrides it): "straight" (the paper's: one piece at one of
     TRAIN_ANGLES_DEG, TRAIN_LENGTHS_M long) or "turns" (sample_path: 1-3 equal pieces, each at an angle drawn
-    from TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner)."""
+    from TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner). trail_m (beyond the paper, m): the
+    controller aims this far behind the reference (module docstring, trail_obs); 0 is the paper's."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -272,7 +298,8 @@ class SnakeTrackingEnv(gym.Env):
                  n_joints: int = sp.N_JOINTS, obstacles=None, obstacle_density: float | None = None,
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
-                 pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight"):
+                 pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight",
+                 trail_m: float = 0.0):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
@@ -289,6 +316,7 @@ class SnakeTrackingEnv(gym.Env):
         self.lag_weight = check_weight("lag_weight", lag_weight)
         self.lead_weight = check_weight("lead_weight", lead_weight)
         self.cross_weight = check_weight("cross_weight", cross_weight)
+        self.trail_m = check_trail(trail_m)
         self.cpg_obs = bool(cpg_obs)
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
@@ -444,7 +472,8 @@ class SnakeTrackingEnv(gym.Env):
         o[m:m + 6] = err[:6]
         if self.speed_obs:
             o[m + 6:] = self.velocity()
-        return np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
+        o = np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
+        return trail_obs(o, self.trail_m, m) if self.trail_m else o
 
     # -- gym API --------------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
@@ -496,6 +525,9 @@ class SnakeTrackingEnv(gym.Env):
         if terminated:
             reward = FAIL_REWARD
         else:
+            if self.trail_m:                          # the point the controller aims at
+                ex -= self.trail_m
+                ed = math.hypot(ex, ey)
             reward = (tracking_reward(ed, eth) + lag_reward(ex, self.lag_weight, self.lead_weight)
                       + cross_reward(ey, self.cross_weight))
         truncated = (not terminated) and err[6] >= self.path.total
