@@ -155,3 +155,25 @@ def test_piece_errors_split_the_combined_rollout_by_the_piece_holding_the_point(
     assert ref.cause == "passed" and len(whole) == 4 and whole.steps.sum() == 368 + 1
     assert whole.max_abs_e_x_m.max() == pytest.approx(ref.whole_max_err_x_m, abs=1e-6)
     assert whole.max_abs_e_y_m.max() == pytest.approx(ref.whole_max_err_y_m, abs=1e-6)
+
+
+def test_trailing_controller_reads_the_state_as_its_training_did():
+    """exp_rl_lag.trailing hands the policy snake_tracking.trail_obs of the paper's state, keeps the policy's
+    robot and wave, and controller() wraps exactly the variants trained with a trail."""
+    import numpy as np
+    seen = []
+
+    def act(obs):
+        seen.append(obs)
+        return np.zeros(17)
+    act.omega = 0.2
+    env = st.SnakeTrackingEnv(trajectory=[(0.0, 1.0)])
+    obs, _ = env.reset(seed=0)
+    t = rg.trailing(act, 0.03)
+    t(obs)
+    assert t.omega == 0.2 and np.array_equal(seen[0], st.trail_obs(obs, 0.03, 17))
+    assert seen[0][18] == pytest.approx(obs[18] - 0.03, abs=1e-6)
+    need(rg.paths.MODELS / rg.NAME / "ppow2trail30-s0.zip")
+    c = rg.controller("ppow2trail30-s0")
+    assert isinstance(c, rg.trailing) and c.trail_m == 0.03 and c.omega == 0.2
+    assert not isinstance(rg.controller("ppow2free30-s0"), rg.trailing)

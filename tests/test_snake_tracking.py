@@ -451,3 +451,35 @@ def test_train_paths_straight_is_the_papers_draw_and_turns_are_polylines_of_its_
         st.SnakeTrackingEnv(train_paths="curvy")
     with pytest.raises(UsageError, match="kind"):
         st.sample_path(rng, "curvy")
+
+
+def test_trail_moves_the_point_the_controller_sees_and_keeps_the_end_and_errors_of_the_reference():
+    """trail_m = 0.03: the same actions give the same physics and info; the state's e_x is 3 cm less and its e_d
+    recomputed (trail_obs), the reward is eq. 6's of that point, and a pass of the reference itself still ends an
+    episode under eq. 6's rule."""
+    a, b = (st.SnakeTrackingEnv(trajectory=[(0.0, 1.0)], trail_m=t) for t in (0.03, 0.0))
+    oa, _ = a.reset(seed=0)
+    ob, _ = b.reset(seed=0)
+    assert oa[18] == pytest.approx(ob[18] - 0.03, abs=1e-6) and oa[17] == pytest.approx(math.hypot(oa[18], oa[19]))
+    assert np.array_equal(oa, st.trail_obs(ob, 0.03, 17)) and st.trail_obs(ob, 0.0, 17) is ob
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        x = rng.uniform(-1, 1, 17)
+        oa, ra, ta, _, ia = a.step(x)
+        ob, rb, tb, _, ib = b.step(x)
+        assert ia == ib and ta == tb and np.array_equal(a.data.qpos, b.data.qpos)
+        assert np.array_equal(oa, st.trail_obs(ob, 0.03, 17)) and oa[17] < ob[17]     # the robot lags: nearer the aim
+        assert ra == pytest.approx(st.tracking_reward(math.hypot(ib["e_x_m"] - 0.03, ib["e_y_m"]), ib["e_theta_rad"]))
+        assert ra > rb
+    env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], trail_m=0.03)
+    env.reset(seed=0)
+    env.data.qpos[0] += 0.07                 # past the reference and to its left: passed, though short of the aim
+    env.data.qpos[1] += 0.02
+    obs, r, term, _, info = env.step(np.zeros(17))
+    assert info["e_x_m"] < 0.0 and info["e_y_m"] < 0.0 and obs[18] < -0.03 and (term, r) == (True, -100.0)
+
+
+@pytest.mark.parametrize("bad", [-0.01, 0.5, float("nan"), "far", None, True])
+def test_bad_trail_is_a_clear_error(bad):
+    with pytest.raises(UsageError, match="trail_m"):
+        st.SnakeTrackingEnv(trail_m=bad)

@@ -221,7 +221,7 @@ def load(root: Path | None = None) -> pd.DataFrame:
 def lag_table(root: Path | None = None) -> pd.DataFrame:
     """One row per controller, of the four test trajectories: outcome counts and worst errors
     (exp_rl_friction.outcome_counts), the weights and pass rule it was trained with and the mean e_x, e_y (m)
-    over the four (every rollout is judged under eq. 6's rule), its wave frequency and training paths."""
+    over the four (every rollout is judged under eq. 6's rule), its wave frequency, training paths and trail (m)."""
     from .exp_rl_friction import outcome_counts
     df = load(root)
     g = df.groupby(["controller"], sort=False)
@@ -232,11 +232,12 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
     e.insert(4, "train_pass_rule", e["controller"].map(pass_rule_of))
     e.insert(5, "omega_rad_per_step", e["controller"].map(omega_of))
     e.insert(6, "train_paths", e["controller"].map(train_paths_of))
+    e.insert(7, "trail_m", e["controller"].map(trail_of))
     return e.merge(t, on="controller", how="left", validate="one_to_one")
 
 
 def errors(root: Path | None = None) -> pd.DataFrame:
-    """Per controller and trajectory: the weights, pass rule, wave frequency and paths it was trained with, how
+    """Per controller and trajectory: the weights, pass rule, wave frequency, paths and trail (m) it was trained with, how
     the rollout ended (under eq. 6's rule), the maximum x and y errors (m), the mean e_x and e_y (m), the same
     rollout's ending and maxima let go on past the reference point (whole_*) and the paper's PPO maxima beside
     them."""
@@ -248,6 +249,7 @@ def errors(root: Path | None = None) -> pd.DataFrame:
     out.insert(4, "train_pass_rule", out["controller"].map(pass_rule_of))
     out.insert(5, "omega_rad_per_step", out["controller"].map(omega_of))
     out.insert(6, "train_paths", out["controller"].map(train_paths_of))
+    out.insert(7, "trail_m", out["controller"].map(trail_of))
     out["paper_max_err_x_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][0])
     out["paper_max_err_y_m"] = out["trajectory"].map(lambda t: paper.RL["max_errors_m"][t][1])
     return out
