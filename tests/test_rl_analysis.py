@@ -130,6 +130,8 @@ def test_missing_data_is_reported(tmp_path):
         ra.rewards_table(tmp_path)
     with pytest.raises(DataMissing, match="regenerate rl"):
         ra.errors_table(tmp_path)
+    with pytest.raises(DataMissing, match="regenerate rl-lag`"):       # the experiment whose folder it is
+        ra.controller("nothing-s0", tmp_path / "models" / "rl-lag")
 
 
 def test_variant_comparison_is_the_logged_runs():

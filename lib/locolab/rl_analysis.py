@@ -39,8 +39,12 @@ EVAL_COLUMNS = eval_columns()
 
 
 def _need(path: Path) -> Path:
-    if not Path(path).exists():
-        raise DataMissing(f"{path} is missing: run `python -m locolab regenerate rl`")
+    """`path`, else a DataMissing naming the experiment that writes it: the folder's under data/ or models/
+    (data/rl-lag/... -> rl-lag), else rl."""
+    p = Path(path)
+    if not p.exists():
+        exp = p.parent.name if p.parent.parent.name in ("data", "models") else "rl"
+        raise DataMissing(f"{p} is missing: run `python -m locolab regenerate {exp}`")
     return path
 
 
