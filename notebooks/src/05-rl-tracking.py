@@ -846,6 +846,52 @@ figures.save(fig, "rl-lag-offsets-free");
 # misses one of them by 0.6 mm).
 
 # %% [markdown]
+# ### Aiming behind the point
+# Under eq. 6's rule a rollout ends at the first step the robot is ahead of the point and to its left, so a
+# policy that tracks the point itself crosses it within seconds, and one that keeps a margin behind it carries
+# that margin into its x maximum. Between the two lies a controller that aims a fixed distance behind the
+# point: `SnakeTrackingEnv(trail_m=0.03)` shows the policy the point moved 3 cm back along its piece (the
+# state's e_x less 3 cm, e_d recomputed: `st.trail_obs`) and charges the reward of that point, while the end
+# of an episode and every error reported keep the reference itself. At test time `rlg.trailing` hands the
+# policy the same view of the paper's state. Since `ppow2free30`'s e_x swings about 3 cm either side of the
+# point, 3 cm is about the least that keeps it behind. Two variants, three seeds each, `ppow2free30`'s
+# settings otherwise: `ppow2trail30` trained without a pass, and `ppow2trail30e6` trained under eq. 6's own
+# pass rule (of the reference itself). Judged under eq. 6's rule, and let go on past the point:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+trail = err_lag[err_lag["trail_m"].gt(0)]
+print(trail[["controller", "train_pass_rule", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m",
+             "below_paper", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]].round(3).to_string(index=False))
+print(trail.groupby("controller", sort=False)[["below_paper", "whole_below_paper"]].sum().to_string())
+print(rlg.piece_errors(("ppow2trail30-s0", "ppow2trail30e6-s0"), end_on_pass=False).round(3).to_string(index=False))
+
+# %%
+fig = rlg.plot_offsets(("ppow2free30-s2", "ppow2trail30-s1", "ppow2trail30e6-s0"), "-22.5")
+figures.save(fig, "rl-lag-offsets-trail");
+
+# %% [markdown]
+# * **Without a pass in training, the start and the corners still cross the point.** `ppow2trail30` keeps a
+#   mean e_x of 0.012–0.051 m per rollout, about the 3 cm it aims at. Under eq. 6's rule it reaches the end
+#   of 6 of its 12 rollouts, and
+#   3 are under both maxima, all on +22.5° (0.064 / 0.036, 0.071 / 0.042 and 0.084 / 0.045 m against
+#   0.099 / 0.052 m). Four of the six passes come within 0.6–1.2 s of the start (steps 10–18): the robot at
+#   rest surges after the point, which sets off 5 cm ahead, and runs past it (by up to 1.8 cm on −22.5° for
+#   `-s1`, 4.8 cm past its aim; the figure). The other two come on the combined path, after a corner. Let go on past the
+#   point, 5 of the 12 are under both maxima; its x maxima on the combined path grow to 0.098–0.114 m,
+#   since the mean e_x grows after the corners (0.022 m on the first piece of `-s0`, 0.046–0.053 m on the
+#   last two).
+# * **Under eq. 6's rule in training, the margin comes back on top of the trail.** `ppow2trail30e6` reaches
+#   the end of all 12 rollouts under eq. 6's rule, but with a mean e_x of 0.033–0.084 m: the policy aims
+#   3 cm behind the point and keeps, as every run trained under a pass rule does, a few centimetres more
+#   behind that. One rollout of 12 is under both maxima (`-s2` on 0°, 0.087 / 0.040 m against 0.093 / 0.040 m);
+#   of the other 11, 6 are over in x (0.084–0.123 m) and 5 in y alone (0.044–0.068 m).
+#
+# So a fixed aim behind the point trades the passes for x error one for one and does not meet the paper's
+# maxima under its rule either: no run of the six is under both on more than one of the four paths. What a
+# pass-free policy would need is to hold back at the start and at the corners, where it now overshoots.
+
+# %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
 # The paper's closing section names "environments with variable friction coefficients" as future work,
 # and its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
@@ -1372,7 +1418,10 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   its x maxima down to 0.093–0.100 m; the margin stays. Trained with no pass at all (`ppow2free30`), the
 #   margin goes: let go on past the point, one run of six (`ppow2free30-s2`) is under both maxima on all
 #   four paths, but under eq. 6's rule its rollouts end by a pass within seconds. So the issue's target is met
-#   only in that sense: by one seed of six, and not under the rule that ends a rollout at a pass.
+#   only in that sense: by one seed of six, and not under the rule that ends a rollout at a pass. Aiming 3 cm
+#   behind the point (`ppow2trail30`, `ppow2trail30e6`) does not meet it under the rule either: the start's
+#   surge and the corners still cross the point, or, trained under the rule, the margin comes back on top of
+#   the 3 cm; none of those six runs is under both maxima on more than one path.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
