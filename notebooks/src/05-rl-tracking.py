@@ -873,21 +873,20 @@ figures.save(fig, "rl-lag-offsets-trail");
 # %% [markdown]
 # * **Without a pass in training, the start and the corners still cross the point.** `ppow2trail30` keeps a
 #   mean e_x of 0.012–0.051 m per rollout, about the 3 cm it aims at. Under eq. 6's rule it reaches the end
-#   of 6 of its 12 rollouts, and
-#   3 are under both maxima, all on +22.5° (0.064 / 0.036, 0.071 / 0.042 and 0.084 / 0.045 m against
-#   0.099 / 0.052 m). Four of the six passes come within 0.6–1.2 s of the start (steps 10–18): the robot at
-#   rest surges after the point, which sets off 5 cm ahead, and runs past it (by up to 1.8 cm on −22.5° for
-#   `-s1`, 4.8 cm past its aim; the figure). The other two come on the combined path, after a corner. Let go on past the
-#   point, 5 of the 12 are under both maxima; its x maxima on the combined path grow to 0.098–0.114 m,
-#   since the mean e_x grows after the corners (0.022 m on the first piece of `-s0`, 0.046–0.053 m on the
-#   last two).
+#   of 6 of its 12 rollouts, and 3 are under both maxima, all on +22.5° (0.064 / 0.036, 0.071 / 0.042 and
+#   0.084 / 0.045 m against 0.099 / 0.052 m). Four of the six passes come within 0.6–1.2 s of the start
+#   (steps 10–18): the robot at rest surges after the point, which sets off 5 cm ahead, and runs past it
+#   (by up to 1.8 cm on −22.5° for `-s1`, so 4.8 cm past its aim; the figure). The other two come on the
+#   combined path, after a corner. Let go on past the point, 5 of the 12 are under both maxima; its x maxima
+#   on the combined path grow to 0.098–0.114 m, since the mean e_x grows after the corners (0.022 m on the
+#   first piece of `-s0`, 0.046–0.053 m on the last two).
 # * **Under eq. 6's rule in training, the margin comes back on top of the trail.** `ppow2trail30e6` reaches
 #   the end of all 12 rollouts under eq. 6's rule, but with a mean e_x of 0.033–0.084 m: the policy aims
 #   3 cm behind the point and keeps, as every run trained under a pass rule does, a few centimetres more
 #   behind that. One rollout of 12 is under both maxima (`-s2` on 0°, 0.087 / 0.040 m against 0.093 / 0.040 m);
 #   of the other 11, 6 are over in x (0.084–0.123 m) and 5 in y alone (0.044–0.068 m).
 #
-# So a fixed aim behind the point trades the passes for x error one for one and does not meet the paper's
+# So a fixed aim behind the point trades passes for x error and does not meet the paper's
 # maxima under its rule either: no run of the six is under both on more than one of the four paths. What a
 # pass-free policy would need is to hold back at the start and at the corners, where it now overshoots.
 
