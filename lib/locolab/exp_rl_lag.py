@@ -165,15 +165,16 @@ class trailing:
     snake_tracking.trail_obs, as in training; the rollout and every error keep the reference itself."""
 
     def __init__(self, act, trail_m: float):
-        self.act, self.trail_m = act, float(trail_m)
+        from .serpenoid import N_JOINTS
+        from .snake_tracking import dims, trail_obs
+        self.act, self.trail_m, self._trail_obs = act, float(trail_m), trail_obs
         for k in ("n_joints", "speed_obs", "omega", "cpg_obs"):
             if hasattr(act, k):
                 setattr(self, k, getattr(act, k))
+        self._act_dim = dims(getattr(self, "n_joints", N_JOINTS))[1]
 
     def __call__(self, obs):
-        from .serpenoid import N_JOINTS
-        from .snake_tracking import dims, trail_obs
-        return self.act(trail_obs(obs, self.trail_m, dims(getattr(self, "n_joints", N_JOINTS))[1]))
+        return self.act(self._trail_obs(obs, self.trail_m, self._act_dim))
 
 
 def mean_offset(df: pd.DataFrame) -> dict:

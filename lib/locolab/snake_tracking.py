@@ -473,7 +473,7 @@ class SnakeTrackingEnv(gym.Env):
         if self.speed_obs:
             o[m + 6:] = self.velocity()
         o = np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
-        return trail_obs(o, self.trail_m, m) if self.trail_m else o
+        return trail_obs(o, self.trail_m, m)
 
     # -- gym API --------------------------------------------------------------------------------
     def reset(self, *, seed=None, options=None):
