@@ -37,7 +37,9 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   and reward see the point moved 3 cm back along its piece; exp_rl_lag.trailing reads the test state the same
   way), since ppow2free30 tracks the point so closely that eq. 6's rule ends its test rollouts by a pass, and its
   e_x swings about 3 cm either side of the point;
-- ppow2trail30e6-s0..s2: the same, trained under eq. 6's own pass rule (of the reference itself).
+- ppow2trail30e6-s0..s2: the same, trained under eq. 6's own pass rule (of the reference itself);
+- ppow2trail10e6-s0..s2: the same aiming 1 cm behind, the aim that validation paths chose for
+  ppow2trail30e6-s2 after training (exp_rl_aim): is that aim as good trained in as set afterwards?
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -77,7 +79,9 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
             # ppow2free30 aiming 3 cm behind the reference (SnakeTrackingEnv(trail_m=...)) ...
             "ppow2trail30": {**_ALONG30, "pass_rule": "none", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03},
             # ... and trained under eq. 6's own pass rule (of the reference itself)
-            "ppow2trail30e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03}}
+            "ppow2trail30e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03},
+            # ... aiming 1 cm behind, where exp_rl_aim's validation paths put ppow2trail30e6-s2's aim
+            "ppow2trail10e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.01}}
 MORE_SEEDS = {"ppow2free30": (3, 4, 5)}   # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
@@ -203,7 +207,7 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass; aiming 3 cm "
-    "behind the point); 3 seeds each (6 without a pass); beside the same settings without",
+    "or 1 cm behind the point); 3 seeds each (6 without a pass); beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED),
             "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},
