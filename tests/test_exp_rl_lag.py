@@ -11,7 +11,8 @@ def test_task_list():
     assert [t["controller"] for t in evals] == list(rg.REFERENCE)
     train = [t for t in full if "algo" in t]
     prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30",
-                "ppow2turns30", "ppow3turns30", "ppow2free30", "ppow2trail30", "ppow2trail30e6")
+                "ppow2turns30", "ppow3turns30", "ppow2free30", "ppow2trail30", "ppow2trail30e6",
+                "ppow2trail10e6")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes
                                         for s in ((0, 1, 2, 3, 4, 5) if p == "ppow2free30" else (0, 1, 2))]
     assert all(t["steps"] == 1_000_000 and t["hp"]["update"] == "numpy" for t in train)
@@ -31,9 +32,11 @@ def test_task_list():
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "none", "omega": 0.2,
             "train_paths": "turns", "trail_m": 0.03}] * 3
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
-            "train_paths": "turns", "trail_m": 0.03}] * 3)
-    assert [rg.trail_of(t) for t in ("ppof-s0", "ppow2free30-s1", "ppow2trail30-s2", "ppow2trail30e6-s0")] == [
-        0.0, 0.0, 0.03, 0.03]
+            "train_paths": "turns", "trail_m": 0.03}] * 3
+        + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
+            "train_paths": "turns", "trail_m": 0.01}] * 3)
+    assert [rg.trail_of(t) for t in ("ppof-s0", "ppow2free30-s1", "ppow2trail30-s2", "ppow2trail30e6-s0",
+                                         "ppow2trail10e6-s1")] == [0.0, 0.0, 0.03, 0.03, 0.01]
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
         (0.0, 0.0, 0.0), (10.0, 0.0, 0.0), (10.0, 10.0, 0.0), (10.0, 10.0, 10.0)]
     assert [rg.pass_rule_of(t) for t in ("ppof-s0", "ppoexy10-s1", "ppoalong10-s2", "ppow2free30-s0")] == [

@@ -29,6 +29,7 @@ PLUGINS = (
     "locolab.exp_rl_slopes",
     "locolab.exp_rl_cpg",
     "locolab.exp_rl_lag",
+    "locolab.exp_rl_aim",
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",
