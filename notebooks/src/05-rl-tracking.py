@@ -37,6 +37,7 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     runner.regenerate("rl-slopes", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-cpg", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-lag", command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-aim", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -854,9 +855,10 @@ figures.save(fig, "rl-lag-offsets-free");
 # state's e_x less 3 cm, e_d recomputed: `st.trail_obs`) and charges the reward of that point, while the end
 # of an episode and every error reported keep the reference itself. At test time `rlg.trailing` hands the
 # policy the same view of the paper's state. Since `ppow2free30`'s e_x swings about 3 cm either side of the
-# point, 3 cm is about the least that keeps it behind. Two variants, three seeds each, `ppow2free30`'s
-# settings otherwise: `ppow2trail30` trained without a pass, and `ppow2trail30e6` trained under eq. 6's own
-# pass rule (of the reference itself). Judged under eq. 6's rule, and let go on past the point:
+# point, 3 cm is about the least that keeps it behind. Three variants, three seeds each, `ppow2free30`'s
+# settings otherwise: `ppow2trail30` trained without a pass, `ppow2trail30e6` trained under eq. 6's own
+# pass rule (of the reference itself), and `ppow2trail10e6`, the same aiming 1 cm behind. Judged under
+# eq. 6's rule, and let go on past the point:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -886,9 +888,86 @@ figures.save(fig, "rl-lag-offsets-trail");
 #   behind that. One rollout of 12 is under both maxima (`-s2` on 0°, 0.087 / 0.040 m against 0.093 / 0.040 m);
 #   of the other 11, 6 are over in x (0.084–0.123 m) and 5 in y alone (0.044–0.068 m).
 #
+# * **Trained aiming 1 cm behind, the margin comes back all the same.** `ppow2trail10e6` is `ppow2trail30e6`
+#   aiming 1 cm behind the point (the aim that the validation paths of the next subsection chose for
+#   `ppow2trail30e6-s2`). `-s0` and `-s2` reach the end of all four paths with a mean e_x of 0.044–0.062 m,
+#   no closer than the 3 cm-trained runs, and are over in x on every path (0.077–0.119 m); `-s1` did not
+#   learn to track (its training episodes still last about 60 steps at 10⁶ steps, against 220 for `-s0`)
+#   and loses the point on three paths. None of its 12 rollouts is under both maxima.
+#
 # So a fixed aim behind the point trades passes for x error and does not meet the paper's
-# maxima under its rule either: no run of the six is under both on more than one of the four paths. What a
+# maxima under its rule either: no run of the nine is under both on more than one of the four paths, and
+# trained under the rule a policy keeps its margin behind whatever point it aims at. What a
 # pass-free policy would need is to hold back at the start and at the corners, where it now overshoots.
+
+# %% [markdown]
+# ### Setting the aim after training
+# The aim is not fixed by training: a policy reads only the state's e_x less its trail (`st.trail_obs`), so
+# it can be told after training to aim at any distance behind the point, as a line-of-sight controller's
+# look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
+# the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
+# paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
+# them a test trajectory): every one of the 18 policies of `rl-lag` trained on paths that turn runs each
+# of them at aims of 0–5 cm, under eq. 6's rule. The paper's maxima belong to its four test paths, so the
+# bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
+# aim with the most rollouts under both, then the smallest mean of each rollout's worse error over its bar.
+# Only then is each policy, at its chosen aim, judged on the test trajectories.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_aim as rla
+
+print("validation paths:", "; ".join(rla.spec_text(p) for p in rla.validation_paths()))
+print(f"bars: x {rla.BAR_X_M:.3f} m, y {rla.BAR_Y_M:.3f} m")
+aim = rla.aim_table()
+print(aim.round(3).to_string(index=False))
+print(aim.groupby(aim["controller"].str.split("-").str[0], sort=False)[
+    ["test_below_paper", "trained_aim_below_paper"]].sum().to_string())
+print(rla.by_aim().pivot(index="controller", columns="aim_m", values="under_bars").loc[list(rla.TURN_POLICIES)].to_string())
+
+# %%
+fig = rla.plot_by_aim()
+figures.save(fig, "rl-aim-validation");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+test = rla.load_test()
+print(test[test["controller"].isin(aim.nlargest(3, "test_below_paper")["controller"])][
+    ["controller", "aim_m", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m", "below_paper",
+     "whole_max_err_x_m", "whole_max_err_y_m"]].round(3).to_string(index=False))
+
+# %% [markdown]
+# A diagnosis, not a result: every policy judged on the test trajectories at *every* aim of the grid
+# (test trajectories under both maxima under eq. 6's rule, of 4). Choosing the aim here would be tuning on
+# the test; the table shows what that would give, and whether any aim of the grid gets there at all.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+every = rla.load_test(chosen_only=False)
+print(every.pivot_table(index="controller", columns="aim_m", values="below_paper", aggfunc="sum",
+                        sort=False).astype(int).to_string())
+
+# %% [markdown]
+# * **Set after training, the aim does better than trained in.** At the aims chosen on the validation
+#   paths, 15 of the 72 test rollouts are under both of the paper's maxima under eq. 6's rule and 48 reach
+#   the end, against 8 and 37 at the aims the same policies trained with (`trained_aim_below_paper`); by
+#   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (4 against 1) and `ppow2trail30` (4 against
+#   3), fewer for `ppow2turns30` (2 against 4). The policies trained at 3 cm under eq. 6's rule are told to
+#   aim closer, 1–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
+#   (0.058–0.064 m at its trained 3 cm), closer than `ppow2trail10e6`, trained at 1 cm, keeps to its own
+#   point. A policy trained under the rule learns a margin behind the point it is shown, and moving that
+#   point afterwards moves the robot with it, margin and all. The policies trained without a pass are told
+#   to aim farther, 3–5 cm behind, and still cross the point at the start: 15 of their 36 test rollouts end
+#   by a pass, 11 of them within 26 steps (1.7 s) of the start.
+# * **The best: three of four paths.** `ppow2trail30e6-s2` at 1 cm is under both maxima on 0°
+#   (0.069 / 0.036 m against 0.093 / 0.040 m), +22.5° (0.061 / 0.044 against 0.099 / 0.052) and the combined
+#   path (0.059 / 0.052 against 0.079 / 0.056), and over in y on −22.5° (0.073 / 0.063 against 0.076 / 0.056),
+#   every rollout reaching the end under eq. 6's rule: the closest any run of this workbook has come to the
+#   issue's target under the rule that ends a rollout at a pass.
+# * **No aim meets the target.** Judged at every aim of the grid (the diagnosis above: tuning on the test),
+#   no policy is under both maxima on all four test paths; the most is 3, the same policy at the same 1 cm
+#   that the validation paths chose. Choosing each policy's aim on the test itself would bring 20 rollouts of
+#   72 under both, against the validation's 15: the validation paths pick well, but no aim is there to pick.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1418,9 +1497,13 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   margin goes: let go on past the point, one run of six (`ppow2free30-s2`) is under both maxima on all
 #   four paths, but under eq. 6's rule its rollouts end by a pass within seconds. So the issue's target is met
 #   only in that sense: by one seed of six, and not under the rule that ends a rollout at a pass. Aiming 3 cm
-#   behind the point (`ppow2trail30`, `ppow2trail30e6`) does not meet it under the rule either: the start's
-#   surge and the corners still cross the point, or, trained under the rule, the margin comes back on top of
-#   the 3 cm; none of those six runs is under both maxima on more than one path.
+#   or 1 cm behind the point (`ppow2trail30`, `ppow2trail30e6`, `ppow2trail10e6`) does not meet it under the
+#   rule either: the start's surge and the corners still cross the point, or, trained under the rule, the
+#   margin comes back on top of the aim; none of those nine runs is under both maxima on more than one path.
+#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 15 of 72 test
+#   rollouts are under both (8 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
+#   the four paths (over in y on −22.5°: 0.063 against 0.056 m); at no aim of 0–5 cm is any policy under
+#   both on all four.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
