@@ -87,7 +87,11 @@ def test_table_is_the_committed_choices():
         assert sorted(every.aim_m.unique()) == list(ra.AIMS_M) and len(every) == 4 * len(ra.AIMS_M)
         per_aim = every.groupby("aim_m").below_paper.sum()
         assert r.best_aim_below_paper == per_aim.max() >= r.test_below_paper
-        assert per_aim[r.best_aim_m] == per_aim.max() and (per_aim[per_aim.index < r.best_aim_m] < per_aim.max()).all()
+        if per_aim.max() == 0:
+            assert math.isnan(r.best_aim_m)
+        else:
+            assert per_aim[r.best_aim_m] == per_aim.max()
+            assert (per_aim[per_aim.index < r.best_aim_m] < per_aim.max()).all()      # the smallest such aim
     # a rollout under both bars reached the end with both maxima within them
     u = val[val.under_bars]
     assert (u.cause == "end").all() and (u.max_err_x_m <= ra.BAR_X_M).all() and (u.max_err_y_m <= ra.BAR_Y_M).all()

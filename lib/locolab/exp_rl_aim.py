@@ -191,8 +191,9 @@ def aim_table(root: Path | None = None) -> pd.DataFrame:
     """One row per policy: the pass rule and aim (m) it trained with, the aim choose_aim took and its validation
     rollouts under both bars (of 10), and of the four test trajectories under eq. 6's rule at that aim: those
     that reach the end, those under both of the paper's maxima, the worst maxima (m); beside them the most
-    test trajectories under both at any one aim of the grid and that aim (choosing on the test: a diagnosis,
-    not a result), and rl-lag's count under both maxima at the trained aim."""
+    test trajectories under both at any one aim of the grid and the smallest aim with that many (NaN where
+    none is under both at any aim; choosing on the test: a diagnosis, not a result), and rl-lag's count under
+    both maxima at the trained aim."""
     a = by_aim(root)
     ch = a[a["chosen"]][["controller", "aim_m", "under_bars"]].rename(
         columns={"aim_m": "chosen_aim_m", "under_bars": "validation_under_bars"})
@@ -203,7 +204,7 @@ def aim_table(root: Path | None = None) -> pd.DataFrame:
     every = load_test(root, chosen_only=False).groupby(["controller", "aim_m"], sort=False)["below_paper"].sum()
     best = every.groupby(level=0, sort=False).agg(["max", "idxmax"])
     t["best_aim_below_paper"] = t["controller"].map(best["max"]).astype(int)
-    t["best_aim_m"] = t["controller"].map(best["idxmax"].str[1])
+    t["best_aim_m"] = t["controller"].map(best["idxmax"].str[1]).where(t["best_aim_below_paper"] > 0)   # NaN: none
     lag = exp_rl_lag.load(root)
     trained = lag.groupby("controller", sort=False)["below_paper"].sum().astype(int).rename("trained_aim_below_paper")
     out = ch.merge(t, on="controller", validate="one_to_one")
