@@ -855,10 +855,10 @@ figures.save(fig, "rl-lag-offsets-free");
 # state's e_x less 3 cm, e_d recomputed: `st.trail_obs`) and charges the reward of that point, while the end
 # of an episode and every error reported keep the reference itself. At test time `rlg.trailing` hands the
 # policy the same view of the paper's state. Since `ppow2free30`'s e_x swings about 3 cm either side of the
-# point, 3 cm is about the least that keeps it behind. Three variants, three seeds each, `ppow2free30`'s
-# settings otherwise: `ppow2trail30` trained without a pass, `ppow2trail30e6` trained under eq. 6's own
-# pass rule (of the reference itself), and `ppow2trail10e6`, the same aiming 1 cm behind. Judged under
-# eq. 6's rule, and let go on past the point:
+# point, 3 cm is about the least that keeps it behind. Three variants, `ppow2free30`'s settings otherwise:
+# `ppow2trail30` trained without a pass, `ppow2trail30e6` trained under eq. 6's own pass rule (of the
+# reference itself), and `ppow2trail10e6`, the same aiming 1 cm behind; three seeds each, five for
+# `ppow2trail30e6`. Judged under eq. 6's rule, and let go on past the point:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -883,10 +883,11 @@ figures.save(fig, "rl-lag-offsets-trail");
 #   on the combined path grow to 0.098–0.114 m, since the mean e_x grows after the corners (0.022 m on the
 #   first piece of `-s0`, 0.046–0.053 m on the last two).
 # * **Under eq. 6's rule in training, the margin comes back on top of the trail.** `ppow2trail30e6` reaches
-#   the end of all 12 rollouts under eq. 6's rule, but with a mean e_x of 0.033–0.084 m: the policy aims
-#   3 cm behind the point and keeps, as every run trained under a pass rule does, a few centimetres more
-#   behind that. One rollout of 12 is under both maxima (`-s2` on 0°, 0.087 / 0.040 m against 0.093 / 0.040 m);
-#   of the other 11, 6 are over in x (0.084–0.123 m) and 5 in y alone (0.044–0.068 m).
+#   the end of all 20 rollouts (five seeds) under eq. 6's rule, but with a mean e_x of 0.021–0.084 m: the
+#   policy aims 3 cm behind the point and keeps, as every run trained under a pass rule does, a few
+#   centimetres more behind that. Two rollouts of 20 are under both maxima (`-s2` on 0°, 0.087 / 0.040 m
+#   against 0.093 / 0.040 m; `-s3` on +22.5°, 0.097 / 0.037 m against 0.099 / 0.052 m); of the other 18, 10
+#   are over in x (0.084–0.123 m) and 8 in y alone (0.044–0.082 m).
 #
 # * **Trained aiming 1 cm behind, the margin comes back all the same.** `ppow2trail10e6` is `ppow2trail30e6`
 #   aiming 1 cm behind the point (the aim that the validation paths of the next subsection chose for
@@ -896,7 +897,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 #   and loses the point on three paths. None of its 12 rollouts is under both maxima.
 #
 # So a fixed aim behind the point trades passes for x error and does not meet the paper's
-# maxima under its rule either: no run of the nine is under both on more than one of the four paths, and
+# maxima under its rule either: no run of the eleven is under both on more than one of the four paths, and
 # trained under the rule a policy keeps its margin behind whatever point it aims at. What a
 # pass-free policy would need is to hold back at the start and at the corners, where it now overshoots.
 
@@ -907,7 +908,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 # look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
 # the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
 # paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
-# them a test trajectory): every one of the 18 policies of `rl-lag` trained on paths that turn runs each
+# them a test trajectory): every one of the 20 policies of `rl-lag` trained on paths that turn runs each
 # of them at aims of 0–5 cm, under eq. 6's rule. The paper's maxima belong to its four test paths, so the
 # bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
 # aim with the most rollouts under both, then the smallest mean of each rollout's worse error over its bar.
@@ -949,11 +950,11 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 
 # %% [markdown]
 # * **Set after training, the aim does better than trained in.** At the aims chosen on the validation
-#   paths, 15 of the 72 test rollouts are under both of the paper's maxima under eq. 6's rule and 48 reach
-#   the end, against 8 and 37 at the aims the same policies trained with (`trained_aim_below_paper`); by
-#   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (4 against 1) and `ppow2trail30` (4 against
-#   3), fewer for `ppow2turns30` (2 against 4). The policies trained at 3 cm under eq. 6's rule are told to
-#   aim closer, 1–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
+#   paths, 16 of the 80 test rollouts are under both of the paper's maxima under eq. 6's rule and 55 reach
+#   the end, against 9 and 45 at the aims the same policies trained with (`trained_aim_below_paper`); by
+#   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (5 against 2) and `ppow2trail30` (4 against
+#   3), fewer for `ppow2turns30` (2 against 4). Four of the five policies trained at 3 cm under eq. 6's rule
+#   are told to aim closer, 1–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
 #   (0.058–0.064 m at its trained 3 cm), closer than `ppow2trail10e6`, trained at 1 cm, keeps to its own
 #   point. A policy trained under the rule learns a margin behind the point it is shown, and moving that
 #   point afterwards moves the robot with it, margin and all. The policies trained without a pass are told
@@ -963,11 +964,13 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 #   (0.069 / 0.036 m against 0.093 / 0.040 m), +22.5° (0.061 / 0.044 against 0.099 / 0.052) and the combined
 #   path (0.059 / 0.052 against 0.079 / 0.056), and over in y on −22.5° (0.073 / 0.063 against 0.076 / 0.056),
 #   every rollout reaching the end under eq. 6's rule: the closest any run of this workbook has come to the
-#   issue's target under the rule that ends a rollout at a pass.
+#   issue's target under the rule that ends a rollout at a pass (before, at most two paths of four). It does
+#   not recur on the two seeds trained to see whether it would: `-s3`, also told 1 cm, is under both on 0°
+#   only, and `-s4` (told 4 cm) on none.
 # * **No aim meets the target.** Judged at every aim of the grid (the diagnosis above: tuning on the test),
 #   no policy is under both maxima on all four test paths; the most is 3, the same policy at the same 1 cm
-#   that the validation paths chose. Choosing each policy's aim on the test itself would bring 20 rollouts of
-#   72 under both, against the validation's 15: the validation paths pick well, but no aim is there to pick.
+#   that the validation paths chose. Choosing each policy's aim on the test itself would bring 22 rollouts of
+#   80 under both, against the validation's 16: the validation paths pick well, but no aim is there to pick.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1499,9 +1502,9 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   only in that sense: by one seed of six, and not under the rule that ends a rollout at a pass. Aiming 3 cm
 #   or 1 cm behind the point (`ppow2trail30`, `ppow2trail30e6`, `ppow2trail10e6`) does not meet it under the
 #   rule either: the start's surge and the corners still cross the point, or, trained under the rule, the
-#   margin comes back on top of the aim; none of those nine runs is under both maxima on more than one path.
-#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 15 of 72 test
-#   rollouts are under both (8 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
+#   margin comes back on top of the aim; none of those eleven runs is under both maxima on more than one path.
+#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 16 of 80 test
+#   rollouts are under both (9 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
 #   the four paths (over in y on −22.5°: 0.063 against 0.056 m); at no aim of 0–5 cm is any policy under
 #   both on all four.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
