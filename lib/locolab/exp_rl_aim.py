@@ -84,10 +84,10 @@ def validate(name: str, act=None, aims=AIMS_M) -> pd.DataFrame:
     from . import rl_analysis
     torch.set_num_threads(1)
     act = policy(name) if act is None else act
-    rows = []
+    rows, specs = [], validation_paths()
     for aim in aims:
         a = aimed(act, aim)
-        for i, spec in enumerate(validation_paths()):
+        for i, spec in enumerate(specs):
             df = rl_analysis.rollout(a, spec)
             cause = rl_analysis.ending(df)
             ex, ey = rl_analysis.max_errors(df)
@@ -197,12 +197,13 @@ def aim_table(root: Path | None = None) -> pd.DataFrame:
     a = by_aim(root)
     ch = a[a["chosen"]][["controller", "aim_m", "under_bars"]].rename(
         columns={"aim_m": "chosen_aim_m", "under_bars": "validation_under_bars"})
-    t = load_test(root).groupby("controller", sort=False).agg(
+    every = load_test(root, chosen_only=False)
+    t = every[every["chosen"]].groupby("controller", sort=False).agg(
         test_reached_end=("cause", lambda c: int((c == "end").sum())), test_below_paper=("below_paper", "sum"),
         worst_err_x_m=("max_err_x_m", "max"), worst_err_y_m=("max_err_y_m", "max")).reset_index()
     t["test_below_paper"] = t["test_below_paper"].astype(int)
-    every = load_test(root, chosen_only=False).groupby(["controller", "aim_m"], sort=False)["below_paper"].sum()
-    best = every.groupby(level=0, sort=False).agg(["max", "idxmax"])
+    per_aim = every.groupby(["controller", "aim_m"], sort=False)["below_paper"].sum()
+    best = per_aim.groupby(level=0, sort=False).agg(["max", "idxmax"])
     t["best_aim_below_paper"] = t["controller"].map(best["max"]).astype(int)
     t["best_aim_m"] = t["controller"].map(best["idxmax"].str[1]).where(t["best_aim_below_paper"] > 0)   # NaN: none
     lag = exp_rl_lag.load(root)
