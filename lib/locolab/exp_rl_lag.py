@@ -37,7 +37,7 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   and reward see the point moved 3 cm back along its piece; exp_rl_lag.trailing reads the test state the same
   way), since ppow2free30 tracks the point so closely that eq. 6's rule ends its test rollouts by a pass, and its
   e_x swings about 3 cm either side of the point;
-- ppow2trail30e6-s0..s2: the same, trained under eq. 6's own pass rule (of the reference itself); and seeds 3-4
+- ppow2trail30e6-s0..s2: the same, trained under eq. 6's own pass rule (of the reference itself); and seeds 3-7
   (MORE_SEEDS), since aimed 1 cm behind after training (exp_rl_aim) -s2 is under the maxima on three paths;
 - ppow2trail10e6-s0..s2: the same aiming 1 cm behind, the aim that validation paths chose for
   ppow2trail30e6-s2 after training (exp_rl_aim): is that aim as good trained in as set afterwards?
@@ -85,7 +85,7 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
             "ppow2trail10e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.01}}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6)
-MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4)}
+MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7)}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
