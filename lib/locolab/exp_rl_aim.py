@@ -78,8 +78,9 @@ def worst_over_bar(max_err_x_m: float, max_err_y_m: float, reached_end: bool) ->
     return min(max(max_err_x_m / BAR_X_M, max_err_y_m / BAR_Y_M), WORST_CAP) if reached_end else WORST_CAP
 
 
-def validate(name: str, act=None, aims=AIMS_M) -> pd.DataFrame:
-    """Policy `name` on every validation path at every aim: VALIDATION_COLUMNS, eq. 6's rule ends a rollout."""
+def validate(name: str, act=None, aims=AIMS_M, start: str = "x") -> pd.DataFrame:
+    """Policy `name` on every validation path at every aim: VALIDATION_COLUMNS, eq. 6's rule ends a rollout;
+    start: SnakeTrackingEnv(start=), the way the robot faces at the start."""
     import torch
     from . import rl_analysis
     torch.set_num_threads(1)
@@ -88,7 +89,7 @@ def validate(name: str, act=None, aims=AIMS_M) -> pd.DataFrame:
     for aim in aims:
         a = aimed(act, aim)
         for i, spec in enumerate(specs):
-            df = rl_analysis.rollout(a, spec)
+            df = rl_analysis.rollout(a, spec, start=start)
             cause = rl_analysis.ending(df)
             ex, ey = rl_analysis.max_errors(df)
             end = cause == "end"
@@ -112,20 +113,26 @@ def tasks(quick: bool) -> list[dict]:
 
 
 def run(task: dict, out) -> dict:
+    return run_policy(task["controller"], out)
+
+
+def run_policy(name: str, out, start: str = "x", quick_trajectory: str = "0") -> dict:
+    """Policy `name`'s task: validation at every aim, the choice, the test at every aim, the robot starting
+    as `start` (SnakeTrackingEnv(start=)) throughout; out.quick: the first two aims, one test trajectory."""
     from .exp_rl_friction import first_and_whole
     from .snake_tracking import TEST_TRAJECTORIES
-    name = task["controller"]
     act = policy(name)
     aims = AIMS_M[:2] if out.quick else AIMS_M
-    val = validate(name, act, aims)
+    val = validate(name, act, aims, start)
     aim = choose_aim(val)
-    trajs = ["0"] if out.quick else list(TEST_TRAJECTORIES)
+    trajs = [quick_trajectory] if out.quick else list(TEST_TRAJECTORIES)
     test = pd.DataFrame([{"controller": name, "aim_m": float(x), "chosen": bool(x == aim), "trajectory": t,
-                          **first_and_whole(aimed(act, x), t, metrics=exp_rl_lag.mean_offset)}
+                          **first_and_whole(aimed(act, x), t, metrics=exp_rl_lag.mean_offset, start=start)}
                          for x in aims for t in trajs])[TEST_COLUMNS]
     meta = {"controller": name, "trained_trail_m": exp_rl_lag.trail_of(name), "aims_m": list(aims),
             "validation_seed": VALIDATION_SEED, "bars_m": [BAR_X_M, BAR_Y_M], "chosen_aim_m": aim,
-            "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions"}
+            "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions",
+            **({"start": start} if start != "x" else {})}
     files = [Path(out.data) / f"{name}-validation.parquet", Path(out.data) / f"{name}-test.parquet"]
     logs.write_table(val, files[0], meta)
     logs.write_table(test, files[1], meta)
@@ -141,14 +148,14 @@ registry.experiment(Experiment(
     notebook="05-rl-tracking"))
 
 
-def _load(kind: str, columns: list, root: Path | None) -> pd.DataFrame:
+def _load(kind: str, columns: list, root: Path | None, experiment: str = NAME) -> pd.DataFrame:
     from .errors import DataMissing
-    d = (paths.REPO if root is None else Path(root)) / "data" / NAME
+    d = (paths.REPO if root is None else Path(root)) / "data" / experiment
     frames = []
     for c in TURN_POLICIES:
         p = d / f"{c}-{kind}.parquet"
         if not p.exists():
-            raise DataMissing(f"{p}: missing; run `python -m locolab regenerate {NAME} --only {c}`")
+            raise DataMissing(f"{p}: missing; run `python -m locolab regenerate {experiment} --only {c}`")
         frames.append(read(p, columns))
     return pd.concat(frames, ignore_index=True)
 
@@ -160,21 +167,22 @@ def read(path: Path, columns: list) -> pd.DataFrame:
     return df
 
 
-def load_validation(root: Path | None = None) -> pd.DataFrame:
-    """Every validation rollout, TURN_POLICIES order."""
-    return _load("validation", VALIDATION_COLUMNS, root)
+def load_validation(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
+    """Every validation rollout, TURN_POLICIES order; experiment: rl-aim, or rl-start (its robot facing along
+    the first piece)."""
+    return _load("validation", VALIDATION_COLUMNS, root, experiment)
 
 
-def load_test(root: Path | None = None, chosen_only: bool = True) -> pd.DataFrame:
+def load_test(root: Path | None = None, chosen_only: bool = True, experiment: str = NAME) -> pd.DataFrame:
     """Every test rollout at its policy's chosen aim (chosen_only=False: at every aim), TURN_POLICIES order."""
-    df = _load("test", TEST_COLUMNS, root)
+    df = _load("test", TEST_COLUMNS, root, experiment)
     return df[df["chosen"]].reset_index(drop=True) if chosen_only else df
 
 
-def by_aim(root: Path | None = None) -> pd.DataFrame:
+def by_aim(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
     """Per policy and aim: validation rollouts under both bars and reaching the end, the mean worst_over_bar,
     and whether choose_aim took that aim."""
-    val = load_validation(root)
+    val = load_validation(root, experiment)
     g = val.groupby(["controller", "aim_m"], sort=False).agg(
         under_bars=("under_bars", "sum"), reached_end=("cause", lambda c: int((c == "end").sum())),
         worst_over_bar=("worst_over_bar", "mean"), paths=("path", "count")).reset_index()
@@ -187,17 +195,17 @@ def by_aim(root: Path | None = None) -> pd.DataFrame:
 @registry.table(NAME, "Beyond the RL paper: rl-lag's policies aimed again after training, the aim chosen on "
                 "validation paths; test trajectories under the paper's maxima at that aim and at the trained one",
                 experiment=NAME)
-def aim_table(root: Path | None = None) -> pd.DataFrame:
+def aim_table(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
     """One row per policy: the pass rule and aim (m) it trained with, the aim choose_aim took and its validation
     rollouts under both bars (of 10), and of the four test trajectories under eq. 6's rule at that aim: those
     that reach the end, those under both of the paper's maxima, the worst maxima (m); beside them the most
     test trajectories under both at any one aim of the grid and the smallest aim with that many (NaN where
     none is under both at any aim; choosing on the test: a diagnosis, not a result), and rl-lag's count under
-    both maxima at the trained aim."""
-    a = by_aim(root)
+    both maxima at the trained aim (experiment rl-start: its own test rollouts at the trained aim)."""
+    a = by_aim(root, experiment)
     ch = a[a["chosen"]][["controller", "aim_m", "under_bars"]].rename(
         columns={"aim_m": "chosen_aim_m", "under_bars": "validation_under_bars"})
-    every = load_test(root, chosen_only=False)
+    every = load_test(root, chosen_only=False, experiment=experiment)
     t = every[every["chosen"]].groupby("controller", sort=False).agg(
         test_reached_end=("cause", lambda c: int((c == "end").sum())), test_below_paper=("below_paper", "sum"),
         worst_err_x_m=("max_err_x_m", "max"), worst_err_y_m=("max_err_y_m", "max")).reset_index()
@@ -206,7 +214,10 @@ def aim_table(root: Path | None = None) -> pd.DataFrame:
     best = per_aim.groupby(level=0, sort=False).agg(["max", "idxmax"])
     t["best_aim_below_paper"] = t["controller"].map(best["max"]).astype(int)
     t["best_aim_m"] = t["controller"].map(best["idxmax"].str[1]).where(t["best_aim_below_paper"] > 0)   # NaN: none
-    lag = exp_rl_lag.load(root)
+    if experiment == NAME:
+        lag = exp_rl_lag.load(root)
+    else:
+        lag = every[every["aim_m"] == every["controller"].map(exp_rl_lag.trail_of)]
     trained = lag.groupby("controller", sort=False)["below_paper"].sum().astype(int).rename("trained_aim_below_paper")
     out = ch.merge(t, on="controller", validate="one_to_one")
     out.insert(1, "train_pass_rule", out["controller"].map(exp_rl_lag.pass_rule_of))
@@ -214,11 +225,11 @@ def aim_table(root: Path | None = None) -> pd.DataFrame:
     return out.merge(trained, left_on="controller", right_index=True, how="left", validate="one_to_one")
 
 
-def plot_by_aim(root: Path | None = None):
+def plot_by_aim(root: Path | None = None, experiment: str = NAME):
     """Validation rollouts under both bars (of 10) against the aim (cm behind the reference), one line per
     policy, one panel per training (by_aim); the chosen aims marked."""
     import matplotlib.pyplot as plt
-    a = by_aim(root)
+    a = by_aim(root, experiment)
     a["variant"] = a["controller"].str.split("-").str[0]
     variants = list(dict.fromkeys(a["variant"]))
     fig, axes = plt.subplots(1, len(variants), figsize=(2.3 * len(variants), 2.8), sharey=True)

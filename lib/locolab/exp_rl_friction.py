@@ -78,7 +78,7 @@ def summarize(df: pd.DataFrame, trajectory: str) -> dict:
 def first_and_whole(act, trajectory: str, metrics=None, **ground) -> dict:
     """`summarize` of `act`'s rollout on a test trajectory under eq. 6, and as whole_* the same let go on past
     the reference point where eq. 6 ended it by a pass (else the same rollout's); `ground`: rollout's
-    friction=, slope=, drive= or effort=; metrics(frame) -> dict: more values of the eq. 6 rollout."""
+    friction=, slope=, drive=, effort= or start=; metrics(frame) -> dict: more values of the eq. 6 rollout."""
     from . import rl_analysis
     from .snake_tracking import TEST_TRAJECTORIES
     spec = TEST_TRAJECTORIES[trajectory]

@@ -52,7 +52,8 @@ def _need(path: Path) -> Path:
 
 def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True,
             friction: tuple[float, float] = (1.0, 1.0), obstacles=None,
-            slope: tuple[float, float] = (0.0, 0.0), drive: str = "eq5", effort: bool = False) -> pd.DataFrame:
+            slope: tuple[float, float] = (0.0, 0.0), drive: str = "eq5", effort: bool = False,
+            start: str = "x") -> pd.DataFrame:
     """Run controller `act(obs) -> action` on trajectory `spec` from reset; one row per control step
     (row 0 = the reset state). Columns eval_columns(n) (EVAL_COLUMNS for the paper's 8 joints); q1..qn in
     the paper's numbering (1 = tail).
@@ -65,11 +66,12 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs.
     effort: eval_columns(effort=True), the commands held over the step that ends on the row (row 0: the
     reset's) and the servos' mechanical power sum |force x joint velocity| (W) at its end. The wave's frequency
-    is act.omega where it has one (rad per control step), else the default."""
+    is act.omega where it has one (rad per control step), else the default. start: SnakeTrackingEnv(start=),
+    "x" facing +x as in training, "path" along the first piece."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
                            n_joints=n, obstacles=obstacles, drive=drive, cpg_obs=getattr(act, "cpg_obs", False),
-                           omega=getattr(act, "omega", sp.OMEGA_RAD_PER_STEP))
+                           omega=getattr(act, "omega", sp.OMEGA_RAD_PER_STEP), start=start)
     env.set_friction(*friction)
     env.set_slope(*slope)
     obs, _ = env.reset(seed=0)

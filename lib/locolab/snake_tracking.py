@@ -35,6 +35,9 @@ With pass_rule = "none" (the same) no pass ends an episode: only losing the poin
 With trail_m = tau > 0 (beyond the paper) the controller aims tau behind the reference, along its piece: the
 state's e_x is e_x - tau and its e_d is recomputed from it (trail_obs), and the reward charges those; the
 episode's end (lost, passed), the info and every reported error keep the reference itself.
+With start = "path" (beyond the paper, evaluation only) the robot starts turned about its centre of mass to
+the first piece's heading instead of facing +x ("x", where every policy trained): the paper does not say
+which way its robot faced at the start of its +/-22.5 deg test trajectories.
 """
 from __future__ import annotations
 
@@ -58,6 +61,7 @@ LEAD_M = 0.05                         # the reference starts this far ahead of t
 LOOKAHEAD_M = 0.3                     # LOS look-ahead distance
 C, B = 1e3, 1e6                       # eq. 6
 FAIL_ERR_M = 0.5
+STARTS = ("x", "path")                # start facing +x, or along the first piece (SnakeTrackingEnv(start=))
 FAIL_REWARD = -100.0
 POST_PARK_M = 100.0                    # obstacle_density: where the posts not in use stand (x and y, m)
 TRAIN_ANGLES_DEG = (-45.0, -30.0, -15.0, 0.0, 15.0, 30.0, 45.0)
@@ -288,7 +292,9 @@ class SnakeTrackingEnv(gym.Env):
     the paper, training only; a fixed `trajectory` overrides it): "straight" (the paper's: one piece at one of
     TRAIN_ANGLES_DEG, TRAIN_LENGTHS_M long) or "turns" (sample_path: 1-3 equal pieces, each at an angle drawn
     from TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner). trail_m (beyond the paper, m): the
-    controller aims this far behind the reference (module docstring, trail_obs); 0 is the paper's."""
+    controller aims this far behind the reference (module docstring, trail_obs); 0 is the paper's. start
+(beyond the paper, evaluation only): "x" faces the robot along +x at every reset, "path" along the first piece
+of the episode's trajectory (module docstring)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -299,13 +305,16 @@ class SnakeTrackingEnv(gym.Env):
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
                  pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight",
-                 trail_m: float = 0.0):
+                 trail_m: float = 0.0, start: str = "x"):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
             raise UsageError(f"SnakeTrackingEnv: pass_rule={pass_rule!r}; expected one of {', '.join(PASS_RULES)}")
         if train_paths not in TRAIN_PATHS:
             raise UsageError(f"SnakeTrackingEnv: train_paths={train_paths!r}; expected one of {', '.join(TRAIN_PATHS)}")
+        if start not in STARTS:
+            raise UsageError(f"SnakeTrackingEnv: start={start!r}; expected one of {', '.join(STARTS)}")
+        self.start = start
         self.drive = drive
         self.pass_rule = pass_rule
         self.train_paths = train_paths
@@ -489,6 +498,8 @@ class SnakeTrackingEnv(gym.Env):
             self.set_slope(float(self.np_random.uniform(-sx, sx)), float(self.np_random.uniform(-sy, sy)))
         mujoco.mj_resetData(self.model, self.data)
         mujoco.mj_forward(self.model, self.data)
+        if self.start == "path":
+            self._turn_body(math.radians(spec[0][0]))
         com = self.com_xy()
         self.path = Polyline(spec, origin=com)
         if self.obstacle_density is not None:
@@ -505,6 +516,18 @@ class SnakeTrackingEnv(gym.Env):
             self._com_hist.append(com)
         err = self.errors(com)
         return self._obs(err), self._info(err)
+
+    def _turn_body(self, yaw: float) -> None:
+        """Turn the robot at rest (facing +x) by yaw (rad) about its centre of mass, in the plane."""
+        q = self.data.qpos
+        cx, cy = self.com_xy()
+        c, s = math.cos(yaw), math.sin(yaw)
+        x, y = q[0] - cx, q[1] - cy
+        q[0], q[1] = cx + c * x - s * y, cy + s * x + c * y
+        turned = np.empty(4)
+        mujoco.mju_mulQuat(turned, np.array([math.cos(yaw / 2.0), 0.0, 0.0, math.sin(yaw / 2.0)]), q[3:7].copy())
+        q[3:7] = turned
+        mujoco.mj_forward(self.model, self.data)
 
     def step(self, action):
         self.params = sp.update(self.params, action, self._low, self._high, self._delta)
