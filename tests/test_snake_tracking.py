@@ -483,3 +483,42 @@ def test_trail_moves_the_point_the_controller_sees_and_keeps_the_end_and_errors_
 def test_bad_trail_is_a_clear_error(bad):
     with pytest.raises(UsageError, match="trail_m"):
         st.SnakeTrackingEnv(trail_m=bad)
+
+
+def test_start_along_the_path_turns_the_robot_at_rest_about_its_centre_of_mass():
+    """start="path": the same body, turned to the first piece's heading about its centre of mass; the path starts
+    where it did, so e_x is the lead and e_y zero either way; a first piece along +x changes nothing."""
+    x, p = (st.SnakeTrackingEnv(trajectory=[(22.5, 2.0)], start=s) for s in ("x", "path"))
+    ox, _ = x.reset(seed=0)
+    op, _ = p.reset(seed=0)
+    assert p.com_xy() == pytest.approx(x.com_xy(), abs=1e-12)
+    assert ox[21] == pytest.approx(0.0, abs=1e-12) and op[21] == pytest.approx(math.radians(22.5), abs=1e-12)
+    assert op[18] == pytest.approx(st.LEAD_M) and ox[18] == pytest.approx(st.LEAD_M)
+    assert op[19] == pytest.approx(0.0, abs=1e-12) and ox[19] == pytest.approx(0.0, abs=1e-12)
+    assert abs(op[20]) < 1e-9 < abs(ox[20])                 # already on the line of sight, or turned off it
+    assert np.array_equal(op[:17], ox[:17]) and np.array_equal(p.data.qpos[7:], x.data.qpos[7:])
+    zero = [st.SnakeTrackingEnv(trajectory=[(0.0, 2.0), (22.5, 1.0)], start=s) for s in ("x", "path")]
+    for e in zero:
+        e.reset(seed=0)
+    assert np.array_equal(zero[0].data.qpos, zero[1].data.qpos)
+
+
+def test_start_along_the_path_makes_a_turned_path_the_straight_one_turned_for_los():
+    """LOS guidance reads no absolute heading: started along it, +22.5 deg is the 0 deg trajectory turned, to
+    rounding — so the turned start is a rigid rotation of the whole run."""
+    from locolab import rl_analysis
+    los = rl_analysis.controller("los")
+    a = rl_analysis.rollout(los, [(22.5, 2.0)], max_steps=120, start="path")
+    b = rl_analysis.rollout(los, [(0.0, 2.0)], max_steps=120)
+    assert len(a) == len(b) == 121
+    for c in ("e_x_m", "e_y_m", "e_theta_rad"):
+        assert np.abs(a[c].to_numpy() - b[c].to_numpy()).max() < 1e-9
+    assert np.abs(a["theta_rad"].to_numpy() - b["theta_rad"].to_numpy() - math.radians(22.5)).max() < 1e-9
+    c = rl_analysis.rollout(los, [(22.5, 2.0)], max_steps=120)
+    assert np.abs(c["e_y_m"].to_numpy() - b["e_y_m"].to_numpy()).max() > 0.01     # facing +x it must turn first
+
+
+@pytest.mark.parametrize("bad", ["y", "", None, 0])
+def test_bad_start_is_a_clear_error(bad):
+    with pytest.raises(UsageError, match="start"):
+        st.SnakeTrackingEnv(start=bad)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from . import exp_rl_aim, paths, registry
@@ -49,3 +50,58 @@ def start_table(root: Path | None = None) -> pd.DataFrame:
     x = exp_rl_aim.aim_table(root)[["controller", "chosen_aim_m", "test_below_paper"]].rename(
         columns={"chosen_aim_m": "facing_x_chosen_aim_m", "test_below_paper": "facing_x_test_below_paper"})
     return t.merge(x, on="controller", how="left", validate="one_to_one")
+
+
+def start_errors(controller: str = "ppow2trail30e6-s2", aim_m: float = 0.01, trajectory: str = "-22.5",
+                 seconds: float = 6.0) -> pd.DataFrame:
+    """The first `seconds` (s) of `controller` aimed aim_m (m) behind the reference on a test trajectory, from
+    each start: columns start, t_s, e_x_m, e_y_m, theta_rad (rollouts run here, eq. 6's rule)."""
+    import torch
+    from . import rl_analysis
+    from .snake_tracking import STARTS, TEST_TRAJECTORIES
+    torch.set_num_threads(1)
+    act = exp_rl_aim.aimed(exp_rl_aim.policy(controller), aim_m)
+    frames = []
+    for s in STARTS:
+        df = rl_analysis.rollout(act, TEST_TRAJECTORIES[trajectory], start=s)
+        df = df[df["t_s"] <= seconds][["t_s", "e_x_m", "e_y_m", "theta_rad"]]
+        frames.append(df.assign(start=s))
+    return pd.concat(frames, ignore_index=True)[["start", "t_s", "e_x_m", "e_y_m", "theta_rad"]]
+
+
+def start_summary(df: pd.DataFrame) -> pd.DataFrame:
+    """Per start of a start_errors frame: the largest |e_x| and |e_y| (m) and the time (s) of the largest |e_y|."""
+    rows = []
+    for s, g in df.groupby("start", sort=False):
+        ey = g["e_y_m"].abs().to_numpy()
+        rows.append({"start": s, "max_abs_e_x_m": float(g["e_x_m"].abs().max()), "max_abs_e_y_m": float(ey.max()),
+                     "t_of_max_e_y_s": float(g["t_s"].to_numpy()[ey.argmax()])})
+    return pd.DataFrame(rows)
+
+
+def plot_start_errors(df: pd.DataFrame, trajectory: str = "-22.5"):
+    """e_x, e_y (m) and the heading (deg) against time (s) from each start (start_errors), with the paper's
+    maxima on `trajectory`."""
+    import matplotlib.pyplot as plt
+    from . import paper
+    from .snake_tracking import TEST_TRAJECTORIES
+    px, py = paper.RL["max_errors_m"][trajectory]
+    fig, axes = plt.subplots(1, 3, figsize=(9.5, 2.6))
+    for s, g in df.groupby("start", sort=False):
+        label = {"x": "facing +x", "path": "facing along the path"}[s]
+        axes[0].plot(g["t_s"], g["e_x_m"], label=label)
+        axes[1].plot(g["t_s"], g["e_y_m"], label=label)
+        axes[2].plot(g["t_s"], np.degrees(g["theta_rad"]), label=label)
+    for ax, lim, name in zip(axes[:2], (px, py), ("e_x (m)", "e_y (m)")):
+        for v in (lim, -lim):
+            ax.axhline(v, color="0.5", lw=0.8, ls="--")
+        ax.set_ylabel(name)
+    axes[2].axhline(TEST_TRAJECTORIES[trajectory][0][0], color="0.5", lw=0.8, ls="--")     # the first piece
+    axes[2].set_ylabel("heading (deg)")
+    for ax in axes:
+        ax.set_xlabel("t (s)")
+    axes[1].legend(fontsize=7)
+    fig.suptitle(f"The start on {trajectory}°: errors and heading (dashed: the paper's maxima; the path's heading)",
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
