@@ -47,17 +47,19 @@ def assert_training_slice(ours: pd.DataFrame, full: pd.DataFrame, eps_ours: pd.D
     assert_close(eps_ours, eps_full)
 
 
-def check_regenerated_rollouts(tmp_path, experiment: str, task: str, data_dir, columns: list) -> None:
-    """Regenerate rollout task `task` of `experiment` into tmp_path and compare data_dir/<task>.parquet: the
-    same bytes on the machine that wrote it, elsewhere the same rollouts to rounding (assert_close)."""
+def check_regenerated_rollouts(tmp_path, experiment: str, task: str, data_dir, columns, kinds: tuple = ("",)) -> None:
+    """Regenerate rollout task `task` of `experiment` into tmp_path and compare data_dir/<task><kind>.parquet for
+    each kind (with its list of columns where `columns` is a tuple of lists, one per kind): the same bytes on
+    the machine that wrote it, elsewhere the same rollouts to rounding (assert_close)."""
     from pathlib import Path
     from locolab import logs, runner
-    committed = need(Path(data_dir) / f"{task}.parquet")
+    per_kind = columns if isinstance(columns, tuple) else (columns,) * len(kinds)
+    committed = [need(Path(data_dir) / f"{task}{k}.parquet") for k in kinds]
     runner.regenerate(experiment, only=[task], root=tmp_path)
-    new = tmp_path / "data" / experiment / f"{task}.parquet"
-    if new.read_bytes() == committed.read_bytes():
-        return
-    assert_close(logs.read_table(new, columns), logs.read_table(committed, columns))
+    for k, old, cols in zip(kinds, committed, per_kind):
+        new = tmp_path / "data" / experiment / f"{task}{k}.parquet"
+        if new.read_bytes() != old.read_bytes():
+            assert_close(logs.read_table(new, cols), logs.read_table(old, cols))
 
 
 def check_trained_slice(tmp_path, task: str, hp: dict, data_dir, seed: int) -> None:

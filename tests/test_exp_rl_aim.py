@@ -4,9 +4,9 @@ import math
 import pandas as pd
 import pytest
 
-from locolab import exp_rl_aim as ra, exp_rl_lag, logs, paper, snake_tracking as st
+from locolab import exp_rl_aim as ra, exp_rl_lag, paper, snake_tracking as st
 from locolab.errors import UsageError
-from _close import assert_close, need
+from _close import assert_close, check_regenerated_rollouts, need
 
 
 def test_validation_paths_come_from_the_training_draws_not_the_test():
@@ -58,14 +58,8 @@ def test_policy_drops_the_trained_aim_and_aimed_sets_another():
 
 def test_regenerated_policy_matches_committed(tmp_path):
     """One policy's whole task (60 validation rollouts, the choice, 4 test rollouts) regenerated."""
-    from locolab import runner
-    task = "ppow2trail30e6-s2"
-    committed = [need(ra.DATA / f"{task}-{k}.parquet") for k in ("validation", "test")]
-    runner.regenerate(ra.NAME, only=[task], root=tmp_path)
-    for k, old, cols in zip(("validation", "test"), committed, (ra.VALIDATION_COLUMNS, ra.TEST_COLUMNS)):
-        new = tmp_path / "data" / ra.NAME / f"{task}-{k}.parquet"
-        if new.read_bytes() != old.read_bytes():
-            assert_close(logs.read_table(new, cols), logs.read_table(old, cols))
+    check_regenerated_rollouts(tmp_path, ra.NAME, "ppow2trail30e6-s2", ra.DATA,
+                               (ra.VALIDATION_COLUMNS, ra.TEST_COLUMNS), kinds=("-validation", "-test"))
 
 
 def test_table_is_the_committed_choices():

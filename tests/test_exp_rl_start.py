@@ -2,20 +2,14 @@
 import pandas as pd
 import pytest
 
-from locolab import exp_rl_aim as ra, exp_rl_lag, exp_rl_start as rs, logs, snake_tracking as st
-from _close import assert_close, need
+from locolab import exp_rl_aim as ra, exp_rl_lag, exp_rl_start as rs, snake_tracking as st
+from _close import assert_close, check_regenerated_rollouts, need
 
 
 def test_regenerated_policy_matches_committed(tmp_path):
     """One policy's whole task (60 validation rollouts, the choice, 24 test rollouts) regenerated."""
-    from locolab import runner
-    task = "ppow2trail30e6-s2"
-    committed = [need(rs.DATA / f"{task}-{k}.parquet") for k in ("validation", "test")]
-    runner.regenerate(rs.NAME, only=[task], root=tmp_path)
-    for k, old, cols in zip(("validation", "test"), committed, (ra.VALIDATION_COLUMNS, ra.TEST_COLUMNS)):
-        new = tmp_path / "data" / rs.NAME / f"{task}-{k}.parquet"
-        if new.read_bytes() != old.read_bytes():
-            assert_close(logs.read_table(new, cols), logs.read_table(old, cols))
+    check_regenerated_rollouts(tmp_path, rs.NAME, "ppow2trail30e6-s2", rs.DATA,
+                               (ra.VALIDATION_COLUMNS, ra.TEST_COLUMNS), kinds=("-validation", "-test"))
 
 
 def _first_angle(spec_text: str) -> float:
