@@ -102,3 +102,13 @@ def quick_regenerate(tmp_path, experiment: str):
         summaries = runner.regenerate(experiment, quick=True, root=tmp_path)
     assert manifest.load() == before                       # a quick run records nothing
     return summaries, runner.outputs_for(experiment, True, tmp_path)
+
+
+def quick_outputs(tmp_path, experiment: str, committed):
+    """`regenerate --quick` of `experiment` into tmp_path, checking that the committed file `committed` is left
+    as it was; returns the quick run's outputs (runner.outputs_for)."""
+    from locolab import runner
+    before = committed.read_bytes()
+    runner.regenerate(experiment, quick=True, root=tmp_path)
+    assert committed.read_bytes() == before
+    return runner.outputs_for(experiment, True, tmp_path)

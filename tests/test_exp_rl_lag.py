@@ -15,7 +15,7 @@ def test_task_list():
                 "ppow2trail10e6")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes
                                         for s in {"ppow2free30": (0, 1, 2, 3, 4, 5),
-                                                  "ppow2trail30e6": (0, 1, 2, 3, 4)}.get(p, (0, 1, 2))]
+                                                  "ppow2trail30e6": tuple(range(8))}.get(p, (0, 1, 2))]
     assert all(t["steps"] == 1_000_000 and t["hp"]["update"] == "numpy" for t in train)
     assert [t["hp"]["env_kwargs"] for t in train] == (
         [{"lag_weight": 10.0}] * 3 + [{"lag_weight": 10.0, "lead_weight": 10.0}] * 3
@@ -33,7 +33,7 @@ def test_task_list():
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "none", "omega": 0.2,
             "train_paths": "turns", "trail_m": 0.03}] * 3
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
-            "train_paths": "turns", "trail_m": 0.03}] * 5
+            "train_paths": "turns", "trail_m": 0.03}] * 8
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
             "train_paths": "turns", "trail_m": 0.01}] * 3)
     assert [rg.trail_of(t) for t in ("ppof-s0", "ppow2free30-s1", "ppow2trail30-s2", "ppow2trail30e6-s0",

@@ -3,7 +3,7 @@ import pandas as pd
 import pytest
 
 from locolab import exp_rl_aim as ra, exp_rl_lag, exp_rl_start as rs, snake_tracking as st
-from _close import assert_close, check_regenerated_rollouts, need
+from _close import assert_close, check_regenerated_rollouts, need, quick_outputs
 
 
 def test_regenerated_policy_matches_committed(tmp_path):
@@ -17,22 +17,20 @@ def _first_angle(spec_text: str) -> float:
 
 
 def test_a_path_that_starts_along_x_gives_rl_aims_rollouts_and_the_others_differ():
-    """Where the first piece lies along +x the start is rl-aim's, and so is every rollout; elsewhere the robot
-    starts turned and the rollouts differ."""
+    """Where the first piece lies along +x (0 deg, the combined path) the start is rl-aim's, and so is every
+    rollout; the validation paths all start off +x, and every one of their rollouts differs."""
     need(rs.DATA / f"{ra.TURN_POLICIES[-1]}-test.parquet")
     keys = ["controller", "aim_m", "path"]
     a, s = ra.load_validation().set_index(keys), ra.load_validation(experiment=rs.NAME).set_index(keys)
     assert list(s.index) == list(a.index) and (s.spec == a.spec).all()
-    along_x = s.spec.map(_first_angle) == 0.0
-    assert 0 < along_x.sum() < len(s)
-    cols = ["steps", "cause", "max_err_x_m", "max_err_y_m"]
-    pd.testing.assert_frame_equal(s.loc[along_x, cols], a.loc[along_x, cols])
-    assert (s.loc[~along_x, "max_err_y_m"] != a.loc[~along_x, "max_err_y_m"]).mean() > 0.9
+    assert (s.spec.map(_first_angle) != 0.0).all()
+    assert (s.max_err_y_m != a.max_err_y_m).all()
     keys = ["controller", "aim_m", "trajectory"]
     ta = ra.load_test(chosen_only=False).set_index(keys)
     ts = ra.load_test(chosen_only=False, experiment=rs.NAME).set_index(keys)
     same = ts.index.get_level_values("trajectory").isin(["0", "combined"])
     assert list(ts.index) == list(ta.index)
+    cols = ["steps", "cause", "max_err_x_m", "max_err_y_m"]
     pd.testing.assert_frame_equal(ts.loc[same, cols], ta.loc[same, cols])
     assert (ts.loc[~same, "max_err_y_m"] != ta.loc[~same, "max_err_y_m"]).all()
 
@@ -55,12 +53,9 @@ def test_table_is_the_committed_choices_beside_rl_aims():
 
 def test_quick_run_is_a_slice_of_the_committed_one(tmp_path):
     """--quick: the first policy at the first two aims and on -22.5 deg only, into the scratch folder."""
-    from locolab import runner
     task = ra.TURN_POLICIES[0]
     committed = need(rs.DATA / f"{task}-test.parquet")
-    before = committed.read_bytes()
-    runner.regenerate(rs.NAME, quick=True, root=tmp_path)
-    out = runner.outputs_for(rs.NAME, True, tmp_path)
+    out = quick_outputs(tmp_path, rs.NAME, committed)
     quick = ra.read(out.data / f"{task}-test.parquet", ra.TEST_COLUMNS)
     assert list(quick.trajectory) == [rs.QUICK_TRAJECTORY] * 2 and list(quick.aim_m) == list(ra.AIMS_M[:2])
     old = ra.read(committed, ra.TEST_COLUMNS)
@@ -69,7 +64,6 @@ def test_quick_run_is_a_slice_of_the_committed_one(tmp_path):
     assert_close(quick[cols], old[cols])
     new_val = ra.read(out.data / f"{task}-validation.parquet", ra.VALIDATION_COLUMNS)
     assert quick.chosen.sum() == 1 and quick[quick.chosen].aim_m.item() == ra.choose_aim(new_val)
-    assert committed.read_bytes() == before
     assert st.TEST_TRAJECTORIES[rs.QUICK_TRAJECTORY][0][0] != 0.0      # a trajectory where the start differs
 
 

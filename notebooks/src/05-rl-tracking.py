@@ -38,6 +38,7 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     runner.regenerate("rl-cpg", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-lag", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-aim", command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-start", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -857,7 +858,7 @@ figures.save(fig, "rl-lag-offsets-free");
 # policy the same view of the paper's state. Since `ppow2free30`'s e_x swings about 3 cm either side of the
 # point, 3 cm is about the least that keeps it behind. Three variants, `ppow2free30`'s settings otherwise:
 # `ppow2trail30` trained without a pass, `ppow2trail30e6` trained under eq. 6's own pass rule (of the
-# reference itself), and `ppow2trail10e6`, the same aiming 1 cm behind; three seeds each, five for
+# reference itself), and `ppow2trail10e6`, the same aiming 1 cm behind; three seeds each, eight for
 # `ppow2trail30e6`. Judged under eq. 6's rule, and let go on past the point:
 
 # %%
@@ -883,11 +884,12 @@ figures.save(fig, "rl-lag-offsets-trail");
 #   on the combined path grow to 0.098–0.114 m, since the mean e_x grows after the corners (0.022 m on the
 #   first piece of `-s0`, 0.046–0.053 m on the last two).
 # * **Under eq. 6's rule in training, the margin comes back on top of the trail.** `ppow2trail30e6` reaches
-#   the end of all 20 rollouts (five seeds) under eq. 6's rule, but with a mean e_x of 0.021–0.084 m: the
-#   policy aims 3 cm behind the point and keeps, as every run trained under a pass rule does, a few
-#   centimetres more behind that. Two rollouts of 20 are under both maxima (`-s2` on 0°, 0.087 / 0.040 m
-#   against 0.093 / 0.040 m; `-s3` on +22.5°, 0.097 / 0.037 m against 0.099 / 0.052 m); of the other 18, 10
-#   are over in x (0.084–0.123 m) and 8 in y alone (0.044–0.082 m).
+#   the end of 31 of its 32 rollouts (eight seeds) under eq. 6's rule, but with a mean e_x of 0.021–0.084 m:
+#   the policy aims 3 cm behind the point and keeps, as every run trained under a pass rule does, a few
+#   centimetres more behind that. Five rollouts of 32 are under both maxima, one path each (`-s2`, `-s6` and
+#   `-s7` on 0°, 0.079–0.087 m in x against 0.093 m; `-s3` and `-s5` on +22.5°, 0.097 and 0.084 m against
+#   0.099 m); of the other 27, 18 are over in x (0.084–0.123 m), 8 in y alone (0.044–0.082 m), and `-s6` on
+#   −22.5° passes the point.
 #
 # * **Trained aiming 1 cm behind, the margin comes back all the same.** `ppow2trail10e6` is `ppow2trail30e6`
 #   aiming 1 cm behind the point (the aim that the validation paths of the next subsection chose for
@@ -897,7 +899,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 #   and loses the point on three paths. None of its 12 rollouts is under both maxima.
 #
 # So a fixed aim behind the point trades passes for x error and does not meet the paper's
-# maxima under its rule either: no run of the eleven is under both on more than one of the four paths, and
+# maxima under its rule either: no run of the fourteen is under both on more than one of the four paths, and
 # trained under the rule a policy keeps its margin behind whatever point it aims at. What a
 # pass-free policy would need is to hold back at the start and at the corners, where it now overshoots.
 
@@ -908,7 +910,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 # look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
 # the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
 # paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
-# them a test trajectory): every one of the 20 policies of `rl-lag` trained on paths that turn runs each
+# them a test trajectory): every one of the 23 policies of `rl-lag` trained on paths that turn runs each
 # of them at aims of 0–5 cm, under eq. 6's rule. The paper's maxima belong to its four test paths, so the
 # bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
 # aim with the most rollouts under both, then the smallest mean of each rollout's worse error over its bar.
@@ -952,11 +954,11 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 
 # %% [markdown]
 # * **Set after training, the aim does better than trained in.** At the aims chosen on the validation
-#   paths, 16 of the 80 test rollouts are under both of the paper's maxima under eq. 6's rule and 55 reach
-#   the end, against 9 and 45 at the aims the same policies trained with (`trained_aim_below_paper`); by
-#   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (5 against 2) and `ppow2trail30` (4 against
-#   3), fewer for `ppow2turns30` (2 against 4). Four of the five policies trained at 3 cm under eq. 6's rule
-#   are told to aim closer, 1–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
+#   paths, 19 of the 92 test rollouts are under both of the paper's maxima under eq. 6's rule and 67 reach
+#   the end, against 12 and 56 at the aims the same policies trained with (`trained_aim_below_paper`); by
+#   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (8 against 5) and `ppow2trail30` (4 against
+#   3), fewer for `ppow2turns30` (2 against 4). Seven of the eight policies trained at 3 cm under eq. 6's rule
+#   are told to aim closer, 0–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
 #   (0.058–0.064 m at its trained 3 cm), closer than `ppow2trail10e6`, trained at 1 cm, keeps to its own
 #   point. A policy trained under the rule learns a margin behind the point it is shown, and moving that
 #   point afterwards moves the robot with it, margin and all. The policies trained without a pass are told
@@ -967,12 +969,75 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 #   path (0.059 / 0.052 against 0.079 / 0.056), and over in y on −22.5° (0.073 / 0.063 against 0.076 / 0.056),
 #   every rollout reaching the end under eq. 6's rule: the closest any run of this workbook has come to the
 #   issue's target under the rule that ends a rollout at a pass (before, at most two paths of four). It does
-#   not recur on the two seeds trained to see whether it would: `-s3`, also told 1 cm, is under both on 0°
-#   only, and `-s4` (told 4 cm) on none.
+#   not recur on the five seeds trained to see whether it would (`-s3` to `-s7`): at their chosen aims they
+#   are under both on 1, 0, 2, 0 and 1 paths, and at any aim of the grid on 2 at most.
 # * **No aim meets the target.** Judged at every aim of the grid (the diagnosis above: tuning on the test),
 #   no policy is under both maxima on all four test paths; the most is 3, the same policy at the same 1 cm
-#   that the validation paths chose. Choosing each policy's aim on the test itself would bring 22 rollouts of
-#   80 under both, against the validation's 16: the validation paths pick well, but no aim is there to pick.
+#   that the validation paths chose. Choosing each policy's aim on the test itself would bring 28 rollouts of
+#   92 under both, against the validation's 19: the validation paths pick well, but no aim is there to pick.
+
+# %% [markdown]
+# ### Which way the robot faces at the start
+# Every policy trained, and every rollout above ran, with the robot at rest facing +x, so on ±22.5° it
+# must first turn onto its path. The best run's one miss, −22.5° in y, is that turn: below, its largest
+# |e_y| comes 1.3 s in, before the heading has come round to the path's. The paper does not say which way
+# its robot faced at the start of its ±22.5° trajectories. Experiment `rl-start` (`locolab.exp_rl_start`)
+# repeats `rl-aim` whole — the validation paths, the choice of aim, the test at every aim — with the robot
+# at rest turned about its centre of mass to face along the first piece of its path
+# (`st.SnakeTrackingEnv(start="path")`). On 0° and the combined path, whose first piece lies along +x,
+# nothing changes (a test checks that those rollouts are `rl-aim`'s); LOS guidance, which reads no absolute
+# heading, then runs ±22.5° as the 0° run turned, to 10⁻⁹ m (another test). The policies trained facing
+# +x only, so this start is new to them: a second reading of a detail the paper leaves open, not a result
+# under the first.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_start as rls
+
+first = rls.start_errors("ppow2trail30e6-s2", 0.01, "-22.5")
+print(rls.start_summary(first).round(3).to_string(index=False))
+fig = rls.plot_start_errors(first, "-22.5")
+figures.save(fig, "rl-start-errors");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+start = rls.start_table()
+print(start.round(3).to_string(index=False))
+print(start.groupby(start["controller"].str.split("-").str[0], sort=False)[
+    ["test_below_paper", "facing_x_test_below_paper", "trained_aim_below_paper", "best_aim_below_paper"]].sum().to_string())
+every_start = rla.load_test(chosen_only=False, experiment=rls.NAME)
+print(every_start.pivot_table(index="controller", columns="aim_m", values="below_paper", aggfunc="sum",
+                              sort=False).astype(int).to_string())
+
+# %%
+# NBVAL_CHECK_OUTPUT
+s2 = every_start[(every_start["controller"] == "ppow2trail30e6-s2") & every_start["aim_m"].isin([0.01, 0.02])]
+print(s2[["controller", "aim_m", "chosen", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m",
+          "below_paper"]].round(3).to_string(index=False))
+
+# %% [markdown]
+# * **The turn at the start is the best run's miss.** `ppow2trail30e6-s2` aimed 1 cm behind, on −22.5°:
+#   facing +x its largest |e_y| is 0.063 m, 1.3 s in: for the first 1.5 s its heading stays within a few
+#   degrees of +x (at first it even turns the other way) and reaches the path's only after about 2.5 s,
+#   while the body runs on off the path (the figure). Facing along the path
+#   it is 0.021 m over the first 6 s (0.037 m over the whole path), and its largest |e_x| is about the same
+#   (0.065 against 0.073 m over the first 6 s). Over the
+#   whole test it is then under both of the paper's maxima on all four paths at that aim (0.069 / 0.036,
+#   0.057 / 0.048, 0.073 / 0.037 and 0.059 / 0.052 m against 0.093 / 0.040, 0.099 / 0.052, 0.076 / 0.056
+#   and 0.079 / 0.056 m) — the only policy at any aim, from either start, that is.
+# * **But the validation paths do not choose that aim.** From the turned start the validation paths tie 1 cm
+#   and 2 cm for `-s2` (7 of 10 rollouts under both bars each), and the smaller mean excess takes 2 cm,
+#   where the test has it under both on two paths (over in x on −22.5°, 0.091 m, and on the combined path,
+#   0.080 m). The procedure of `rl-aim`, run whole from this start, meets the target with no policy.
+# * **From either start, the same count of good runs: few.** At the aims chosen on the validation paths,
+#   25 of the 92 test rollouts are under both maxima facing along the path, against 19 facing +x (16 of
+#   the 23 policies are given another aim); at the best aim per policy chosen on the test itself, 34
+#   against 28. Most of the gain is −22.5° (6 of 23 against 1 at the chosen aims); the combined path,
+#   which starts along +x, stays the hardest: 1 of 23 from either start, 3 of 138 at any aim.
+# * **What the paper's numbers may hold.** Its −22.5° maxima (0.076 / 0.056 m) leave room for a turn at the
+#   start; the paper does not say whether its robot made one. Read either way, our policies reach its
+#   maxima on all four paths only where the aim is picked on the test trajectories themselves.
+
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1504,11 +1569,16 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   only in that sense: by one seed of six, and not under the rule that ends a rollout at a pass. Aiming 3 cm
 #   or 1 cm behind the point (`ppow2trail30`, `ppow2trail30e6`, `ppow2trail10e6`) does not meet it under the
 #   rule either: the start's surge and the corners still cross the point, or, trained under the rule, the
-#   margin comes back on top of the aim; none of those eleven runs is under both maxima on more than one path.
-#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 16 of 80 test
-#   rollouts are under both (9 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
-#   the four paths (over in y on −22.5°: 0.063 against 0.056 m); at no aim of 0–5 cm is any policy under
-#   both on all four.
+#   margin comes back on top of the aim; none of those fourteen runs is under both maxima on more than one path.
+#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 19 of 92 test
+#   rollouts are under both (12 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
+#   the four paths (over in y on −22.5°: 0.063 against 0.056 m, while it turns onto the path); at no aim of
+#   0–5 cm is any policy under both on all four.
+# - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
+#   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
+#   procedure brings 25 of 92 test rollouts under both maxima (19 facing +x), and `ppow2trail30e6-s2` aimed
+#   1 cm behind is under both on all four paths — but the validation paths choose 2 cm for it, where it is
+#   under both on two. The target is reached only where the aim is picked on the test trajectories.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
