@@ -57,7 +57,7 @@ def test_policy_drops_the_trained_aim_and_aimed_sets_another():
 
 
 def test_regenerated_policy_matches_committed(tmp_path):
-    """One policy's whole task (60 validation rollouts, the choice, 4 test rollouts) regenerated."""
+    """One policy's whole task (60 validation rollouts, the choice, 24 test rollouts) regenerated."""
     check_regenerated_rollouts(tmp_path, ra.NAME, "ppow2trail30e6-s2", ra.DATA,
                                (ra.VALIDATION_COLUMNS, ra.TEST_COLUMNS), kinds=("-validation", "-test"))
 

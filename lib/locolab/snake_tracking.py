@@ -61,8 +61,8 @@ LEAD_M = 0.05                         # the reference starts this far ahead of t
 LOOKAHEAD_M = 0.3                     # LOS look-ahead distance
 C, B = 1e3, 1e6                       # eq. 6
 FAIL_ERR_M = 0.5
-STARTS = ("x", "path")                # start facing +x, or along the first piece (SnakeTrackingEnv(start=))
 FAIL_REWARD = -100.0
+STARTS = ("x", "path")                # start facing +x, or along the first piece (SnakeTrackingEnv(start=))
 POST_PARK_M = 100.0                    # obstacle_density: where the posts not in use stand (x and y, m)
 TRAIN_ANGLES_DEG = (-45.0, -30.0, -15.0, 0.0, 15.0, 30.0, 45.0)
 TRAIN_LENGTHS_M = (1.0, 1.25, 1.5, 1.75, 2.0)
@@ -293,8 +293,8 @@ class SnakeTrackingEnv(gym.Env):
     TRAIN_ANGLES_DEG, TRAIN_LENGTHS_M long) or "turns" (sample_path: 1-3 equal pieces, each at an angle drawn
     from TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner). trail_m (beyond the paper, m): the
     controller aims this far behind the reference (module docstring, trail_obs); 0 is the paper's. start
-(beyond the paper, evaluation only): "x" faces the robot along +x at every reset, "path" along the first piece
-of the episode's trajectory (module docstring)."""
+    (beyond the paper, evaluation only): "x" faces the robot along +x at every reset, "path" along the first
+    piece of the episode's trajectory (module docstring)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
