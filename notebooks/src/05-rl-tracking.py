@@ -996,6 +996,8 @@ from locolab import exp_rl_start as rls
 
 first = rls.start_errors("ppow2trail30e6-s2", 0.01, "-22.5")
 print(rls.start_summary(first).round(3).to_string(index=False))
+
+# %%
 fig = rls.plot_start_errors(first, "-22.5")
 figures.save(fig, "rl-start-errors");
 
