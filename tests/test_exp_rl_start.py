@@ -12,10 +12,6 @@ def test_regenerated_policy_matches_committed(tmp_path):
                                (ra.VALIDATION_COLUMNS, ra.TEST_COLUMNS), kinds=("-validation", "-test"))
 
 
-def _first_angle(spec_text: str) -> float:
-    return float(spec_text.split(" / ")[0].split("@")[0])
-
-
 def test_a_path_that_starts_along_x_gives_rl_aims_rollouts_and_the_others_differ():
     """Where the first piece lies along +x (0 deg, the combined path) the start is rl-aim's, and so is every
     rollout; the validation paths all start off +x, and every one of their rollouts differs."""
@@ -23,7 +19,7 @@ def test_a_path_that_starts_along_x_gives_rl_aims_rollouts_and_the_others_differ
     keys = ["controller", "aim_m", "path"]
     a, s = ra.load_validation().set_index(keys), ra.load_validation(experiment=rs.NAME).set_index(keys)
     assert list(s.index) == list(a.index) and (s.spec == a.spec).all()
-    assert (s.spec.map(_first_angle) != 0.0).all()
+    assert all(p[0][0] != 0.0 for p in ra.validation_paths())
     assert (s.max_err_y_m != a.max_err_y_m).all()
     keys = ["controller", "aim_m", "trajectory"]
     ta = ra.load_test(chosen_only=False).set_index(keys)

@@ -46,6 +46,10 @@ TEST_COLUMNS = ["controller", "aim_m", "chosen", "trajectory", "steps", "cause",
                 "whole_max_err_y_m", "whole_below_paper"]
 
 
+CONFIG = {"policies": list(TURN_POLICIES), "aims_m": list(AIMS_M), "validation_seed": VALIDATION_SEED,
+          "straight": N_STRAIGHT, "turns": N_TURNS, "worst_cap": WORST_CAP}     # the experiment's, and rl-start's
+
+
 def validation_paths() -> list[list[tuple[float, float]]]:
     """The validation paths [(angle_deg, length_m), ...]: N_STRAIGHT straight, then N_TURNS that turn, drawn
     from VALIDATION_SEED as training draws its paths (never the test trajectories)."""
@@ -143,9 +147,7 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: rl-lag's policies trained on paths that turn, their aim behind the reference "
     "set again after training, chosen on validation paths, then judged on the test trajectories",
     tasks, run, None,
-    config={"policies": list(TURN_POLICIES), "aims_m": list(AIMS_M), "validation_seed": VALIDATION_SEED,
-            "straight": N_STRAIGHT, "turns": N_TURNS, "worst_cap": WORST_CAP},
-    notebook="05-rl-tracking"))
+    config=CONFIG, notebook="05-rl-tracking"))
 
 
 def _load(kind: str, columns: list, root: Path | None, experiment: str = NAME) -> pd.DataFrame:
@@ -200,8 +202,8 @@ def aim_table(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
     rollouts under both bars (of 10), and of the four test trajectories under eq. 6's rule at that aim: those
     that reach the end, those under both of the paper's maxima, the worst maxima (m); beside them the most
     test trajectories under both at any one aim of the grid and the smallest aim with that many (NaN where
-    none is under both at any aim; choosing on the test: a diagnosis, not a result), and rl-lag's count under
-    both maxima at the trained aim (experiment rl-start: its own test rollouts at the trained aim)."""
+    none is under both at any aim; choosing on the test: a diagnosis, not a result), and the count under both
+    maxima at the aim it trained with (in the grid; for rl-aim these are rl-lag's own test rollouts)."""
     a = by_aim(root, experiment)
     ch = a[a["chosen"]][["controller", "aim_m", "under_bars"]].rename(
         columns={"aim_m": "chosen_aim_m", "under_bars": "validation_under_bars"})
@@ -214,22 +216,19 @@ def aim_table(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
     best = per_aim.groupby(level=0, sort=False).agg(["max", "idxmax"])
     t["best_aim_below_paper"] = t["controller"].map(best["max"]).astype(int)
     t["best_aim_m"] = t["controller"].map(best["idxmax"].str[1]).where(t["best_aim_below_paper"] > 0)   # NaN: none
-    if experiment == NAME:
-        lag = exp_rl_lag.load(root)
-    else:
-        lag = every[every["aim_m"] == every["controller"].map(exp_rl_lag.trail_of)]
-    trained = lag.groupby("controller", sort=False)["below_paper"].sum().astype(int).rename("trained_aim_below_paper")
+    at_trained = every[every["aim_m"] == every["controller"].map(exp_rl_lag.trail_of)]
+    trained = at_trained.groupby("controller", sort=False)["below_paper"].sum().astype(int).rename("trained_aim_below_paper")
     out = ch.merge(t, on="controller", validate="one_to_one")
     out.insert(1, "train_pass_rule", out["controller"].map(exp_rl_lag.pass_rule_of))
     out.insert(2, "trained_trail_m", out["controller"].map(exp_rl_lag.trail_of))
     return out.merge(trained, left_on="controller", right_index=True, how="left", validate="one_to_one")
 
 
-def plot_by_aim(root: Path | None = None, experiment: str = NAME):
+def plot_by_aim(root: Path | None = None):
     """Validation rollouts under both bars (of 10) against the aim (cm behind the reference), one line per
     policy, one panel per training (by_aim); the chosen aims marked."""
     import matplotlib.pyplot as plt
-    a = by_aim(root, experiment)
+    a = by_aim(root)
     a["variant"] = a["controller"].str.split("-").str[0]
     variants = list(dict.fromkeys(a["variant"]))
     fig, axes = plt.subplots(1, len(variants), figsize=(2.3 * len(variants), 2.8), sharey=True)

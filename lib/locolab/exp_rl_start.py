@@ -34,9 +34,7 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: rl-aim's procedure (aim chosen on validation paths, then the test) with the "
     "robot starting turned along the first piece of its path instead of facing +x",
     exp_rl_aim.tasks, run, None,
-    config={"policies": list(exp_rl_aim.TURN_POLICIES), "aims_m": list(exp_rl_aim.AIMS_M),
-            "validation_seed": exp_rl_aim.VALIDATION_SEED, "straight": exp_rl_aim.N_STRAIGHT,
-            "turns": exp_rl_aim.N_TURNS, "worst_cap": exp_rl_aim.WORST_CAP, "start": START},
+    config={**exp_rl_aim.CONFIG, "start": START},
     notebook="05-rl-tracking"))
 
 
