@@ -12,11 +12,13 @@ def test_task_list():
     train = [t for t in full if "algo" in t]
     prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30",
                 "ppow2turns30", "ppow3turns30", "ppow2free30", "ppow2trail30", "ppow2trail30e6",
-                "ppow2trail10e6")
+                "ppow2trail10e6", "ppow2trail30e6x2")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes
                                         for s in {"ppow2free30": (0, 1, 2, 3, 4, 5),
                                                   "ppow2trail30e6": tuple(range(8))}.get(p, (0, 1, 2))]
-    assert all(t["steps"] == 1_000_000 and t["hp"]["update"] == "numpy" for t in train)
+    assert [t["steps"] for t in train] == [2_000_000 if t["id"].startswith("ppow2trail30e6x2-") else 1_000_000
+                                           for t in train]
+    assert all(t["hp"]["update"] == "numpy" for t in train)
     assert [t["hp"]["env_kwargs"] for t in train] == (
         [{"lag_weight": 10.0}] * 3 + [{"lag_weight": 10.0, "lead_weight": 10.0}] * 3
         + [{"lag_weight": 10.0, "lead_weight": 10.0, "cross_weight": 10.0}] * 3
@@ -35,7 +37,9 @@ def test_task_list():
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
             "train_paths": "turns", "trail_m": 0.03}] * 8
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
-            "train_paths": "turns", "trail_m": 0.01}] * 3)
+            "train_paths": "turns", "trail_m": 0.01}] * 3
+        + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
+            "train_paths": "turns", "trail_m": 0.03}] * 3)
     assert [rg.trail_of(t) for t in ("ppof-s0", "ppow2free30-s1", "ppow2trail30-s2", "ppow2trail30e6-s0",
                                          "ppow2trail10e6-s1")] == [0.0, 0.0, 0.03, 0.03, 0.01]
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
@@ -67,6 +71,8 @@ def test_reference_rows_are_the_error_tables():
     t = rg.lag_table()
     assert list(t.controller) == list(dict.fromkeys(df.controller)) and (t.trajectories == 4).all()
     assert (t.reached_end + t.passed + t.lost == 4).all()
+    assert list(t.train_steps) == [rg.steps_of(c) for c in t.controller]
+    assert set(t.train_steps[t.controller.str.startswith("ppow2trail30e6x2-")]) == {2_000_000}
     e = rg.errors()
     assert len(e) == len(df) and e.paper_max_err_x_m.notna().all()
 

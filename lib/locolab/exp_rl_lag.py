@@ -41,6 +41,9 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   (MORE_SEEDS), since aimed 1 cm behind after training (exp_rl_aim) -s2 is under the maxima on three paths;
 - ppow2trail10e6-s0..s2: the same aiming 1 cm behind, the aim that validation paths chose for
   ppow2trail30e6-s2 after training (exp_rl_aim): is that aim as good trained in as set afterwards?
+- ppow2trail30e6x2-s0..s2: ppow2trail30e6 trained twice as long, 2 x 10^6 steps (STEPS; the learning rate
+  falls at the same fraction, 1.5 x 10^6), since its training reward is still rising at 10^6 steps and the
+  seeds that end training with the highest reward (-s2, -s5) track best on the test paths;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -82,7 +85,11 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
             # ... and trained under eq. 6's own pass rule (of the reference itself)
             "ppow2trail30e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03},
             # ... aiming 1 cm behind, where exp_rl_aim's validation paths put ppow2trail30e6-s2's aim
-            "ppow2trail10e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.01}}
+            "ppow2trail10e6": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.01},
+            # ppow2trail30e6 trained for STEPS["ppow2trail30e6x2"]
+            "ppow2trail30e6x2": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03}}
+# training steps of a VARIANTS prefix, where not the paper's 10^6 (the schedule's switch at the same fraction)
+STEPS = {"ppow2trail30e6x2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6)
 MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7)}
@@ -125,6 +132,11 @@ def train_paths_of(controller: str) -> str:
     return _setting(controller, "train_paths", "straight")
 
 
+def steps_of(controller: str) -> int:
+    """The environment steps a trained controller ran: STEPS for its prefix, else the paper's 10^6."""
+    return int(STEPS.get(controller.split("-")[0], 1_000_000))
+
+
 def train_hp(prefix: str) -> dict:
     """The overrides of ppo.yml for a VARIANTS prefix: ppof's numpy update and that variant's weights."""
     return {"update": "numpy", "env_kwargs": dict(VARIANTS[prefix])}
@@ -135,7 +147,7 @@ def tasks(quick: bool) -> list[dict]:
         return [{"id": "ppoex10-s0", "algo": "ppo", "seed": 0, "hp": train_hp("ppoex10"), "steps": QUICK_STEPS}]
     return ([{"id": c, "controller": c} for c in REFERENCE]
             + [{"id": t, "algo": "ppo", "seed": int(t.split("-s")[1]), "hp": train_hp(t.split("-")[0]),
-                "steps": 1_000_000} for t in TRAINED])
+                "steps": steps_of(t)} for t in TRAINED])
 
 
 def run(task: dict, out) -> dict:
@@ -210,9 +222,10 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass; aiming 3 cm "
-    "or 1 cm behind the point); 3 seeds each (6 without a pass); beside the same settings without",
+    "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps); 3 seeds each (6 without a pass); beside "
+    "the same settings without",
     tasks, run, finalize,
-    config={"variants": VARIANTS, "reference": list(REFERENCE), "trained": list(TRAINED),
+    config={"variants": VARIANTS, "steps": STEPS, "reference": list(REFERENCE), "trained": list(TRAINED),
             "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},
     notebook="05-rl-tracking"))
 
@@ -229,7 +242,8 @@ def load(root: Path | None = None) -> pd.DataFrame:
 def lag_table(root: Path | None = None) -> pd.DataFrame:
     """One row per controller, of the four test trajectories: outcome counts and worst errors
     (exp_rl_friction.outcome_counts), the weights and pass rule it was trained with and the mean e_x, e_y (m)
-    over the four (every rollout is judged under eq. 6's rule), its wave frequency, training paths and trail (m)."""
+    over the four (every rollout is judged under eq. 6's rule), its wave frequency, training paths and trail (m),
+    and the environment steps it trained (the reference runs: 10^6, in experiment rl)."""
     from .exp_rl_friction import outcome_counts
     df = load(root)
     g = df.groupby(["controller"], sort=False)
@@ -241,6 +255,7 @@ def lag_table(root: Path | None = None) -> pd.DataFrame:
     e.insert(5, "omega_rad_per_step", e["controller"].map(omega_of))
     e.insert(6, "train_paths", e["controller"].map(train_paths_of))
     e.insert(7, "trail_m", e["controller"].map(trail_of))
+    e.insert(8, "train_steps", e["controller"].map(steps_of))
     return e.merge(t, on="controller", how="left", validate="one_to_one")
 
 
