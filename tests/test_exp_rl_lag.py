@@ -84,6 +84,19 @@ def test_trained_slice_matches_committed_run(tmp_path, task):
     check_trained_slice(tmp_path, task, rg.train_hp(task.split("-")[0]), rg.DATA, seed=int(task.split("-s")[1]))
 
 
+def test_longer_runs_ran_their_steps_under_the_scaled_schedule():
+    """ppow2trail30e6x2: 2 x 10^6 steps, complete, its learning rate falling at 1.5 x 10^6 (the curve's run
+    record and the model's schedule), against 10^6 and 0.75 x 10^6 for ppow2trail30e6."""
+    from locolab import rl_training
+    for name, total in (("ppow2trail30e6x2-s0", 2_000_000), ("ppow2trail30e6-s0", 1_000_000)):
+        run = logs.read_table(need(rg.DATA / f"{name}-run.parquet"))
+        assert logs.read_metadata(rg.DATA / f"{name}-run.parquet")["total_timesteps"] == total
+        assert bool(run.complete.iloc[0]) and total <= int(run.steps.iloc[0]) < total + 2048
+        lr = rl_training.load_model(rg.paths.MODELS / rg.NAME / f"{name}.zip", "ppo").learning_rate
+        step = lambda k: lr(1.0 - k / total)                       # SB3 passes the progress remaining
+        assert step(0.75 * total - 1) == 3e-4 and step(0.75 * total) == 3e-5
+
+
 def test_lag_runs_train_on_another_reward_than_ppof(tmp_path):
     """The same seed and settings but the lag term: the first episodes' returns are lower, their lengths equal."""
     from locolab import rl_training

@@ -73,6 +73,17 @@ def test_lr_schedule_switches_at_three_quarters():
     assert s(1.0) == 3e-4 and s(0.26) == 3e-4 and s(0.25) == 3e-5 and s(0.0) == 3e-5
 
 
+def test_ppo_task_trains_its_own_steps_with_the_schedule_scaled(monkeypatch, tmp_path):
+    """A 10^6-step task keeps ppo.yml's total; any other passes its steps, and train scales the switch."""
+    from types import SimpleNamespace
+    seen = []
+    monkeypatch.setattr(rt, "train", lambda *a, **kw: seen.append(kw["total_timesteps"]) or {})
+    out = SimpleNamespace(data=tmp_path, models=tmp_path, scratch=tmp_path)
+    for steps in (1_000_000, 2_000_000, 4096):
+        rt.train_ppo_task({"id": "x", "seed": 0, "steps": steps, "hp": {}}, out)
+    assert seen == [None, 2_000_000, 4096]
+
+
 def test_hyperparameter_files_hold_the_papers_settings():
     for algo in rt.ALGOS:
         hp = rt.load_hparams(algo)
