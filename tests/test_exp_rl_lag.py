@@ -15,7 +15,8 @@ def test_task_list():
                 "ppow2trail10e6", "ppow2trail30e6x2")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes
                                         for s in {"ppow2free30": (0, 1, 2, 3, 4, 5),
-                                                  "ppow2trail30e6": tuple(range(8))}.get(p, (0, 1, 2))]
+                                                  "ppow2trail30e6": tuple(range(8)),
+                                                  "ppow2trail30e6x2": tuple(range(5))}.get(p, (0, 1, 2))]
     assert [t["steps"] for t in train] == [2_000_000 if t["id"].startswith("ppow2trail30e6x2-") else 1_000_000
                                            for t in train]
     assert all(t["hp"]["update"] == "numpy" for t in train)
@@ -39,7 +40,7 @@ def test_task_list():
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
             "train_paths": "turns", "trail_m": 0.01}] * 3
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
-            "train_paths": "turns", "trail_m": 0.03}] * 3)
+            "train_paths": "turns", "trail_m": 0.03}] * 5)
     assert [rg.trail_of(t) for t in ("ppof-s0", "ppow2free30-s1", "ppow2trail30-s2", "ppow2trail30e6-s0",
                                          "ppow2trail10e6-s1")] == [0.0, 0.0, 0.03, 0.03, 0.01]
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [

@@ -41,7 +41,7 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   (MORE_SEEDS), since aimed 1 cm behind after training (exp_rl_aim) -s2 is under the maxima on three paths;
 - ppow2trail10e6-s0..s2: the same aiming 1 cm behind, the aim that validation paths chose for
   ppow2trail30e6-s2 after training (exp_rl_aim): is that aim as good trained in as set afterwards?
-- ppow2trail30e6x2-s0..s2: ppow2trail30e6 trained twice as long, 2 x 10^6 steps (STEPS; the learning rate
+- ppow2trail30e6x2-s0..s4: ppow2trail30e6 trained twice as long, 2 x 10^6 steps (STEPS; the learning rate
   falls at the same fraction, 1.5 x 10^6), since its training reward is still rising at 10^6 steps and the
   seeds that end training with the highest reward (-s2, -s5) track best on the test paths;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
@@ -91,8 +91,9 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
 # training steps of a VARIANTS prefix, where not the paper's 10^6 (the schedule's switch at the same fraction)
 STEPS = {"ppow2trail30e6x2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
-# run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6)
-MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7)}
+# run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6); five seeds of the
+# longer runs, for a spread beside ppow2trail30e6's eight (ppow2trail30e6x2)
+MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7), "ppow2trail30e6x2": (3, 4)}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
@@ -222,7 +223,8 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass; aiming 3 cm "
-    "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps); 3 seeds each (6 without a pass); beside "
+    "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps); 3 seeds each (6 without a pass, 5 trained "
+    "longer); beside "
     "the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "steps": STEPS, "reference": list(REFERENCE), "trained": list(TRAINED),
