@@ -287,6 +287,22 @@ def plot_training(data_dir: Path = DATA):
     return ra.plot_training_beside(TRAINED, data_dir, "e_x charged", REFERENCE, "eq. 6")
 
 
+def reward_at(runs, steps=(1_000_000, 2_000_000), window: int = 100_000) -> pd.DataFrame:
+    """Per run trained here: its training steps and the mean of its logged mean episodic training reward over
+    the `window` steps up to each of `steps` (NaN where the run stopped before), from its committed curve."""
+    import numpy as np
+    rows = []
+    for run in runs:
+        c = logs.read_table(DATA / f"{run}-curve.parquet")
+        row = {"controller": run, "train_steps": steps_of(run)}
+        for s in steps:
+            sel = c[(c["step"] > s - window) & (c["step"] <= s)]
+            row[f"reward_at_{s:.0e}".replace("+0", "")] = (float(sel["ep_rew_mean"].mean())
+                                                          if s <= int(c["step"].max()) + 2048 else np.nan)
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def plot_offsets(controllers=("ppof-s0", "ppolag10-s0", "ppoexy10-s0", "ppoalong10-s0", "ppoalong30-s0"),
                  trajectory: str = "0", end_on_pass: bool = True):
     """e_x and e_y (m) of each controller's rollout on `trajectory` against time (simulated here,
