@@ -98,6 +98,26 @@ def test_longer_runs_ran_their_steps_under_the_scaled_schedule():
         assert step(0.75 * total - 1) == 3e-4 and step(0.75 * total) == 3e-5
 
 
+def test_longer_run_is_the_shorter_one_until_its_learning_rate_falls():
+    """Same seed and settings: ppow2trail30e6x2-s0 logs ppow2trail30e6-s0's rewards while both learn at 3e-4
+    (to 0.75 x 10^6 steps), and other rewards once the shorter run's rate has fallen."""
+    import numpy as np
+    a = logs.read_table(need(rg.DATA / "ppow2trail30e6-s0-curve.parquet"))
+    b = logs.read_table(need(rg.DATA / "ppow2trail30e6x2-s0-curve.parquet"))
+    n = int((a.step <= 750_000).sum())
+    np.testing.assert_array_equal(a.ep_rew_mean[:n], b.ep_rew_mean[:n])
+    assert not np.array_equal(a.ep_rew_mean[n + 10:], b.ep_rew_mean[n + 10:len(a)])
+
+
+def test_reward_at_averages_the_window_before_each_step_count():
+    r = rg.reward_at(("ppow2trail30e6-s2", "ppow2trail30e6x2-s1"), window=50_000).set_index("controller")
+    c = logs.read_table(need(rg.DATA / "ppow2trail30e6x2-s1-curve.parquet"))
+    assert r.loc["ppow2trail30e6x2-s1", "reward_at_2e6"] == pytest.approx(
+        c.ep_rew_mean[(c.step > 1_950_000) & (c.step <= 2_000_000)].mean())
+    assert r.loc["ppow2trail30e6-s2", "reward_at_2e6"] != r.loc["ppow2trail30e6-s2", "reward_at_2e6"]   # NaN
+    assert list(r.train_steps) == [1_000_000, 2_000_000]
+
+
 def test_lag_runs_train_on_another_reward_than_ppof(tmp_path):
     """The same seed and settings but the lag term: the first episodes' returns are lower, their lengths equal."""
     from locolab import rl_training
