@@ -859,11 +859,12 @@ figures.save(fig, "rl-lag-offsets-free");
 # point, 3 cm is about the least that keeps it behind. Three variants, `ppow2free30`'s settings otherwise:
 # `ppow2trail30` trained without a pass, `ppow2trail30e6` trained under eq. 6's own pass rule (of the
 # reference itself), and `ppow2trail10e6`, the same aiming 1 cm behind; three seeds each, eight for
-# `ppow2trail30e6`. Judged under eq. 6's rule, and let go on past the point:
+# `ppow2trail30e6` (`ppow2trail30e6x2`, the same trained twice as long, has its own subsection below). Judged
+# under eq. 6's rule, and let go on past the point:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-trail = err_lag[err_lag["trail_m"].gt(0)]
+trail = err_lag[err_lag["trail_m"].gt(0) & ~err_lag["controller"].str.startswith("ppow2trail30e6x2-")]
 print(trail[["controller", "train_pass_rule", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m",
              "below_paper", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]].round(3).to_string(index=False))
 print(trail.groupby("controller", sort=False)[["below_paper", "whole_below_paper"]].sum().to_string())
@@ -910,7 +911,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 # look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
 # the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
 # paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
-# them a test trajectory): every one of the 23 policies of `rl-lag` trained on paths that turn runs each
+# them a test trajectory): every one of the 28 policies of `rl-lag` trained on paths that turn runs each
 # of them at aims of 0–5 cm, under eq. 6's rule. The paper's maxima belong to its four test paths, so the
 # bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
 # aim with the most rollouts under both, then the smallest mean of each rollout's worse error over its bar.
@@ -953,11 +954,12 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
                         sort=False).astype(int).to_string())
 
 # %% [markdown]
-# * **Set after training, the aim does better than trained in.** At the aims chosen on the validation
-#   paths, 19 of the 92 test rollouts are under both of the paper's maxima under eq. 6's rule and 67 reach
-#   the end, against 12 and 56 at the aims the same policies trained with (`trained_aim_below_paper`); by
+# * **Set after training, the aim mostly does better than trained in.** At the aims chosen on the validation
+#   paths, 24 of the 112 test rollouts are under both of the paper's maxima under eq. 6's rule and 79 reach
+#   the end, against 20 and 76 at the aims the same policies trained with (`trained_aim_below_paper`); by
 #   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (8 against 5) and `ppow2trail30` (4 against
-#   3), fewer for `ppow2turns30` (2 against 4). Seven of the eight policies trained at 3 cm under eq. 6's rule
+#   3), fewer for `ppow2turns30` (2 against 4) and for `ppow2trail30e6x2`, trained twice as long (5 against 8;
+#   its own subsection below). Seven of the eight policies trained at 3 cm under eq. 6's rule for 10⁶ steps
 #   are told to aim closer, 0–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
 #   (0.058–0.064 m at its trained 3 cm), closer than `ppow2trail10e6`, trained at 1 cm, keeps to its own
 #   point. A policy trained under the rule learns a margin behind the point it is shown, and moving that
@@ -970,11 +972,13 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 #   every rollout reaching the end under eq. 6's rule: the closest any run of this workbook has come to the
 #   issue's target under the rule that ends a rollout at a pass (before, at most two paths of four). It does
 #   not recur on the five seeds trained to see whether it would (`-s3` to `-s7`): at their chosen aims they
-#   are under both on 1, 0, 2, 0 and 1 paths, and at any aim of the grid on 2 at most.
+#   are under both on 1, 0, 2, 0 and 1 paths, and at any aim of the grid on 2 at most; nor on the five trained
+#   twice as long (below), at most 2 at their chosen aims and 3 at any aim.
 # * **No aim meets the target.** Judged at every aim of the grid (the diagnosis above: tuning on the test),
 #   no policy is under both maxima on all four test paths; the most is 3, the same policy at the same 1 cm
-#   that the validation paths chose. Choosing each policy's aim on the test itself would bring 28 rollouts of
-#   92 under both, against the validation's 19: the validation paths pick well, but no aim is there to pick.
+#   that the validation paths chose (and `ppow2trail30e6x2-s2` at 1 cm, not chosen). Choosing each policy's aim
+#   on the test itself would bring 38 rollouts of 112 under both, against the validation's 24: the validation
+#   paths pick fairly well, but no aim is there to pick.
 
 # %% [markdown]
 # ### Which way the robot faces at the start
@@ -1032,13 +1036,64 @@ print(s2[["controller", "aim_m", "chosen", "trajectory", "cause", "max_err_x_m",
 #   where the test has it under both on two paths (over in x on −22.5°, 0.091 m, and on the combined path,
 #   0.080 m). The procedure of `rl-aim`, run whole from this start, meets the target with no policy.
 # * **From either start, the same count of good runs: few.** At the aims chosen on the validation paths,
-#   25 of the 92 test rollouts are under both maxima facing along the path, against 19 facing +x (16 of
-#   the 23 policies are given another aim); at the best aim per policy chosen on the test itself, 34
-#   against 28. Most of the gain is −22.5° (6 of 23 against 1 at the chosen aims); the combined path,
-#   which starts along +x, stays the hardest: 1 of 23 from either start, 3 of 138 at any aim.
+#   34 of the 112 test rollouts are under both maxima facing along the path, against 24 facing +x (21 of
+#   the 28 policies are given another aim); at the best aim per policy chosen on the test itself, 48
+#   against 38. Most of the gain is −22.5° (9 of 28 against 1 at the chosen aims); the combined path,
+#   which starts along +x, stays the hardest: 2 of 28 at the chosen aims facing +x and 1 facing along the
+#   path, and 5 of 168 at any aim from either start.
 # * **What the paper's numbers may hold.** Its −22.5° maxima (0.076 / 0.056 m) leave room for a turn at the
 #   start; the paper does not say whether its robot made one. Read either way, our policies reach its
 #   maxima on all four paths only where the aim is picked on the test trajectories themselves.
+
+# %% [markdown]
+# ### Training twice as long
+# The policies trained at 3 cm under eq. 6's rule had not finished learning at 10⁶ steps: their logged
+# training reward was still rising (the figure), and the two seeds that end training highest,
+# `ppow2trail30e6-s2` and `-s5`, are the two that track best at their chosen aims (3 and 2 test paths of
+# four; no other seed more than 1). `ppow2trail30e6x2` is `ppow2trail30e6` trained for 2 × 10⁶ steps
+# (`rlg.STEPS`), the learning rate falling to 3·10⁻⁵ at the same fraction of the run, 1.5 × 10⁶ steps; five
+# seeds (the last two added, for a spread, after a first look at `-s0` and `-s1` on the test paths). Until
+# 0.75 × 10⁶ steps each is its seed's 10⁶-step run, reward for reward (a test compares the curves). They go
+# through `rl-aim` and `rl-start` as every other policy, so the tables of the last two subsections hold them
+# too. (`ppofl`, far above, trained `ppof` three times as long; these are the policies that came closest.)
+
+# %%
+long_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6x2-s{i}" for i in range(5)))
+fig = ra.plot_run_curves(long_runs, data_dir=rlg.DATA, paper_median=False)
+figures.save(fig, "rl-lag-curves-longer");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+per_run = rlg.reward_at(long_runs).merge(
+    aim[["controller", "chosen_aim_m", "test_below_paper", "trained_aim_below_paper", "best_aim_below_paper"]],
+    on="controller").merge(start[["controller", "chosen_aim_m", "test_below_paper", "trained_aim_below_paper"]],
+                           on="controller", suffixes=("", "_path_start"))
+print(per_run.round(3).to_string(index=False))
+print(per_run.groupby(per_run["controller"].str.split("-").str[0], sort=False).sum(numeric_only=True)[
+    ["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
+     "test_below_paper_path_start"]].to_string())
+x2 = err_lag[err_lag["controller"].str.startswith("ppow2trail30e6x2-")]
+print(x2[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m", "below_paper"]].round(3)
+      .to_string(index=False))
+
+# %% [markdown]
+# * **Longer training brings every seed up to the best seeds at 10⁶ steps.** Over their last 10⁵ steps the
+#   five reach a mean logged reward of −29.1 to −31.8, against −31.8 to −57.1 for the eight seeds trained
+#   10⁶ steps (at 10⁶ steps, still at the higher learning rate, the longer runs are at −42.3 to −68.0).
+# * **At the aim they trained with, they track better.** At 3 cm behind, facing +x, the five reach the end
+#   of all 20 test rollouts and 8 are under both of the paper's maxima (one or two paths per seed: 0° three
+#   times, +22.5° four, and the combined path once, `-s2` at 0.075 / 0.053 m against 0.079 / 0.056 m),
+#   against 5 of 32 for `ppow2trail30e6` (31 reaching the end). The margin behind the aim stays (mean e_x
+#   0.035–0.069 m per rollout). On −22.5° every seed is over in x (0.080–0.109 m against 0.076 m): the turn
+#   onto the path at the start. On the combined path four of five are over in x (0.088–0.149 m).
+# * **Setting the aim afterwards takes it back.** The validation paths tell four of the five to aim closer,
+#   0–1 cm behind, where on the test they cross the point: at the chosen aims 12 of their 20 test rollouts
+#   reach the end and 5 are under both, fewer than the 8 at their trained aim. Facing along the path it is
+#   9 at the chosen aims against 11 at the trained aim.
+# * **Not on all four.** At any aim of the grid, from either start, none of the five is under both maxima on
+#   more than three paths. Twice the training makes the 3 cm policies more alike and better at their own aim,
+#   but brings none of them to the issue's target; what stands in the way is the same as before: the turn at
+#   the start of −22.5° facing +x, and the combined path.
 
 
 # %% [markdown]
@@ -1572,13 +1627,15 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   or 1 cm behind the point (`ppow2trail30`, `ppow2trail30e6`, `ppow2trail10e6`) does not meet it under the
 #   rule either: the start's surge and the corners still cross the point, or, trained under the rule, the
 #   margin comes back on top of the aim; none of those fourteen runs is under both maxima on more than one path.
-#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 19 of 92 test
-#   rollouts are under both (12 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
+#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 24 of 112 test
+#   rollouts are under both (20 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
 #   the four paths (over in y on −22.5°: 0.063 against 0.056 m, while it turns onto the path); at no aim of
-#   0–5 cm is any policy under both on all four.
+#   0–5 cm is any policy under both on all four. Trained twice as long (`ppow2trail30e6x2`, five seeds),
+#   the 3 cm policies reach the end of every test path at their own aim and 8 of 20 rollouts are under both
+#   (5 of 32 after 10⁶ steps), but none on more than three paths at any aim.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
 #   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
-#   procedure brings 25 of 92 test rollouts under both maxima (19 facing +x), and `ppow2trail30e6-s2` aimed
+#   procedure brings 34 of 112 test rollouts under both maxima (24 facing +x), and `ppow2trail30e6-s2` aimed
 #   1 cm behind is under both on all four paths — but the validation paths choose 2 cm for it, where it is
 #   under both on two. The target is reached only where the aim is picked on the test trajectories.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
