@@ -74,7 +74,8 @@ def test_lr_schedule_switches_at_three_quarters():
 
 
 def test_ppo_task_trains_its_own_steps_with_the_schedule_scaled(monkeypatch, tmp_path):
-    """A 10^6-step task keeps ppo.yml's total; any other passes its steps, and train scales the switch."""
+    """A 10^6-step task keeps ppo.yml's total; any other passes its own (train scales the schedule's switch to
+    it: test_exp_rl_lag checks a committed 2 x 10^6-step run's)."""
     from types import SimpleNamespace
     seen = []
     monkeypatch.setattr(rt, "train", lambda *a, **kw: seen.append(kw["total_timesteps"]) or {})

@@ -224,8 +224,7 @@ registry.experiment(Experiment(
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass; aiming 3 cm "
     "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps); 3 seeds each (6 without a pass, 5 trained "
-    "longer); beside "
-    "the same settings without",
+    "longer); beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "steps": STEPS, "reference": list(REFERENCE), "trained": list(TRAINED),
             "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},
@@ -298,7 +297,7 @@ def reward_at(runs, steps=(1_000_000, 2_000_000), window: int = 100_000) -> pd.D
         for s in steps:
             sel = c[(c["step"] > s - window) & (c["step"] <= s)]
             row[f"reward_at_{s:.0e}".replace("+0", "")] = (float(sel["ep_rew_mean"].mean())
-                                                          if s <= int(c["step"].max()) + 2048 else np.nan)
+                                                          if s <= int(c["step"].max()) else np.nan)
         rows.append(row)
     return pd.DataFrame(rows)
 
