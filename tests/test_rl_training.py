@@ -74,15 +74,15 @@ def test_lr_schedule_switches_at_three_quarters():
 
 
 def test_ppo_task_trains_its_own_steps_with_the_schedule_scaled(monkeypatch, tmp_path):
-    """A 10^6-step task keeps ppo.yml's total; any other passes its own (train scales the schedule's switch to
-    it: test_exp_rl_lag checks a committed 2 x 10^6-step run's)."""
+    """Every task passes its own steps (train scales the schedule's switch to them, to ppo.yml's own at 10^6:
+    test_exp_rl_lag checks a committed 2 x 10^6-step run's and a 10^6-step run's)."""
     from types import SimpleNamespace
     seen = []
     monkeypatch.setattr(rt, "train", lambda *a, **kw: seen.append(kw["total_timesteps"]) or {})
     out = SimpleNamespace(data=tmp_path, models=tmp_path, scratch=tmp_path)
     for steps in (1_000_000, 2_000_000, 4096):
         rt.train_ppo_task({"id": "x", "seed": 0, "steps": steps, "hp": {}}, out)
-    assert seen == [None, 2_000_000, 4096]
+    assert seen == [1_000_000, 2_000_000, 4096]
 
 
 def test_hyperparameter_files_hold_the_papers_settings():

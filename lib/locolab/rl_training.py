@@ -420,12 +420,12 @@ def _callback(hp, ckpt: Path, checkpoint_every: int, extra: dict, stop_at: int |
 
 def train_ppo_task(task: dict, out) -> dict:
     """A runner task {"id", "seed", "steps", "hp"} of an experiment that trains PPO beyond experiment rl
-    (rl-joints, rl-obstacles): `train` into its Outputs for task["steps"] (the schedule scaled where not 10^6),
+    (rl-joints, rl-obstacles): `train` into its Outputs for task["steps"] (train scales the schedule to them),
     checkpoints every 50k steps (a quick run's, under 10^6 steps, every 1000); resumed unless LOCOLAB_RL_FRESH=1."""
     import os
     quick = task["steps"] < 1_000_000
     return train("ppo", task["seed"], task_id=task["id"], data_dir=out.data, models_dir=out.models,
-                 scratch=out.scratch, total_timesteps=None if task["steps"] == 1_000_000 else task["steps"],
+                 scratch=out.scratch, total_timesteps=task["steps"],
                  checkpoint_every=1000 if quick else 50_000, hp_overrides=task["hp"],
                  resume=os.environ.get("LOCOLAB_RL_FRESH") != "1")
 
