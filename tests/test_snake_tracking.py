@@ -223,7 +223,7 @@ def test_omega_sets_the_waves_frequency_and_the_default_is_ours():
 
 
 @pytest.mark.parametrize("bad,kw", [(0.0, {}), (-0.1, {}), (1.0, {}), (float("nan"), {}), ("fast", {}), (None, {}),
-                                    (0.2, {"drive": "cpg"}), (0.2, {"speed_obs": True})])
+                                    (0.2, {"drive": "cpg"})])
 def test_bad_omega_is_a_clear_error(bad, kw):
     with pytest.raises(UsageError, match="omega"):
         st.SnakeTrackingEnv(omega=bad, **kw)
@@ -362,6 +362,22 @@ def test_speed_obs_adds_the_mean_velocity_over_one_wave_period():
         d = (np.array(com[k]) - np.array(com[k0])) / ((k - k0) * env.dt)
         np.testing.assert_allclose(o[23:], [c * d[0] + s * d[1], -s * d[0] + c * d[1]], atol=1e-6)
     assert 0.05 < o[23] < 0.15 and abs(o[24]) < 0.03      # LOS moves along the piece at about 0.1 m/s
+
+
+def test_speed_obs_window_is_one_period_of_the_envs_own_wave():
+    """With omega = 0.2 (a 2 s period) speed_obs averages over 31 control steps, not our wave's 63: at step 45
+    its v_x is the centre of mass's displacement over the last 31 steps."""
+    assert st.speed_window_steps(sp.OMEGA_RAD_PER_STEP) == st.SPEED_WINDOW_STEPS == 63
+    env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], speed_obs=True, omega=0.2)
+    assert env.speed_window == st.speed_window_steps(0.2) == 31
+    env.reset(seed=0)
+    com = [env.com_xy()]
+    for _ in range(45):
+        o = env.step(np.ones(17))[0]
+        com.append(env.com_xy())
+    v31 = (com[45][0] - com[14][0]) / (31 * env.dt)
+    v45 = (com[45][0] - com[0][0]) / (45 * env.dt)
+    assert o[23] == pytest.approx(v31, abs=1e-6) and abs(v31 - v45) > 1e-4
 
 
 def test_speed_obs_state_round_trip_is_exact():

@@ -18,8 +18,9 @@ State (23): [alpha_1..8, beta_1..8, gamma, e_d, e_x, e_y, e_theta, theta, varthe
 With n_joints = n (beyond the paper; locolab.planar_snake) the state has 2n + 7 values and the action
 2n + 1, in the same order; n = 8 is the paper's robot.
 With speed_obs (beyond the paper) two more, 25 in all: [..., v_x, v_y], the centre of mass's mean velocity
-(m/s) over the last SPEED_WINDOW_STEPS control steps (one serpenoid wave period, so the undulation
-averages out; fewer right after a reset, 0 at it), in the frame of the piece holding the reference point.
+(m/s) over the last speed_window_steps(omega) control steps (one period of the serpenoid wave, so the
+undulation averages out: SPEED_WINDOW_STEPS for ours; fewer right after a reset, 0 at it), in the frame of
+the piece holding the reference point.
 Action (17): [d_alpha_1..8, d_beta_1..8, d_gamma] in [-1, 1], scaled by serpenoid.DELTA_MAX and added.
 Reward (eq. 6, C = 1e3, B = 1e6): -100 and the episode terminates when e_d >= 0.5 m or the reference
 is passed (e_x < 0 and e_y < 0); otherwise -((e_d C)^2 / B + 0.2 (e_theta C)^2 / B). The episode is
@@ -91,6 +92,12 @@ def n_joints_of(action_dim: int) -> int:
     """The number of joints whose action has `action_dim` values (2n + 1)."""
     return (int(action_dim) - 1) // 2
 SPEED_WINDOW_STEPS = int(round(2 * math.pi / sp.OMEGA_RAD_PER_STEP))   # 63 steps = 4.03 s
+
+
+def speed_window_steps(omega: float) -> int:
+    """speed_obs's window (control steps): one period of a wave of omega rad per control step."""
+    return int(round(2 * math.pi / omega))
+
 SPEED_LIMIT_M_S = 1.0                 # observation bound on v_x, v_y
 TEST_TRAJECTORIES = {
     "0": [(0.0, 2.0)],
@@ -319,9 +326,10 @@ class SnakeTrackingEnv(gym.Env):
         self.pass_rule = pass_rule
         self.train_paths = train_paths
         self.omega = check_omega(omega)
-        if self.omega != sp.OMEGA_RAD_PER_STEP and (drive != "eq5" or speed_obs):
-            raise UsageError(f"SnakeTrackingEnv: omega={omega!r} needs drive='eq5' and no speed_obs (the CPG and "
-                             "the speed window are set for the default wave)")
+        if self.omega != sp.OMEGA_RAD_PER_STEP and drive != "eq5":
+            raise UsageError(f"SnakeTrackingEnv: omega={omega!r} needs drive='eq5' (the CPG is set for the "
+                             "default wave)")
+        self.speed_window = speed_window_steps(self.omega)
         self.lag_weight = check_weight("lag_weight", lag_weight)
         self.lead_weight = check_weight("lead_weight", lead_weight)
         self.cross_weight = check_weight("cross_weight", cross_weight)
@@ -395,7 +403,7 @@ class SnakeTrackingEnv(gym.Env):
         self.k = 0
         self.cpg = cpg_mod.SerpenoidCPG(n, self.dt) if drive == "cpg" else None
         self.path = Polyline(self.fixed or [(0.0, 1.0)])
-        self._com_hist = deque(maxlen=SPEED_WINDOW_STEPS + 1)   # speed_obs: the last positions, (x, y) m
+        self._com_hist = deque(maxlen=self.speed_window + 1)   # speed_obs: the last positions, (x, y) m
         self._renderer = None
 
     # -- geometry -------------------------------------------------------------------------------
@@ -619,7 +627,7 @@ class SnakeTrackingEnv(gym.Env):
         self.path = Polyline(state["pieces"], origin=state["origin"])
         self.np_random.bit_generator.state = state["rng"]
         self.set_friction(*state.get("friction", (1.0, 1.0)))
-        self._com_hist = deque((tuple(p) for p in state.get("com_hist", [])), maxlen=SPEED_WINDOW_STEPS + 1)
+        self._com_hist = deque((tuple(p) for p in state.get("com_hist", [])), maxlen=self.speed_window + 1)
         if "posts" in state:
             self.set_posts(state["posts"])
         self.set_slope(*state.get("slope", (0.0, 0.0)))
