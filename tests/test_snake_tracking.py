@@ -538,3 +538,26 @@ def test_start_along_the_path_makes_a_turned_path_the_straight_one_turned_for_lo
 def test_bad_start_is_a_clear_error(bad):
     with pytest.raises(UsageError, match="start"):
         st.SnakeTrackingEnv(start=bad)
+
+
+def test_start_turn_draws_the_start_heading_from_its_range_about_the_centre_of_mass():
+    """start_turn_deg = 45: each reset turns the robot at rest by one draw of U(-45, 45) deg about its centre of
+    mass (the heading theta at reset is the draw); 0 is the default environment to the bit."""
+    plain, zero = st.SnakeTrackingEnv(), st.SnakeTrackingEnv(start_turn_deg=0.0)
+    assert np.array_equal(plain.reset(seed=5)[0], zero.reset(seed=5)[0])
+    turned = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], start_turn_deg=45.0)
+    headings = []
+    for seed in range(40):
+        o, _ = turned.reset(seed=seed)
+        plain.reset(seed=seed, options={"trajectory": [(0.0, 2.0)]})
+        assert turned.com_xy() == pytest.approx(plain.com_xy(), abs=1e-12)
+        rng = np.random.default_rng(seed)     # the draw: gymnasium seeds np_random as default_rng(seed)
+        assert o[21] == pytest.approx(math.radians(rng.uniform(-45.0, 45.0)), abs=1e-9)
+        headings.append(math.degrees(o[21]))
+    assert max(headings) > 30.0 and min(headings) < -30.0 and max(map(abs, headings)) <= 45.0
+
+
+@pytest.mark.parametrize("bad", [-1.0, 91.0, float("nan"), "wide", True])
+def test_bad_start_turn_is_a_clear_error(bad):
+    with pytest.raises(UsageError, match="start_turn_deg"):
+        st.SnakeTrackingEnv(start_turn_deg=bad)

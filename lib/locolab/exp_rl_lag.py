@@ -48,6 +48,10 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   (SnakeTrackingEnv(speed_obs=True): v_x, v_y over one period of its wave, 31 steps), since these policies'
   e_x swings a few cm about the aim and the paper's state gives e_x but not how fast it changes (v_x is
   the reference's speed less de_x/dt); a fourth seed so that both workers stay busy;
+- ppow2trail30e6h-s0..s3: ppow2trail30e6 started at a random heading (SnakeTrackingEnv(start_turn_deg=45):
+  facing +x turned by U(-45, 45) deg at every reset), since facing +x every variant above is over the paper's
+  x maximum on -22.5 deg, during the turn onto the path at the start, and has only ever started facing along
+  +x, so that its first turn was always through one of the seven training angles;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -94,15 +98,18 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
             "ppow2trail30e6x2": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03},
             # ppow2trail30e6 reading the body's velocity too (SnakeTrackingEnv(speed_obs=True))
             "ppow2trail30e6v": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03,
-                                "speed_obs": True}}
+                                "speed_obs": True},
+            # ppow2trail30e6 started at a random heading (SnakeTrackingEnv(start_turn_deg=45))
+            "ppow2trail30e6h": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03,
+                                "start_turn_deg": 45.0}}
 # training steps of a VARIANTS prefix, where not the paper's 10^6 (the schedule's switch at the same fraction)
 STEPS = {"ppow2trail30e6x2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6); five seeds of the
 # longer runs, for a spread beside ppow2trail30e6's eight (ppow2trail30e6x2); a fourth, so that two workers
-# train two at a time (ppow2trail30e6v)
+# train two at a time (ppow2trail30e6v, ppow2trail30e6h)
 MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7), "ppow2trail30e6x2": (3, 4),
-              "ppow2trail30e6v": (3,)}
+              "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,)}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",

@@ -39,6 +39,9 @@ episode's end (lost, passed), the info and every reported error keep the referen
 With start = "path" (beyond the paper, evaluation only) the robot starts turned about its centre of mass to
 the first piece's heading instead of facing +x ("x", where every policy trained): the paper does not say
 which way its robot faced at the start of its +/-22.5 deg test trajectories.
+With start_turn_deg = t > 0 (beyond the paper, training only) the robot is also turned at every reset by a yaw
+drawn uniformly from [-t, t] deg (start_yaw): facing +x, it starts at any heading in that range instead of only
+along +x, so that the heading it has to turn through onto a path is not only one of the training angles.
 """
 from __future__ import annotations
 
@@ -76,6 +79,7 @@ PASS_RULES = ("eq6", "along", "none")  # when the reference counts as passed: eq
 TRAIN_PATHS = ("straight", "turns")    # the training paths: the paper's straight lines, or polylines of its angles
 TURN_PIECES = (1, 2, 3)               # train_paths="turns": pieces per path, drawn uniformly
 TRAIL_LIMIT_M = 0.2                   # trail_m: at most this far behind the reference
+START_TURN_LIMIT_DEG = 90.0           # start_turn_deg: at most this far either way
 DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
 
 
@@ -215,6 +219,15 @@ def sample_path(rng: np.random.Generator, kind: str = "straight") -> list[tuple[
     return [(TRAIN_ANGLES_DEG[int(rng.integers(len(TRAIN_ANGLES_DEG)))], l / n) for _ in range(n)]
 
 
+def check_start_turn(start_turn_deg) -> float:
+    """start_turn_deg (deg): a finite angle in [0, START_TURN_LIMIT_DEG], else a UsageError naming it."""
+    f = _to_float(start_turn_deg)
+    if not (math.isfinite(f) and 0.0 <= f <= START_TURN_LIMIT_DEG) or isinstance(start_turn_deg, bool):
+        raise UsageError(f"SnakeTrackingEnv: start_turn_deg={start_turn_deg!r}: expected an angle (deg) in "
+                         f"[0, {START_TURN_LIMIT_DEG:g}]")
+    return f
+
+
 def check_trail(trail_m) -> float:
     """trail_m (m): a finite distance in [0, TRAIL_LIMIT_M], else a UsageError naming it."""
     f = _to_float(trail_m)
@@ -301,7 +314,8 @@ class SnakeTrackingEnv(gym.Env):
     from TRAIN_ANGLES_DEG, so that a path turns by up to 90 deg at each corner). trail_m (beyond the paper, m): the
     controller aims this far behind the reference (module docstring, trail_obs); 0 is the paper's. start
     (beyond the paper, evaluation only): "x" faces the robot along +x at every reset, "path" along the first
-    piece of the episode's trajectory (module docstring)."""
+    piece of the episode's trajectory (module docstring). start_turn_deg (beyond the paper, training only, deg):
+    the start is also turned by a yaw drawn uniformly from [-start_turn_deg, start_turn_deg]; 0 is the paper's."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": int(round(1.0 / (FRAME_SKIP * 0.004)))}
 
@@ -312,7 +326,7 @@ class SnakeTrackingEnv(gym.Env):
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
                  pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight",
-                 trail_m: float = 0.0, start: str = "x"):
+                 trail_m: float = 0.0, start: str = "x", start_turn_deg: float = 0.0):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
@@ -322,6 +336,7 @@ class SnakeTrackingEnv(gym.Env):
         if start not in STARTS:
             raise UsageError(f"SnakeTrackingEnv: start={start!r}; expected one of {', '.join(STARTS)}")
         self.start = start
+        self.start_turn_deg = check_start_turn(start_turn_deg)
         self.drive = drive
         self.pass_rule = pass_rule
         self.train_paths = train_paths
@@ -506,8 +521,8 @@ class SnakeTrackingEnv(gym.Env):
             self.set_slope(float(self.np_random.uniform(-sx, sx)), float(self.np_random.uniform(-sy, sy)))
         mujoco.mj_resetData(self.model, self.data)
         mujoco.mj_forward(self.model, self.data)
-        if self.start == "path":
-            self._turn_body(math.radians(spec[0][0]))
+        if self.start == "path" or self.start_turn_deg:
+            self._turn_body(self.start_yaw(spec))
         com = self.com_xy()
         self.path = Polyline(spec, origin=com)
         if self.obstacle_density is not None:
@@ -524,6 +539,14 @@ class SnakeTrackingEnv(gym.Env):
             self._com_hist.append(com)
         err = self.errors(com)
         return self._obs(err), self._info(err)
+
+    def start_yaw(self, spec) -> float:
+        """The yaw (rad) the robot is turned by at a reset onto path `spec`: the first piece's angle for
+        start="path", else 0; plus, with start_turn_deg, one draw from U(-start_turn_deg, start_turn_deg)."""
+        yaw = math.radians(spec[0][0]) if self.start == "path" else 0.0
+        if self.start_turn_deg:
+            yaw += math.radians(float(self.np_random.uniform(-self.start_turn_deg, self.start_turn_deg)))
+        return yaw
 
     def _turn_body(self, yaw: float) -> None:
         """Turn the robot at rest (facing +x) by yaw (rad) about its centre of mass, in the plane."""
