@@ -228,3 +228,23 @@ def test_trailing_controller_reads_the_state_as_its_training_did():
     c = rg.controller("ppow2trail30-s0")
     assert isinstance(c, rg.trailing) and c.trail_m == 0.03 and c.omega == 0.2
     assert not isinstance(rg.controller("ppow2free30-s0"), rg.trailing)
+
+
+def test_velocity_policy_reads_the_velocity_over_one_period_of_its_own_wave(monkeypatch):
+    """ppow2trail30e6v-s1 reads 25 values, its wave's 31-step speed window among them (omega 0.2): its committed
+    0 deg evaluation is what a fresh rollout gives, and a 63-step window (our wave's) would not give it."""
+    import numpy as np
+    from locolab import exp_rl_friction
+    need(rg.paths.MODELS / rg.NAME / "ppow2trail30e6v-s1.zip")
+    c = rg.controller("ppow2trail30e6v-s1")
+    assert c.speed_obs and c.omega == 0.2 and c.trail_m == 0.03
+    assert st.SnakeTrackingEnv(speed_obs=True, omega=c.omega).speed_window == 31
+    ref = rg.load().query("controller == 'ppow2trail30e6v-s1' and trajectory == '0'").iloc[0]
+    got = exp_rl_friction.first_and_whole(c, "0")
+    assert (got["steps"], got["cause"]) == (ref.steps, ref.cause)
+    assert got["max_err_x_m"] == pytest.approx(ref.max_err_x_m, abs=1e-6)
+    assert got["max_err_y_m"] == pytest.approx(ref.max_err_y_m, abs=1e-6)
+    own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)      # the same run ...
+    monkeypatch.setattr(st, "speed_window_steps", lambda omega: st.SPEED_WINDOW_STEPS)   # ... our wave's window
+    other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)
+    assert np.abs(own[["x_m", "y_m"]].to_numpy() - other[["x_m", "y_m"]].to_numpy()).max() > 1e-3

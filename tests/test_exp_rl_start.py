@@ -77,3 +77,17 @@ def test_start_errors_are_the_committed_rollouts_of_both_experiments():
         g = df[df.start == start]
         assert summary.loc[start, "t_of_max_e_y_s"] in set(g.t_s) and g.t_s.is_monotonic_increasing
     assert list(summary.index) == list(st.STARTS)
+
+
+def test_runs_table_puts_each_runs_reward_beside_its_counts_from_both_starts():
+    need(rs.DATA / f"{ra.TURN_POLICIES[-1]}-test.parquet")
+    runs = ("ppow2trail30e6-s2", "ppow2trail30e6x2-s1", "ppow2trail30e6h-s0")
+    t = rs.runs_table(runs).set_index("controller")
+    assert list(t.index) == list(runs)
+    x, p = ra.aim_table().set_index("controller"), rs.start_table().set_index("controller")
+    r = exp_rl_lag.reward_at(runs).set_index("controller")
+    for c in runs:
+        assert t.loc[c, "reward_at_1e6"] == r.loc[c, "reward_at_1e6"]
+        for col in ("chosen_aim_m", "test_below_paper", "trained_aim_below_paper", "best_aim_below_paper"):
+            assert t.loc[c, col] == x.loc[c, col] and t.loc[c, f"{col}_path_start"] == p.loc[c, col]
+    assert pd.isna(t.loc["ppow2trail30e6-s2", "reward_at_2e6"]) and t.loc["ppow2trail30e6x2-s1", "reward_at_2e6"] < 0

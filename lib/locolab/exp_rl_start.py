@@ -50,6 +50,19 @@ def start_table(root: Path | None = None) -> pd.DataFrame:
     return t.merge(x, on="controller", how="left", validate="one_to_one")
 
 
+def runs_table(runs, root: Path | None = None) -> pd.DataFrame:
+    """Per rl-lag run of `runs`: its mean logged training reward over the 10^5 steps up to 10^6 and up to
+    2 x 10^6 (exp_rl_lag.reward_at), and of the four test trajectories those under both of the paper's maxima,
+    at the aim chosen on the validation paths, at the aim it trained with and (choosing on the test) at the
+    best aim: facing +x (rl-aim), then facing along the path (rl-start, the columns *_path_start)."""
+    from . import exp_rl_lag
+    counts = ["chosen_aim_m", "test_below_paper", "trained_aim_below_paper", "best_aim_below_paper"]
+    return (exp_rl_lag.reward_at(runs)
+            .merge(exp_rl_aim.aim_table(root)[["controller", *counts]], on="controller", validate="one_to_one")
+            .merge(start_table(root)[["controller", *counts]], on="controller", suffixes=("", "_path_start"),
+                   validate="one_to_one"))
+
+
 def start_errors(controller: str = "ppow2trail30e6-s2", aim_m: float = 0.01, trajectory: str = "-22.5",
                  seconds: float = 6.0) -> pd.DataFrame:
     """The first `seconds` (s) of `controller` aimed aim_m (m) behind the reference on a test trajectory, from
