@@ -859,12 +859,13 @@ figures.save(fig, "rl-lag-offsets-free");
 # point, 3 cm is about the least that keeps it behind. Three variants, `ppow2free30`'s settings otherwise:
 # `ppow2trail30` trained without a pass, `ppow2trail30e6` trained under eq. 6's own pass rule (of the
 # reference itself), and `ppow2trail10e6`, the same aiming 1 cm behind; three seeds each, eight for
-# `ppow2trail30e6` (`ppow2trail30e6x2`, the same trained twice as long, has its own subsection below). Judged
+# `ppow2trail30e6` (`ppow2trail30e6x2`, `-v` and `-h`, the same trained longer, with the body's velocity in the
+# state and from random headings, have their own subsections below). Judged
 # under eq. 6's rule, and let go on past the point:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-trail = err_lag[err_lag["trail_m"].gt(0) & ~err_lag["controller"].str.startswith("ppow2trail30e6x2-")]
+trail = err_lag[err_lag["controller"].str.split("-").str[0].isin(["ppow2trail30", "ppow2trail30e6", "ppow2trail10e6"])]
 print(trail[["controller", "train_pass_rule", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m",
              "below_paper", "whole_max_err_x_m", "whole_max_err_y_m", "whole_below_paper"]].round(3).to_string(index=False))
 print(trail.groupby("controller", sort=False)[["below_paper", "whole_below_paper"]].sum().to_string())
@@ -911,7 +912,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 # look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
 # the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
 # paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
-# them a test trajectory): every one of the 28 policies of `rl-lag` trained on paths that turn runs each
+# them a test trajectory): every one of the 36 policies of `rl-lag` trained on paths that turn runs each
 # of them at aims of 0–5 cm, under eq. 6's rule. The paper's maxima belong to its four test paths, so the
 # bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
 # aim with the most rollouts under both, then the smallest mean of each rollout's worse error over its bar.
@@ -955,11 +956,12 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 
 # %% [markdown]
 # * **Set after training, the aim mostly does better than trained in.** At the aims chosen on the validation
-#   paths, 24 of the 112 test rollouts are under both of the paper's maxima under eq. 6's rule and 79 reach
-#   the end, against 20 and 76 at the aims the same policies trained with (`trained_aim_below_paper`); by
-#   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (8 against 5) and `ppow2trail30` (4 against
-#   3), fewer for `ppow2turns30` (2 against 4) and for `ppow2trail30e6x2`, trained twice as long (5 against 8;
-#   its own subsection below). Seven of the eight policies trained at 3 cm under eq. 6's rule for 10⁶ steps
+#   paths, 29 of the 144 test rollouts are under both of the paper's maxima under eq. 6's rule and 101 reach
+#   the end, against 22 and 100 at the aims the same policies trained with (`trained_aim_below_paper`); by
+#   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (8 against 5), `ppow2trail30` (4 against
+#   3) and `ppow2trail30e6h`, trained from random headings (5 against 2), fewer for `ppow2turns30` (2 against
+#   4) and for `ppow2trail30e6x2`, trained twice as long (5 against 8), none either way for
+#   `ppow2trail30e6v`, which reads its velocity (each of the last three has its own subsection below). Seven of the eight policies trained at 3 cm under eq. 6's rule for 10⁶ steps
 #   are told to aim closer, 0–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
 #   (0.058–0.064 m at its trained 3 cm), closer than `ppow2trail10e6`, trained at 1 cm, keeps to its own
 #   point. A policy trained under the rule learns a margin behind the point it is shown, and moving that
@@ -973,11 +975,12 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 #   issue's target under the rule that ends a rollout at a pass (before, at most two paths of four). It does
 #   not recur on the five seeds trained to see whether it would (`-s3` to `-s7`): at their chosen aims they
 #   are under both on 1, 0, 2, 0 and 1 paths, and at any aim of the grid on 2 at most; nor on the five trained
-#   twice as long (below), at most 2 at their chosen aims and 3 at any aim.
+#   twice as long (below), at most 2 at their chosen aims and 3 at any aim, nor on the eight trained with the
+#   velocity in the state or from random headings, at most 2 at any aim.
 # * **No aim meets the target.** Judged at every aim of the grid (the diagnosis above: tuning on the test),
 #   no policy is under both maxima on all four test paths; the most is 3, the same policy at the same 1 cm
 #   that the validation paths chose (and `ppow2trail30e6x2-s2` at 1 cm, not chosen). Choosing each policy's aim
-#   on the test itself would bring 38 rollouts of 112 under both, against the validation's 24: the validation
+#   on the test itself would bring 46 rollouts of 144 under both, against the validation's 29: the validation
 #   paths pick fairly well, but no aim is there to pick.
 
 # %% [markdown]
@@ -1036,11 +1039,11 @@ print(s2[["controller", "aim_m", "chosen", "trajectory", "cause", "max_err_x_m",
 #   where the test has it under both on two paths (over in x on −22.5°, 0.091 m, and on the combined path,
 #   0.080 m). The procedure of `rl-aim`, run whole from this start, meets the target with no policy.
 # * **From either start, the same count of good runs: few.** At the aims chosen on the validation paths,
-#   34 of the 112 test rollouts are under both maxima facing along the path, against 24 facing +x (21 of
-#   the 28 policies are given another aim); at the best aim per policy chosen on the test itself, 48
-#   against 38. Most of the gain is −22.5° (9 of 28 against 1 at the chosen aims); the combined path,
-#   which starts along +x, stays the hardest: 2 of 28 at the chosen aims facing +x and 1 facing along the
-#   path, and 5 of 168 at any aim from either start.
+#   41 of the 144 test rollouts are under both maxima facing along the path, against 29 facing +x (27 of
+#   the 36 policies are given another aim); at the best aim per policy chosen on the test itself, 59
+#   against 46. Most of the gain is −22.5° (10 of 36 against 1 at the chosen aims); the combined path,
+#   which starts along +x, stays the hardest: 2 of 36 at the chosen aims facing +x and 1 facing along the
+#   path, and 6 of 216 at any aim from either start.
 # * **What the paper's numbers may hold.** Its −22.5° maxima (0.076 / 0.056 m) leave room for a turn at the
 #   start; the paper does not say whether its robot made one. Read either way, our policies reach its
 #   maxima on all four paths only where the aim is picked on the test trajectories themselves.
@@ -1064,10 +1067,7 @@ figures.save(fig, "rl-lag-curves-longer");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-per_run = rlg.reward_at(long_runs).merge(
-    aim[["controller", "chosen_aim_m", "test_below_paper", "trained_aim_below_paper", "best_aim_below_paper"]],
-    on="controller").merge(start[["controller", "chosen_aim_m", "test_below_paper", "trained_aim_below_paper"]],
-                           on="controller", suffixes=("", "_path_start"))
+per_run = rls.runs_table(long_runs)
 print(per_run.round(3).to_string(index=False))
 print(per_run.groupby(per_run["controller"].str.split("-").str[0], sort=False).sum(numeric_only=True)[
     ["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
@@ -1094,6 +1094,85 @@ print(x2[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "me
 #   more than three paths. Twice the training makes the 3 cm policies more alike and better at their own aim,
 #   but brings none of them to the issue's target; what stands in the way is the same as before: the turn at
 #   the start of −22.5° facing +x, and the combined path.
+
+
+# %% [markdown]
+# ### The body's velocity in the state
+# These policies keep their margin behind the aim only on average: their e_x swings a few centimetres about
+# it (the figures above), and the largest swing is the x maximum. The paper's state gives the policy e_x but
+# not how fast it changes, and a memoryless MLP cannot work that out: de_x/dt is the reference's speed less the
+# body's speed along the path. `ppow2trail30e6v` is `ppow2trail30e6` with the state of
+# `SnakeTrackingEnv(speed_obs=True)`, 25 values: the centre of mass's mean velocity along and across the
+# piece over one period of its wave (`st.speed_window_steps`: 31 control steps at ω = 0.2, 2.0 s), as
+# in the layout `ppov` far below, where it was tried with our slower wave and eq. 6 alone. Four seeds.
+
+# %%
+v_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6v-s{i}" for i in range(4)))
+fig = ra.plot_run_curves(v_runs, data_dir=rlg.DATA, paper_median=False)
+figures.save(fig, "rl-lag-curves-velocity");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+per_v = rls.runs_table(v_runs)
+print(per_v.round(3).to_string(index=False))
+print(per_v.groupby(per_v["controller"].str.split("-").str[0], sort=False).sum(numeric_only=True)[
+    ["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
+     "test_below_paper_path_start"]].to_string())
+vel = err_lag[err_lag["controller"].str.startswith("ppow2trail30e6v-")]
+print(vel[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m", "below_paper"]].round(3)
+      .to_string(index=False))
+
+# %% [markdown]
+# * **With the velocity, half the seeds do not learn at all.** `-s0` and `-s3` never leave the plateau near
+#   −190 where the episodes end by a pass after 50–130 steps (−189 and −171 over their last 10⁵ steps),
+#   while each of the eight seeds of `ppow2trail30e6` is above −100 by 0.39–0.66 × 10⁶ steps. The other two
+#   learn as those do (above −100 at 0.41 and 0.45 × 10⁶ steps; −48.3 and −53.4 at the end, in the range of
+#   the eight, −31.8 to −57.1).
+# * **None of the four is under both maxima on any path at its trained aim.** Facing +x, `-s0` and `-s3` end
+#   7 of their 8 rollouts by a pass and lose the point on the eighth; `-s1` and `-s2` reach the end
+#   everywhere, with a mean e_x of 0.041–0.078 m and x maxima of 0.081–0.123 m. At the aims chosen on the
+#   validation paths it is 0 of 16 facing +x and 3 facing along the path; at any aim of the grid at most 2
+#   paths for one policy.
+# * So the rate of e_x is not what the paper's 23 values lack, at least not as a mean over one wave period
+#   (four seeds: a statement about this variant, not a proof that no velocity could help).
+
+# %% [markdown]
+# ### Starting at any heading
+# Facing +x, every policy so far is over the paper's x maximum on −22.5°, mostly within the first few
+# seconds, while it turns onto the path. Each of them started every training episode facing +x, so its first
+# turn was always through one of the seven training angles. `ppow2trail30e6h` is `ppow2trail30e6` started at
+# a random heading: at every reset of training the robot at rest is turned about its centre of mass by a yaw
+# drawn from U(−45°, 45°) (`SnakeTrackingEnv(start_turn_deg=45)`, training only), the range of the paths'
+# own angles. It is judged as every other policy, facing +x (and, in `rl-start`, along the path). Four seeds.
+# Its logged training reward is not the others': its episodes start turned.
+
+# %%
+h_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6h-s{i}" for i in range(4)))
+fig = ra.plot_run_curves(h_runs, data_dir=rlg.DATA, paper_median=False)
+figures.save(fig, "rl-lag-curves-heading");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+per_h = rls.runs_table(h_runs[8:])
+print(per_h.round(3).to_string(index=False))
+print(per_h[["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
+             "test_below_paper_path_start"]].sum().to_string())
+head = err_lag[err_lag["controller"].str.startswith("ppow2trail30e6h-")]
+print(head[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m", "below_paper"]].round(3)
+      .to_string(index=False))
+
+# %% [markdown]
+# * **At the aim they trained with, no better than the policies that always started facing +x.** Facing +x
+#   the four reach the end of all 16 test rollouts and 2 are under both maxima (0° for `-s1`, +22.5° for
+#   `-s0`), against 5 of 32 for `ppow2trail30e6`. On −22.5° every seed is over in x, 0.100–0.132 m against
+#   0.076 m (`ppow2trail30e6`: 0.067–0.123 m), and they keep a wider margin (mean e_x 0.052–0.086 m per
+#   rollout, against 0.021–0.084 m).
+# * At the aims chosen on the validation paths 5 of 16 are under both facing +x and 4 facing along the path;
+#   at any aim of the grid, at most 2 paths for one policy facing +x and 3 facing along the path.
+# * **Practice at turning from other headings does not make the turn tighter.** The one start that matters
+#   for −22.5° (facing +x, 22.5° off the path) is now in the training distribution, and the x maximum there
+#   is as large as before or larger. Like training twice as long and the velocity in the state, this moves
+#   no policy to all four paths.
 
 
 # %% [markdown]
@@ -1627,15 +1706,18 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   or 1 cm behind the point (`ppow2trail30`, `ppow2trail30e6`, `ppow2trail10e6`) does not meet it under the
 #   rule either: the start's surge and the corners still cross the point, or, trained under the rule, the
 #   margin comes back on top of the aim; none of those fourteen runs is under both maxima on more than one path.
-#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 24 of 112 test
-#   rollouts are under both (20 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
+#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 29 of 144 test
+#   rollouts are under both (22 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
 #   the four paths (over in y on −22.5°: 0.063 against 0.056 m, while it turns onto the path); at no aim of
 #   0–5 cm is any policy under both on all four. Trained twice as long (`ppow2trail30e6x2`, five seeds),
 #   the 3 cm policies reach the end of every test path at their own aim and 8 of 20 rollouts are under both
-#   (5 of 32 after 10⁶ steps), but none on more than three paths at any aim.
+#   (5 of 32 after 10⁶ steps), but none on more than three paths at any aim. With the body's velocity in
+#   the state (`ppow2trail30e6v`) two of four seeds do not learn at all, and started at random headings in
+#   training (`ppow2trail30e6h`) the turn onto −22.5° is no tighter; neither brings a policy past two paths
+#   facing +x.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
 #   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
-#   procedure brings 34 of 112 test rollouts under both maxima (24 facing +x), and `ppow2trail30e6-s2` aimed
+#   procedure brings 41 of 144 test rollouts under both maxima (29 facing +x), and `ppow2trail30e6-s2` aimed
 #   1 cm behind is under both on all four paths — but the validation paths choose 2 cm for it, where it is
 #   under both on two. The target is reached only where the aim is picked on the test trajectories.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
