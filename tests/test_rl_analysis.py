@@ -303,3 +303,12 @@ def test_reward_margin_sets_the_policy_beside_the_zero_action():
     params = z[[f"p{i}" for i in range(17)]].to_numpy()
     assert len(z) == 41 and np.all(params == params[0])
     assert np.all(z[[f"a{i}" for i in range(17)]].to_numpy() == 0)
+
+
+def test_run_curves_by_family_share_a_colour_and_a_legend_entry_per_prefix():
+    need(DATA / "ppo-s2-curve.parquet")
+    fig = ra.plot_run_curves(("ppo-s0", "ppo-s1", "ppof-s0", "ppo-s2"), paper_median=False, by_family=True)
+    lines = fig.axes[0].get_lines()
+    assert [ln.get_color() for ln in lines] == ["C0", "C0", "C1", "C0"]
+    assert [t.get_text() for t in fig.axes[0].get_legend().get_texts()] == ["ppo (3 seeds)", "ppof (1 seed)"]
+    np.testing.assert_array_equal(lines[3].get_ydata(), ra.load_curve("ppo-s2")["ep_rew_mean"].to_numpy())

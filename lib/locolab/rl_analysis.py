@@ -567,14 +567,24 @@ def plot_curves(data_dir: Path = DATA):
     return fig
 
 
-def plot_run_curves(runs: tuple[str, ...], data_dir: Path = DATA, paper_median: bool = True):
+def plot_run_curves(runs: tuple[str, ...], data_dir: Path = DATA, paper_median: bool = True,
+                    by_family: bool = False):
     """The logged mean episodic training reward of the named runs against training steps, each as far as
-    it went; with paper_median, the median of the paper's logged PPO rewards (Table 2) as a line."""
+    it went; with paper_median, the median of the paper's logged PPO rewards (Table 2) as a line. by_family:
+    one colour and one legend entry per run prefix (the part before "-s<seed>"), for many seeds."""
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4))
+    families = list(dict.fromkeys(t.rsplit("-s", 1)[0] for t in runs))
     for task in runs:
         c = load_curve(task, data_dir)
-        ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, label=task)
+        if by_family:
+            fam = task.rsplit("-s", 1)[0]
+            first = task == next(t for t in runs if t.rsplit("-s", 1)[0] == fam)
+            n = sum(t.rsplit("-s", 1)[0] == fam for t in runs)
+            ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, color=f"C{families.index(fam)}",
+                    label=f"{fam} ({n} seed{'' if n == 1 else 's'})" if first else None)
+        else:
+            ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, label=task)
     if paper_median:
         ax.axhline(paper.RL["table2"]["PPO"]["median"], color="k", ls="--", lw=0.8, label="paper: PPO median")
     _reward_axes(ax)

@@ -1062,7 +1062,7 @@ print(s2[["controller", "aim_m", "chosen", "trajectory", "cause", "max_err_x_m",
 
 # %%
 long_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6x2-s{i}" for i in range(5)))
-fig = ra.plot_run_curves(long_runs, data_dir=rlg.DATA, paper_median=False)
+fig = ra.plot_run_curves(long_runs, data_dir=rlg.DATA, paper_median=False, by_family=True)
 figures.save(fig, "rl-lag-curves-longer");
 
 # %%
@@ -1108,7 +1108,7 @@ print(x2[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "me
 
 # %%
 v_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6v-s{i}" for i in range(4)))
-fig = ra.plot_run_curves(v_runs, data_dir=rlg.DATA, paper_median=False)
+fig = ra.plot_run_curves(v_runs, data_dir=rlg.DATA, paper_median=False, by_family=True)
 figures.save(fig, "rl-lag-curves-velocity");
 
 # %%
@@ -1148,7 +1148,7 @@ print(vel[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "m
 
 # %%
 h_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6h-s{i}" for i in range(4)))
-fig = ra.plot_run_curves(h_runs, data_dir=rlg.DATA, paper_median=False)
+fig = ra.plot_run_curves(h_runs, data_dir=rlg.DATA, paper_median=False, by_family=True)
 figures.save(fig, "rl-lag-curves-heading");
 
 # %%
@@ -1162,6 +1162,8 @@ print(head[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "
       .to_string(index=False))
 
 # %% [markdown]
+# * Their logged training reward ends at −52.5 to −63.5 over the last 10⁵ steps, against −31.8 to −57.1:
+#   lower, but their episodes start turned, so the two do not measure the same task.
 # * **At the aim they trained with, no better than the policies that always started facing +x.** Facing +x
 #   the four reach the end of all 16 test rollouts and 2 are under both maxima (0° for `-s1`, +22.5° for
 #   `-s0`), against 5 of 32 for `ppow2trail30e6`. On −22.5° every seed is over in x, 0.100–0.132 m against
