@@ -49,9 +49,10 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   e_x swings a few cm about the aim and the paper's state gives e_x but not how fast it changes (v_x is
   the reference's speed less de_x/dt); a fourth seed so that both workers stay busy;
 - ppow2trail30e6h-s0..s3: ppow2trail30e6 started at a random heading (SnakeTrackingEnv(start_turn_deg=45):
-  facing +x turned by U(-45, 45) deg at every reset), since facing +x every variant above is over the paper's
-  x maximum on -22.5 deg, during the turn onto the path at the start, and has only ever started facing along
-  +x, so that its first turn was always through one of the seven training angles;
+  facing +x turned by U(-45, 45) deg at every reset), since facing +x, -22.5 deg is the test path on which the
+  fewest variants above are under both maxima, their x maxima there mostly coming during the turn onto the
+  path at the start, and each of them only ever started facing +x, so that its first turn was always through
+  one of the seven training angles;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs

@@ -96,13 +96,14 @@ def n_joints_of(action_dim: int) -> int:
     """The number of joints whose action has `action_dim` values (2n + 1)."""
     return (int(action_dim) - 1) // 2
 SPEED_WINDOW_STEPS = int(round(2 * math.pi / sp.OMEGA_RAD_PER_STEP))   # 63 steps = 4.03 s
+SPEED_LIMIT_M_S = 1.0                 # observation bound on v_x, v_y
 
 
 def speed_window_steps(omega: float) -> int:
     """speed_obs's window (control steps): one period of a wave of omega rad per control step."""
     return int(round(2 * math.pi / omega))
 
-SPEED_LIMIT_M_S = 1.0                 # observation bound on v_x, v_y
+
 TEST_TRAJECTORIES = {
     "0": [(0.0, 2.0)],
     "+22.5": [(22.5, 2.0)],

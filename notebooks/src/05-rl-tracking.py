@@ -1100,8 +1100,8 @@ print(x2[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "me
 # ### The body's velocity in the state
 # These policies keep their margin behind the aim only on average: their e_x swings a few centimetres about
 # it (the figures above), and the largest swing is the x maximum. The paper's state gives the policy e_x but
-# not how fast it changes, and a memoryless MLP cannot work that out: de_x/dt is the reference's speed less the
-# body's speed along the path. `ppow2trail30e6v` is `ppow2trail30e6` with the state of
+# not how fast it changes, and a memoryless MLP sees one state at a time: de_x/dt is the reference's speed
+# less the body's speed along the path. `ppow2trail30e6v` is `ppow2trail30e6` with the state of
 # `SnakeTrackingEnv(speed_obs=True)`, 25 values: the centre of mass's mean velocity along and across the
 # piece over one period of its wave (`st.speed_window_steps`: 31 control steps at ω = 0.2, 2.0 s), as
 # in the layout `ppov` far below, where it was tried with our slower wave and eq. 6 alone. Four seeds.
@@ -1138,13 +1138,15 @@ print(vel[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "m
 
 # %% [markdown]
 # ### Starting at any heading
-# Facing +x, every policy so far is over the paper's x maximum on −22.5°, mostly within the first few
-# seconds, while it turns onto the path. Each of them started every training episode facing +x, so its first
-# turn was always through one of the seven training angles. `ppow2trail30e6h` is `ppow2trail30e6` started at
-# a random heading: at every reset of training the robot at rest is turned about its centre of mass by a yaw
-# drawn from U(−45°, 45°) (`SnakeTrackingEnv(start_turn_deg=45)`, training only), the range of the paths'
-# own angles. It is judged as every other policy, facing +x (and, in `rl-start`, along the path). Four seeds.
-# Its logged training reward is not the others': its episodes start turned.
+# Facing +x, −22.5° is the test path on which the fewest policies are under both of the paper's maxima
+# (of the 28 policies before the velocity variant, 1 at its chosen aim, 6 at any aim), and the x maxima
+# of the 3 cm policies there mostly come in the first few seconds, while the robot turns onto the path.
+# Each policy started every training episode facing +x, so its first turn was always through one of the
+# seven training angles. `ppow2trail30e6h` is `ppow2trail30e6` started at a random heading: at every reset
+# of training the robot at rest is turned about its centre of mass by a yaw drawn from U(−45°, 45°)
+# (`SnakeTrackingEnv(start_turn_deg=45)`, training only), the range of the paths' own angles. It is judged
+# as every other policy, facing +x (and, in `rl-start`, along the path). Four seeds. Its logged training
+# reward is not the others': its episodes start turned.
 
 # %%
 h_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6h-s{i}" for i in range(4)))
