@@ -91,3 +91,14 @@ def test_runs_table_puts_each_runs_reward_beside_its_counts_from_both_starts():
         for col in ("chosen_aim_m", "test_below_paper", "trained_aim_below_paper", "best_aim_below_paper"):
             assert t.loc[c, col] == x.loc[c, col] and t.loc[c, f"{col}_path_start"] == p.loc[c, col]
     assert pd.isna(t.loc["ppow2trail30e6-s2", "reward_at_2e6"]) and t.loc["ppow2trail30e6x2-s1", "reward_at_2e6"] < 0
+
+
+def test_family_report_sums_each_prefix_and_keeps_one_familys_error_rows():
+    need(rs.DATA / f"{ra.TURN_POLICIES[-1]}-test.parquet")
+    runs = ("ppow2trail30e6-s0", "ppow2trail30e6-s1", "ppow2trail30e6h-s0", "ppow2trail30e6h-s1")
+    per, sums, rows = rs.family_report(runs, exp_rl_lag.errors(), "ppow2trail30e6h")
+    pd.testing.assert_frame_equal(per, rs.runs_table(runs))
+    assert list(sums.family) == ["ppow2trail30e6", "ppow2trail30e6h"]
+    assert sums.test_below_paper.tolist() == [int(per.test_below_paper[:2].sum()), int(per.test_below_paper[2:].sum())]
+    assert sorted(set(rows.controller)) == ["ppow2trail30e6h-s0", "ppow2trail30e6h-s1", "ppow2trail30e6h-s2",
+                                            "ppow2trail30e6h-s3"] and len(rows) == 16

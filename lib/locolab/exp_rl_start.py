@@ -63,6 +63,18 @@ def runs_table(runs, root: Path | None = None) -> pd.DataFrame:
                    validate="one_to_one"))
 
 
+def family_report(runs, errors: pd.DataFrame, family: str, root: Path | None = None) -> list[pd.DataFrame]:
+    """A notebook's three tables on rl-lag runs `runs`: runs_table(runs); its counts under both maxima summed
+    per run prefix (column family); and the rows of `errors` (exp_rl_lag.errors()) of every run of prefix `family`."""
+    per = runs_table(runs, root)
+    counts = ["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
+              "test_below_paper_path_start"]
+    sums = per.groupby(per["controller"].str.rsplit("-s", n=1).str[0].rename("family"), sort=False)[counts].sum()
+    rows = errors[errors["controller"].str.startswith(f"{family}-s")]
+    return [per, sums.reset_index(), rows[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m",
+                                           "mean_e_x_m", "below_paper"]]]
+
+
 def start_errors(controller: str = "ppow2trail30e6-s2", aim_m: float = 0.01, trajectory: str = "-22.5",
                  seconds: float = 6.0) -> pd.DataFrame:
     """The first `seconds` (s) of `controller` aimed aim_m (m) behind the reference on a test trajectory, from

@@ -1067,14 +1067,8 @@ figures.save(fig, "rl-lag-curves-longer");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-per_run = rls.runs_table(long_runs)
-print(per_run.round(3).to_string(index=False))
-print(per_run.groupby(per_run["controller"].str.split("-").str[0], sort=False).sum(numeric_only=True)[
-    ["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
-     "test_below_paper_path_start"]].to_string())
-x2 = err_lag[err_lag["controller"].str.startswith("ppow2trail30e6x2-")]
-print(x2[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m", "below_paper"]].round(3)
-      .to_string(index=False))
+for t in rls.family_report(long_runs, err_lag, "ppow2trail30e6x2"):
+    print(t.round(3).to_string(index=False))
 
 # %% [markdown]
 # * **Longer training brings every seed up to the best seeds at 10⁶ steps.** Over their last 10⁵ steps the
@@ -1113,14 +1107,8 @@ figures.save(fig, "rl-lag-curves-velocity");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-per_v = rls.runs_table(v_runs)
-print(per_v.round(3).to_string(index=False))
-print(per_v.groupby(per_v["controller"].str.split("-").str[0], sort=False).sum(numeric_only=True)[
-    ["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
-     "test_below_paper_path_start"]].to_string())
-vel = err_lag[err_lag["controller"].str.startswith("ppow2trail30e6v-")]
-print(vel[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m", "below_paper"]].round(3)
-      .to_string(index=False))
+for t in rls.family_report(v_runs, err_lag, "ppow2trail30e6v"):
+    print(t.round(3).to_string(index=False))
 
 # %% [markdown]
 # * **With the velocity, half the seeds do not learn at all.** `-s0` and `-s3` never leave the plateau near
@@ -1155,13 +1143,8 @@ figures.save(fig, "rl-lag-curves-heading");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-per_h = rls.runs_table(h_runs[8:])
-print(per_h.round(3).to_string(index=False))
-print(per_h[["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
-             "test_below_paper_path_start"]].sum().to_string())
-head = err_lag[err_lag["controller"].str.startswith("ppow2trail30e6h-")]
-print(head[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m", "mean_e_x_m", "below_paper"]].round(3)
-      .to_string(index=False))
+for t in rls.family_report(h_runs, err_lag, "ppow2trail30e6h"):
+    print(t.round(3).to_string(index=False))
 
 # %% [markdown]
 # * Their logged training reward ends at −52.5 to −63.5 over the last 10⁵ steps, against −31.8 to −57.1:
