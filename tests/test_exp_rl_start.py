@@ -82,9 +82,10 @@ def test_start_errors_are_the_committed_rollouts_of_both_experiments():
 def test_runs_table_puts_each_runs_reward_beside_its_counts_from_both_starts():
     need(rs.DATA / f"{ra.TURN_POLICIES[-1]}-test.parquet")
     runs = ("ppow2trail30e6-s2", "ppow2trail30e6x2-s1", "ppow2trail30e6h-s0")
-    t = rs.runs_table(runs).set_index("controller")
+    x, p = ra.aim_table(), rs.start_table()
+    t = rs.runs_table(runs, x, p).set_index("controller")
     assert list(t.index) == list(runs)
-    x, p = ra.aim_table().set_index("controller"), rs.start_table().set_index("controller")
+    x, p = x.set_index("controller"), p.set_index("controller")
     r = exp_rl_lag.reward_at(runs).set_index("controller")
     for c in runs:
         assert t.loc[c, "reward_at_1e6"] == r.loc[c, "reward_at_1e6"]
@@ -96,8 +97,9 @@ def test_runs_table_puts_each_runs_reward_beside_its_counts_from_both_starts():
 def test_family_report_sums_each_prefix_and_keeps_one_familys_error_rows():
     need(rs.DATA / f"{ra.TURN_POLICIES[-1]}-test.parquet")
     runs = ("ppow2trail30e6-s0", "ppow2trail30e6-s1", "ppow2trail30e6h-s0", "ppow2trail30e6h-s1")
-    per, sums, rows = rs.family_report(runs, exp_rl_lag.errors(), "ppow2trail30e6h")
-    pd.testing.assert_frame_equal(per, rs.runs_table(runs))
+    aim, start = ra.aim_table(), rs.start_table()
+    per, sums, rows = rs.family_report(runs, exp_rl_lag.errors(), "ppow2trail30e6h", aim, start)
+    pd.testing.assert_frame_equal(per, rs.runs_table(runs, aim, start))
     assert list(sums.family) == ["ppow2trail30e6", "ppow2trail30e6h"]
     assert sums.test_below_paper.tolist() == [int(per.test_below_paper[:2].sum()), int(per.test_below_paper[2:].sum())]
     assert sorted(set(rows.controller)) == ["ppow2trail30e6h-s0", "ppow2trail30e6h-s1", "ppow2trail30e6h-s2",

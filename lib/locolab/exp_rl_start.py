@@ -50,26 +50,29 @@ def start_table(root: Path | None = None) -> pd.DataFrame:
     return t.merge(x, on="controller", how="left", validate="one_to_one")
 
 
-def runs_table(runs, root: Path | None = None) -> pd.DataFrame:
+def runs_table(runs, aim: pd.DataFrame, start: pd.DataFrame) -> pd.DataFrame:
     """Per rl-lag run of `runs`: its mean logged training reward over the 10^5 steps up to 10^6 and up to
     2 x 10^6 (exp_rl_lag.reward_at), and of the four test trajectories those under both of the paper's maxima,
     at the aim chosen on the validation paths, at the aim it trained with and (choosing on the test) at the
-    best aim: facing +x (rl-aim), then facing along the path (rl-start, the columns *_path_start)."""
+    best aim: facing +x (`aim`, exp_rl_aim.aim_table()), then facing along the path (`start`, start_table();
+    the columns *_path_start)."""
     from . import exp_rl_lag
     counts = ["chosen_aim_m", "test_below_paper", "trained_aim_below_paper", "best_aim_below_paper"]
     return (exp_rl_lag.reward_at(runs)
-            .merge(exp_rl_aim.aim_table(root)[["controller", *counts]], on="controller", validate="one_to_one")
-            .merge(start_table(root)[["controller", *counts]], on="controller", suffixes=("", "_path_start"),
+            .merge(aim[["controller", *counts]], on="controller", validate="one_to_one")
+            .merge(start[["controller", *counts]], on="controller", suffixes=("", "_path_start"),
                    validate="one_to_one"))
 
 
-def family_report(runs, errors: pd.DataFrame, family: str, root: Path | None = None) -> list[pd.DataFrame]:
-    """A notebook's three tables on rl-lag runs `runs`: runs_table(runs); its counts under both maxima summed
-    per run prefix (column family); and the rows of `errors` (exp_rl_lag.errors()) of every run of prefix `family`."""
-    per = runs_table(runs, root)
+def family_report(runs, errors: pd.DataFrame, family: str, aim: pd.DataFrame,
+                  start: pd.DataFrame) -> list[pd.DataFrame]:
+    """A notebook's three tables on rl-lag runs `runs`: runs_table(runs, aim, start); its counts under both
+    maxima summed per run prefix (column family); and the rows of `errors` (exp_rl_lag.errors()) of every run
+    of prefix `family`."""
+    per = runs_table(runs, aim, start)
     counts = ["trained_aim_below_paper", "test_below_paper", "trained_aim_below_paper_path_start",
               "test_below_paper_path_start"]
-    sums = per.groupby(per["controller"].str.rsplit("-s", n=1).str[0].rename("family"), sort=False)[counts].sum()
+    sums = per.groupby(per["controller"].str.split("-").str[0].rename("family"), sort=False)[counts].sum()
     rows = errors[errors["controller"].str.startswith(f"{family}-s")]
     return [per, sums.reset_index(), rows[["controller", "trajectory", "cause", "max_err_x_m", "max_err_y_m",
                                            "mean_e_x_m", "below_paper"]]]

@@ -574,15 +574,17 @@ def plot_run_curves(runs: tuple[str, ...], data_dir: Path = DATA, paper_median: 
     one colour and one legend entry per run prefix (the part before "-s<seed>"), for many seeds."""
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4))
-    families = list(dict.fromkeys(t.rsplit("-s", 1)[0] for t in runs))
+    from collections import Counter
+    family = {t: t.split("-")[0] for t in runs}
+    colour = {f: f"C{i}" for i, f in enumerate(dict.fromkeys(family.values()))}
+    seeds, labelled = Counter(family.values()), set()
     for task in runs:
         c = load_curve(task, data_dir)
         if by_family:
-            fam = task.rsplit("-s", 1)[0]
-            first = task == next(t for t in runs if t.rsplit("-s", 1)[0] == fam)
-            n = sum(t.rsplit("-s", 1)[0] == fam for t in runs)
-            ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, color=f"C{families.index(fam)}",
-                    label=f"{fam} ({n} seed{'' if n == 1 else 's'})" if first else None)
+            f = family[task]
+            label = None if f in labelled else f"{f} ({seeds[f]} seed{'' if seeds[f] == 1 else 's'})"
+            labelled.add(f)
+            ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, color=colour[f], label=label)
         else:
             ax.plot(c["step"], c["ep_rew_mean"], lw=1.0, label=task)
     if paper_median:

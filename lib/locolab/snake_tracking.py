@@ -185,12 +185,18 @@ def cross_reward(e_y_m: float, cross_weight: float) -> float:
     return -cross_weight * (e_y_m * C) ** 2 / B if cross_weight else 0.0
 
 
+def _bounded(value, lo: float, hi: float, message: str) -> float:
+    """`value` as a float if it is a finite number (not a bool) in [lo, hi], else UsageError(message)."""
+    f = _to_float(value)
+    if not (math.isfinite(f) and lo <= f <= hi) or isinstance(value, bool):
+        raise UsageError(message)
+    return f
+
+
 def check_weight(name: str, w) -> float:
     """lag_weight, lead_weight or cross_weight: a finite number >= 0 (0: eq. 6 alone), else a UsageError naming it."""
-    f = _to_float(w)
-    if not (math.isfinite(f) and f >= 0.0) or isinstance(w, bool):
-        raise UsageError(f"{name}={w!r}: expected a finite weight >= 0 on a tracking error (0: eq. 6 alone)")
-    return f
+    return _bounded(w, 0.0, math.inf,
+                    f"{name}={w!r}: expected a finite weight >= 0 on a tracking error (0: eq. 6 alone)")
 
 
 OMEGA_RANGE = (0.02, 0.5)             # rad per control step: periods of 20 s to 0.8 s
@@ -222,19 +228,14 @@ def sample_path(rng: np.random.Generator, kind: str = "straight") -> list[tuple[
 
 def check_start_turn(start_turn_deg) -> float:
     """start_turn_deg (deg): a finite angle in [0, START_TURN_LIMIT_DEG], else a UsageError naming it."""
-    f = _to_float(start_turn_deg)
-    if not (math.isfinite(f) and 0.0 <= f <= START_TURN_LIMIT_DEG) or isinstance(start_turn_deg, bool):
-        raise UsageError(f"SnakeTrackingEnv: start_turn_deg={start_turn_deg!r}: expected an angle (deg) in "
-                         f"[0, {START_TURN_LIMIT_DEG:g}]")
-    return f
+    return _bounded(start_turn_deg, 0.0, START_TURN_LIMIT_DEG, f"SnakeTrackingEnv: start_turn_deg={start_turn_deg!r}: "
+                    f"expected an angle (deg) in [0, {START_TURN_LIMIT_DEG:g}]")
 
 
 def check_trail(trail_m) -> float:
     """trail_m (m): a finite distance in [0, TRAIL_LIMIT_M], else a UsageError naming it."""
-    f = _to_float(trail_m)
-    if not (math.isfinite(f) and 0.0 <= f <= TRAIL_LIMIT_M) or isinstance(trail_m, bool):
-        raise UsageError(f"trail_m={trail_m!r}: expected a distance (m) in [0, {TRAIL_LIMIT_M:g}] behind the reference")
-    return f
+    return _bounded(trail_m, 0.0, TRAIL_LIMIT_M,
+                    f"trail_m={trail_m!r}: expected a distance (m) in [0, {TRAIL_LIMIT_M:g}] behind the reference")
 
 
 def trail_obs(obs: np.ndarray, trail_m: float, act_dim: int) -> np.ndarray:

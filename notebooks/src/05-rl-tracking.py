@@ -1067,7 +1067,7 @@ figures.save(fig, "rl-lag-curves-longer");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for t in rls.family_report(long_runs, err_lag, "ppow2trail30e6x2"):
+for t in rls.family_report(long_runs, err_lag, "ppow2trail30e6x2", aim, start):
     print(t.round(3).to_string(index=False))
 
 # %% [markdown]
@@ -1107,7 +1107,7 @@ figures.save(fig, "rl-lag-curves-velocity");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for t in rls.family_report(v_runs, err_lag, "ppow2trail30e6v"):
+for t in rls.family_report(v_runs, err_lag, "ppow2trail30e6v", aim, start):
     print(t.round(3).to_string(index=False))
 
 # %% [markdown]
@@ -1143,7 +1143,7 @@ figures.save(fig, "rl-lag-curves-heading");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for t in rls.family_report(h_runs, err_lag, "ppow2trail30e6h"):
+for t in rls.family_report(h_runs, err_lag, "ppow2trail30e6h", aim, start):
     print(t.round(3).to_string(index=False))
 
 # %% [markdown]
