@@ -57,6 +57,34 @@ def test_rls_equals_ridge_regression_with_unit_prior():
     np.testing.assert_allclose(r.W, W_true, atol=0.05)
 
 
+@pytest.mark.parametrize("p0", [10.0, 0.1])
+def test_rls_from_p0_identity_is_ridge_regression_with_lambda_one_over_p0(p0):
+    # P = p0 I at the start: ridge regression with lambda = 1 / p0, in all three kernels
+    rng = np.random.default_rng(1)
+    X = rng.standard_normal((60, 8))
+    Y = rng.standard_normal((60, 2))
+    ridge = np.linalg.solve(X.T @ X + np.eye(8) / p0, X.T @ Y).T
+    for r in (RLS(8, 2, p0=p0), DenseRLS(8, 2, p0=p0), PanelRLS(8, 2, nb=3, p0=p0)):
+        np.testing.assert_allclose(r.P, np.eye(8) * p0)
+        for x, y in zip(X, Y):
+            r.update(x, y)
+        np.testing.assert_allclose(r.W, ridge, atol=1e-9)
+    unit = RLS(8, 2)
+    for x, y in zip(X, Y):
+        unit.update(x, y)
+    assert np.abs(unit.W - ridge).max() > 1e-3         # the paper's P = I is another regression
+    for bad in (0.0, -1.0, float("inf"), None, True):
+        with pytest.raises(ValueError, match="p0"):
+            RLS(8, 2, p0=bad)
+
+
+def test_p0_reaches_the_controller_and_is_recorded_only_when_set():
+    c = ELMController(50, 5, np.random.default_rng(3), p0=10.0)
+    assert np.allclose(np.diag(c.rls.P), 10.0)
+    assert "p0" not in EpisodeConfig().to_dict()
+    assert EpisodeConfig(p0=10.0).to_dict()["p0"] == 10.0
+
+
 def test_rls_agrees_with_reservoirpy():
     from locolab.exp_elm import reservoirpy_agreement
     a = reservoirpy_agreement(N=31, steps=60)

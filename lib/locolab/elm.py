@@ -73,7 +73,7 @@ class ELMController:
     B hidden vectors and a constant bias input, read out by RLS."""
 
     def __init__(self, H: int, B: int, rng: np.random.Generator, n_in: int = N_SENSORS,
-                 n_out: int = N_MOTORS, kernel: str = "packed", w_scale: float = 1.0):
+                 n_out: int = N_MOTORS, kernel: str = "packed", w_scale: float = 1.0, p0: float = 1.0):
         self.H, self.B = check_sizes(H, B)
         self.n_in, self.n_out = n_in, n_out
         if not (isinstance(w_scale, (int, float, np.floating)) and np.isfinite(w_scale) and w_scale > 0):
@@ -86,7 +86,7 @@ class ELMController:
         self.x_rls[-1] = 1.0                            # constant bias input
         # "packed": BLAS dspmv + dspr on the packed triangle (used for every logged run);
         # "panel": the one-pass panel kernel (same numbers to rounding; faster at large N)
-        self.rls = {"packed": RLS, "panel": PanelRLS}[kernel](self.N, n_out)
+        self.rls = {"packed": RLS, "panel": PanelRLS}[kernel](self.N, n_out, p0=p0)   # P = p0 I (paper: 1)
         self.mean = None
         self.sd = None
 
@@ -168,9 +168,10 @@ class EpisodeConfig:
     stop_mse: float | None = None            # rad^2: end phase 1 by the MSE rule above (train1_s its cap); None: never
     hip_kp_nm_rad: float | None = None       # hip flexion servo stiffness (N m/rad); None: the MJCF's 40
     train_cuts: tuple = ()                   # s after the start of phase 1: a cut_s power cut during training
+    p0: float = 1.0                          # RLS's P starts as p0 I (the paper: I); beyond it, a ridge 1/p0 on W
 
     def to_dict(self) -> dict:
-        """The fields; servo_speed_rad_s, w_scale, knee_stance_rad, knee_spring, stop_mse and hip_kp_nm_rad only
+        """The fields; servo_speed_rad_s, w_scale, p0, knee_stance_rad, knee_spring, stop_mse and hip_kp_nm_rad only
         when not the default (they came after the first runs, whose files hold every other field and stay as
         they were)."""
         d = asdict(self)
@@ -183,6 +184,8 @@ class EpisodeConfig:
             del d["train_cuts"]
         if d["w_scale"] == 1.0:
             del d["w_scale"]
+        if d["p0"] == 1.0:
+            del d["p0"]
         if "knee_spring" in d:
             d["knee_spring"] = list(d["knee_spring"])
         return d
@@ -233,7 +236,7 @@ def run_episode(cfg: EpisodeConfig):
     stage1_mse: list[float] = []
     stop_now = False
     rng = np.random.default_rng(cfg.seed)
-    ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]), w_scale=cfg.w_scale)
+    ctrl = ELMController(cfg.H, cfg.B, np.random.default_rng([cfg.seed, 1]), w_scale=cfg.w_scale, p0=cfg.p0)
     robot = Quadruped(servo_speed_rad_s=cfg.servo_speed_rad_s, knee_spring=cfg.knee_spring,
                       hip_kp_nm_rad=cfg.hip_kp_nm_rad)
     t1 = NORM_S

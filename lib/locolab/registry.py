@@ -35,6 +35,7 @@ PLUGINS = (
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",
     "locolab.exp_elm_cut",
+    "locolab.exp_elm_ridge",
 )
 
 

@@ -7,7 +7,8 @@ The paper's update, with x = x_rls(t), y = y(t):
     e = y - W x                  (a priori error, W before the update)
     W <- W + e L'
 
-P starts as the identity and W as zeros. P is symmetric, so only its upper triangle is stored, packed
+P starts as the identity and W as zeros (`p0` scales the start, P = p0 I: beyond the paper, a ridge
+penalty 1/p0 on W). P is symmetric, so only its upper triangle is stored, packed
 column by column (BLAS 'U' packed layout, N(N+1)/2 doubles). One update is one symmetric packed
 matrix-vector product (BLAS dspmv) and one symmetric rank-1 update of the triangle (BLAS dspr): about
 N^2 multiply-adds in all, half the memory traffic of the dense `P -= outer(k, Px)` form, no N^3 step,
@@ -48,6 +49,14 @@ def _guarded_error(e: np.ndarray, updates: int) -> np.ndarray:
     return e
 
 
+def check_p0(p0) -> float:
+    """P's start scale p0 (P = p0 I): a finite number > 0; the paper's is 1."""
+    if isinstance(p0, bool) or not isinstance(p0, (int, float, np.integer, np.floating)) \
+            or not np.isfinite(p0) or p0 <= 0:
+        raise ValueError(f"RLS: the start scale p0 of P = p0 I must be a finite number > 0, got {p0!r}")
+    return float(p0)
+
+
 def _check_vector(name: str, v: np.ndarray, n: int) -> np.ndarray:
     v = np.asarray(v, dtype=np.float64)
     if v.shape != (n,):
@@ -61,17 +70,17 @@ def _check_vector(name: str, v: np.ndarray, n: int) -> np.ndarray:
 class RLS:
     """RLS readout with M outputs from N inputs; P kept as a packed upper triangle.
 
-    n_in: N (input length, bias included by the caller); n_out: M.
+    n_in: N (input length, bias included by the caller); n_out: M; p0: P starts as p0 I (the paper: 1).
     """
 
-    def __init__(self, n_in: int, n_out: int):
+    def __init__(self, n_in: int, n_out: int, p0: float = 1.0):
         if int(n_in) < 1 or int(n_out) < 1:
             raise ValueError(f"RLS: n_in and n_out must be >= 1, got {n_in}, {n_out}")
         self.n_in, self.n_out = int(n_in), int(n_out)
         n = self.n_in
         self.ap = np.zeros(n * (n + 1) // 2)
         j = np.arange(n)
-        self.ap[j * (j + 1) // 2 + j] = 1.0          # P = I
+        self.ap[j * (j + 1) // 2 + j] = check_p0(p0)          # P = p0 I
         self.W = np.zeros((self.n_out, n))           # W = 0
         self.updates = 0
 
@@ -113,9 +122,9 @@ def unpack_upper(ap: np.ndarray, n: int) -> np.ndarray:
 class DenseRLS:
     """Reference: the same update with a dense P and `P -= outer(k, Px)` (numpy only)."""
 
-    def __init__(self, n_in: int, n_out: int):
+    def __init__(self, n_in: int, n_out: int, p0: float = 1.0):
         self.n_in, self.n_out = int(n_in), int(n_out)
-        self.P = np.eye(self.n_in)
+        self.P = np.eye(self.n_in) * check_p0(p0)
         self.W = np.zeros((self.n_out, self.n_in))
 
     def update(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -138,7 +147,7 @@ class PanelRLS:
     product). W is exact after every step; `P` applies the pending update when read.
     """
 
-    def __init__(self, n_in: int, n_out: int, nb: int = 64):
+    def __init__(self, n_in: int, n_out: int, nb: int = 64, p0: float = 1.0):
         if int(n_in) < 1 or int(n_out) < 1:
             raise ValueError(f"RLS: n_in and n_out must be >= 1, got {n_in}, {n_out}")
         self.n_in, self.n_out, self.nb = int(n_in), int(n_out), int(nb)
@@ -147,7 +156,7 @@ class PanelRLS:
         self.panels = []
         for j0, j1 in self.bounds:
             a = np.zeros((j1, j1 - j0))
-            a[np.arange(j0, j1), np.arange(j1 - j0)] = 1.0          # P = I
+            a[np.arange(j0, j1), np.arange(j1 - j0)] = check_p0(p0)   # P = p0 I
             self.panels.append(a)
         self.W = np.zeros((self.n_out, n))                          # W = 0
         self._c = 0.0

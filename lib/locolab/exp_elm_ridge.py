@@ -1,0 +1,236 @@
+"""Plugin: beyond the ELM gait paper -> experiment "elm-ridge", table "elm-ridge". Notebook 06.
+
+The paper starts RLS's precision matrix at the identity, P = I (Sec. III.B). RLS from P = p0 I and W = 0 is
+ridge regression on every sample seen so far with the penalty 1/p0 on W (tests/test_elm.py), so the
+paper's start is a ridge of 1. On our simulated body the gait cycle repeats almost exactly, and the
+directions of x_rls off the cycle are excited only by the 0.01 input noise and the controller's own
+errors in phase 2: over one 10 s stage their sums of squares are of the order of a ridge of 1
+(`ridge_spectrum`), so the paper's start can hide from the readout the very signals it needs to correct
+its own errors. Here the paper's trot controller (H = 50, B = 5, 10 s stages) is trained from P = p0 I
+with weaker ridges.
+
+p0 was explored on seeds 1000-1089 (not committed): the stable share rose from 69 of 90 at p0 = 1 to 84 of
+90 at p0 = 10 and stayed there up to p0 = 10^4 (30 seeds each at 30 ... 10^4); p0 = 10, the smallest
+value of that plateau, was chosen there. This experiment runs, on seeds used for nothing else:
+- p0 = 1 (the paper), 10 (chosen) and 1000 (ridge 10^-3: almost none) on SEEDS;
+- p0 = 1 and 10 on the paper experiment's reported trot seeds 0-9, both on this experiment's machine (data/elm's
+  own runs were written on another machine, whose arithmetic differs; notebook 06's last section);
+- the paper's three minimal-value sweeps (exp_elm's minB, minH and minT grids and seeds 0-4) with p0 = 10,
+  beside data/elm's with the paper's P = I.
+
+Tasks: p<p0>-s<seed>, and <sweep>-H<H>-B<B>-T<s>-p<p0>-s<seed>; data/elm-ridge/runs/<task id>.parquet
+(exp_elm's compact log, every COMPACT_EVERY-th step) and summary.parquet.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import exp_elm, paths, registry
+from .registry import Experiment
+
+NAME = "elm-ridge"
+DATA = paths.DATA / NAME
+H, B = 50, 5                     # the paper's trot controller
+TRAIN_S = 10.0                   # s per stage (the paper's trot)
+SEEDS = range(1100, 1150)
+REPORTED_SEEDS = range(10)       # exp_elm's trot seeds
+PAPER_P0 = 1.0                   # Sec. III.B: P starts as the identity
+CHOSEN_P0 = 10.0                 # chosen on the exploration seeds 1000-1089
+P0S = (PAPER_P0, CHOSEN_P0, 1000.0)
+MIN_SWEEPS = ("minB", "minH", "minT")   # exp_elm.SWEEPS' grids and seeds, run with CHOSEN_P0
+COMPACT_EVERY = 288              # the runs' logs keep every 288th controller step (one per 4 gait periods; the data budget)
+SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "seed", "kind", "stable", "rec_upright",
+                "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
+
+
+def p0_tag(p0: float) -> str:
+    return f"p{p0:g}"
+
+
+def task_id(p0: float, seed: int) -> str:
+    return f"{p0_tag(p0)}-s{seed}"
+
+
+def tasks(quick: bool) -> list[dict]:
+    base = dict(experiment="ridge", gait="trot", full=False, compact_every=COMPACT_EVERY)
+    out = []
+    for p0 in P0S:
+        for seed in SEEDS:
+            out.append(dict(base, id=task_id(p0, seed), part="fresh", sweep="trot", seed=int(seed), H=H, B=B,
+                            train_s=TRAIN_S, p0=p0))
+    for p0 in (PAPER_P0, CHOSEN_P0):
+        for seed in REPORTED_SEEDS:
+            out.append(dict(base, id=task_id(p0, seed), part="reported", sweep="trot", seed=int(seed), H=H, B=B,
+                            train_s=TRAIN_S, p0=p0))
+    for sweep in MIN_SWEEPS:
+        sw = exp_elm.SWEEPS[sweep]
+        for h, b, t in sw["grid"]:
+            for seed in sw["seeds"]:
+                out.append(dict(base, id=f"{exp_elm._task_id(sweep, h, b, t, seed)}-{p0_tag(CHOSEN_P0)}",
+                                part="minimal", sweep=sweep, seed=int(seed), H=h, B=b, train_s=t, p0=CHOSEN_P0))
+    if quick:        # the paper's and the chosen start on one fresh seed, shortened
+        out = [dict(t, run_s=6.0, recover_s=6.0) for t in out
+               if t["part"] == "fresh" and t["seed"] == SEEDS[0] and t["p0"] in (PAPER_P0, CHOSEN_P0)]
+    return out
+
+
+def run(task: dict, out) -> dict:
+    return exp_elm.run(task, out, body={"p0": float(task["p0"])})
+
+
+def summary_frame(data_dir) -> pd.DataFrame:
+    def row(t, meta):
+        return {"part": t["part"], "sweep": t["sweep"], "p0": float(t["p0"]), "H": t["H"], "B": t["B"],
+                "train_s": float(t["train_s"]), "rec_upright": bool(meta["eval"]["rec_upright"])}
+    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "rec_shape_corr",
+                                                        "run_speed_m_s"), row)
+
+
+def finalize(summaries, out) -> list:
+    return exp_elm.finalize(summaries, out, frame=summary_frame)
+
+
+registry.experiment(Experiment(
+    NAME, "ELM trot trained from P = p0 I: the paper's P = I is a ridge penalty of 1 on the readout",
+    tasks, run, finalize,
+    config={"controller_H_B": [H, B], "train_s_per_stage": TRAIN_S, "seeds": f"{SEEDS[0]}-{SEEDS[-1]}",
+            "p0": list(P0S), "paper_p0": PAPER_P0, "chosen_p0": CHOSEN_P0,
+            "chosen_on": "exploration seeds 1000-1089, not committed",
+            "reported_seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]} with p0 {PAPER_P0:g} and {CHOSEN_P0:g}",
+            "minimal_sweeps": {s: exp_elm._sweep_text(exp_elm.SWEEPS[s]) for s in MIN_SWEEPS},
+            "cut_s": exp_elm.CUT_S, "freq_hz": exp_elm.FREQ_HZ},
+    notebook="06-elm-gait"))
+
+
+# ------------------------------------------------------------------------------------------ loading
+def load_summary(data_dir=None) -> pd.DataFrame:
+    return exp_elm.read_summary(data_dir or DATA, SUMMARY_COLS, NAME)
+
+
+def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Per p0 on the fresh seeds: the ridge 1/p0, stable / seeds with a 95 % Wilson interval, the failures by
+    kind; against the paper's p0 = 1 on the same seeds, the seeds stable with this p0 only and with the
+    paper's only, and McNemar's exact two-sided p on those."""
+    from .elm_figures import mcnemar_p, stable_counts
+    s = load_summary() if summary is None else summary
+    s = s[s["part"] == "fresh"]
+    base = s[s["p0"] == PAPER_P0].set_index("seed")["stable"]
+    rows = []
+    for p0 in P0S:
+        g = s[s["p0"] == p0]
+        r = g.set_index("seed")["stable"]
+        b = base.reindex(r.index)
+        only_this, only_paper = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
+        rows.append({"p0": f"{p0:g}", "ridge": f"{1 / p0:g}", **stable_counts(g), "only_this": only_this,
+                     "only_paper": only_paper, "p_mcnemar": round(mcnemar_p(only_this, only_paper), 4)})
+    return pd.DataFrame(rows)
+
+
+def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The reported trot seeds 0-9, seed by seed: the outcome as committed in data/elm (P = I, another
+    machine), with P = I on this experiment's machine, and with the chosen p0."""
+    s = load_summary() if summary is None else summary
+    e = exp_elm.load_summary() if elm_summary is None else elm_summary
+    rep = s[s["part"] == "reported"]
+    out = pd.DataFrame({"seed": list(REPORTED_SEEDS)})
+    for col, runs in (("p0_1_data_elm", e[e["experiment"] == "trot"]),
+                      (f"p0_{PAPER_P0:g}", rep[rep["p0"] == PAPER_P0]),
+                      (f"p0_{CHOSEN_P0:g}", rep[rep["p0"] == CHOSEN_P0])):
+        out[col] = runs.set_index("seed")["kind"].reindex(out["seed"]).to_numpy()
+    return out
+
+
+def minimal_values(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The paper's three minimal values (exp_elm.minimal_per_seed: per seed, the descending search of the
+    grid), mean +- SD over the seeds that found one, with P = I (data/elm) and with the chosen p0, beside
+    the paper's figure."""
+    from . import paper
+    s = load_summary() if summary is None else summary
+    e = exp_elm.load_summary() if elm_summary is None else elm_summary
+    P = paper.ELM
+    mean, spread = P["min_H_at_B0"]
+    rows = []
+    for sweep, param, pv in (("minB", "B", f"{P['min_B_at_H12']}"), ("minH", "H", f"{mean} +- {spread}"),
+                             ("minT", "train_s", f"{P['min_train_s_per_stage_at_H250_B0']}")):
+        row = {"sweep": sweep, "parameter": param}
+        for col, runs in (("p0_1_data_elm", e[e["experiment"] == sweep]),
+                          (f"p0_{CHOSEN_P0:g}", s[(s["part"] == "minimal") & (s["sweep"] == sweep)])):
+            per = exp_elm.minimal_per_seed(runs, param).dropna()
+            row[col] = f"{per.mean():.3g} +- {per.std(ddof=0):.2g} ({len(per)} seeds)" if len(per) else "none"
+            row[f"{col}_per_seed"] = " ".join(f"{v:g}" for v in per)
+        row["paper"] = pv
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def ridge_spectrum(task_id: str = "trot-H50-B5-T10-s0", p0: float = PAPER_P0) -> pd.DataFrame:
+    """How much of x_rls a ridge of 1/p0 hides: the eigenvalues of sum x x' over the first training phase of
+    a committed full-log run of data/elm (its own hidden weights and normalisation, the logged encoders and
+    the same input noise draws are not logged, so without noise), counted against 1/p0, and the same with
+    the 0.01 noise of training added to the standardised inputs (fresh draws, seeded)."""
+    from .elm import ELMController, NOISE_SD, PHASES
+    log, meta = exp_elm.load_run(task_id)
+    cfg = meta["config"]
+    if not meta["task"]["full"]:
+        raise ValueError(f"ridge_spectrum: {task_id} has no full log (only seed 0 of trot and walk)")
+    ctrl = ELMController(cfg["H"], cfg["B"], np.random.default_rng([cfg["seed"], 1]), w_scale=cfg.get("w_scale", 1.0))
+    enc = log[[c for c in log.columns if c.startswith("enc_")]].to_numpy(np.float64)
+    ph = log["phase"].to_numpy()
+    ctrl.set_normalization(enc[ph == PHASES["norm"]], task_id)
+    rows = []
+    for noise_sd in (0.0, NOISE_SD):
+        rng = np.random.default_rng(0)
+        c = ELMController(cfg["H"], cfg["B"], np.random.default_rng([cfg["seed"], 1]), w_scale=cfg.get("w_scale", 1.0))
+        c.mean, c.sd = ctrl.mean, ctrl.sd
+        G = np.zeros((c.N, c.N))
+        for s in enc[ph == PHASES["train1"]]:
+            x = c.features(s, rng.normal(0.0, noise_sd, s.shape) if noise_sd else None)
+            G += np.outer(x, x)
+        ev = np.linalg.eigvalsh(G)
+        rows.append({"input_noise_sd": noise_sd, "N": c.N, "largest": float(ev[-1]),
+                     "median": float(np.median(ev)), f"below_ridge_{1 / p0:g}": int((ev < 1 / p0).sum()),
+                     "below_ridge_0.1": int((ev < 0.1).sum())})
+    return pd.DataFrame(rows)
+
+
+TABLE_COLS = ["part", "p0", "ridge", "seeds", "n", "stable_seeds", "paper_value"]
+
+
+@registry.table(NAME, "ELM trot trained from P = p0 I (the paper: P = I): stable seeds per p0", experiment=NAME)
+def elm_ridge_table() -> pd.DataFrame:
+    r = rates()
+    t = pd.DataFrame({"part": "fresh", "p0": r["p0"], "ridge": r["ridge"],
+                      "seeds": f"{SEEDS[0]}-{SEEDS[-1]}", "n": r["seeds"], "stable_seeds": r["stable"],
+                      "paper_value": ["the paper's start, P = I" if p == f"{PAPER_P0:g}" else "not in the paper"
+                                      for p in r["p0"]]})
+    rep = reported()
+    for p0 in (PAPER_P0, CHOSEN_P0):
+        t.loc[len(t)] = {"part": "reported", "p0": f"{p0:g}", "ridge": f"{1 / p0:g}",
+                         "seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]}", "n": len(rep),
+                         "stable_seeds": int((rep[f"p0_{p0:g}"] == "stable").sum()),
+                         "paper_value": "the issue's target: every seed stable"}
+    return t[TABLE_COLS]
+
+
+def plot(summary: pd.DataFrame | None = None):
+    """Per p0 on the fresh seeds, the seeds by outcome (gait_eval's kinds), stacked; the paper's first."""
+    import matplotlib.pyplot as plt
+    from .gait_eval import KINDS
+    s = load_summary() if summary is None else summary
+    s = s[s["part"] == "fresh"]
+    colors = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
+    labels = [f"P = {p:g} I\n(ridge {1 / p:g}){' : paper' if p == PAPER_P0 else ''}" for p in P0S]
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    bottom = np.zeros(len(P0S))
+    for kind in KINDS:
+        n = np.array([int(((s["p0"] == p) & (s["kind"] == kind)).sum()) for p in P0S])
+        ax.bar(range(len(P0S)), n, bottom=bottom, color=colors[kind], label=kind.replace("_", " "))
+        bottom += n
+    ax.set_xticks(range(len(P0S)), labels, fontsize=8)
+    ax.set_ylabel(f"seeds (of {len(SEEDS)})")
+    ax.set_title(f"ELM trot H = {H}, B = {B}, {TRAIN_S:g} s stages, seeds {SEEDS[0]}-{SEEDS[-1]}:\n"
+                 "RLS started from P = p0 I", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right", ncol=2)
+    fig.tight_layout()
+    return fig
