@@ -14,7 +14,8 @@ p0 was explored on seeds 1000-1089 (not committed): the stable share rose from 6
 value of that plateau, was chosen there. This experiment runs, on seeds used for nothing else:
 - p0 = 1 (the paper), 10 (chosen) and 1000 (ridge 10^-3: almost none) on SEEDS;
 - p0 = 1 and 10 on the paper experiment's reported trot seeds 0-9, both on this experiment's machine (data/elm's
-  own runs were written on another machine, whose arithmetic differs; notebook 06's last section);
+  own runs were written on another machine, whose arithmetic differs; notebook 06's last section); and
+  p0 = 1000, which did best on SEEDS, added on seeds 0-9 after SEEDS had been run;
 - the paper's three minimal-value sweeps (exp_elm's minB, minH and minT grids and seeds 0-4) with p0 = 10,
   beside data/elm's with the paper's P = I.
 
@@ -37,7 +38,10 @@ SEEDS = range(1100, 1150)
 REPORTED_SEEDS = range(10)       # exp_elm's trot seeds
 PAPER_P0 = 1.0                   # Sec. III.B: P starts as the identity
 CHOSEN_P0 = 10.0                 # chosen on the exploration seeds 1000-1089
-P0S = (PAPER_P0, CHOSEN_P0, 1000.0)
+WEAKEST_P0 = 1000.0              # ridge 10^-3: almost none
+P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
+# on the reported seeds: the paper's, the chosen, and the weakest ridge, which did best on SEEDS (run after them)
+REPORTED_P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
 MIN_SWEEPS = ("minB", "minH", "minT")   # exp_elm.SWEEPS' grids and seeds, run with CHOSEN_P0
 COMPACT_EVERY = 288              # the runs' logs keep every 288th controller step (one per 4 gait periods; the data budget)
 SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "seed", "kind", "stable", "rec_upright",
@@ -59,7 +63,7 @@ def tasks(quick: bool) -> list[dict]:
         for seed in SEEDS:
             out.append(dict(base, id=task_id(p0, seed), part="fresh", sweep="trot", seed=int(seed), H=H, B=B,
                             train_s=TRAIN_S, p0=p0))
-    for p0 in (PAPER_P0, CHOSEN_P0):
+    for p0 in REPORTED_P0S:
         for seed in REPORTED_SEEDS:
             out.append(dict(base, id=task_id(p0, seed), part="reported", sweep="trot", seed=int(seed), H=H, B=B,
                             train_s=TRAIN_S, p0=p0))
@@ -97,7 +101,7 @@ registry.experiment(Experiment(
     config={"controller_H_B": [H, B], "train_s_per_stage": TRAIN_S, "seeds": f"{SEEDS[0]}-{SEEDS[-1]}",
             "p0": list(P0S), "paper_p0": PAPER_P0, "chosen_p0": CHOSEN_P0,
             "chosen_on": "exploration seeds 1000-1089, not committed",
-            "reported_seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]} with p0 {PAPER_P0:g} and {CHOSEN_P0:g}",
+            "reported_seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]}", "reported_p0": list(REPORTED_P0S),
             "minimal_sweeps": {s: exp_elm._sweep_text(exp_elm.SWEEPS[s]) for s in MIN_SWEEPS},
             "cut_s": exp_elm.CUT_S, "freq_hz": exp_elm.FREQ_HZ},
     notebook="06-elm-gait"))
@@ -129,15 +133,14 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
 
 def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The reported trot seeds 0-9, seed by seed: the outcome as committed in data/elm (P = I, another
-    machine), with P = I on this experiment's machine, and with the chosen p0."""
+    machine), and on this experiment's machine with each of REPORTED_P0S (P = I first)."""
     s = load_summary() if summary is None else summary
     e = exp_elm.load_summary() if elm_summary is None else elm_summary
     rep = s[s["part"] == "reported"]
     out = pd.DataFrame({"seed": list(REPORTED_SEEDS)})
-    for col, runs in (("p0_1_data_elm", e[e["experiment"] == "trot"]),
-                      (f"p0_{PAPER_P0:g}", rep[rep["p0"] == PAPER_P0]),
-                      (f"p0_{CHOSEN_P0:g}", rep[rep["p0"] == CHOSEN_P0])):
-        out[col] = runs.set_index("seed")["kind"].reindex(out["seed"]).to_numpy()
+    out["p0_1_data_elm"] = e[e["experiment"] == "trot"].set_index("seed")["kind"].reindex(out["seed"]).to_numpy()
+    for p0 in REPORTED_P0S:
+        out[f"p0_{p0:g}"] = rep[rep["p0"] == p0].set_index("seed")["kind"].reindex(out["seed"]).to_numpy()
     return out
 
 
@@ -205,7 +208,7 @@ def elm_ridge_table() -> pd.DataFrame:
                       "paper_value": ["the paper's start, P = I" if p == f"{PAPER_P0:g}" else "not in the paper"
                                       for p in r["p0"]]})
     rep = reported()
-    for p0 in (PAPER_P0, CHOSEN_P0):
+    for p0 in REPORTED_P0S:
         t.loc[len(t)] = {"part": "reported", "p0": f"{p0:g}", "ridge": f"{1 / p0:g}",
                          "seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]}", "n": len(rep),
                          "stable_seeds": int((rep[f"p0_{p0:g}"] == "stable").sum()),
