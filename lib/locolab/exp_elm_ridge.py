@@ -9,9 +9,9 @@ errors in phase 2: over one 10 s stage their sums of squares are of the order of
 its own errors. Here the paper's trot controller (H = 50, B = 5, 10 s stages) is trained from P = p0 I
 with weaker ridges.
 
-p0 was explored on seeds 1000-1089 (not committed): the stable share rose from 69 of 90 at p0 = 1 to 84 of
-90 at p0 = 10 and stayed there up to p0 = 10^4 (30 seeds each at 30 ... 10^4); p0 = 10, the smallest
-value of that plateau, was chosen there. This experiment runs, on seeds used for nothing else:
+p0 was explored on seeds 1000-1089 (not committed). Stable seeds: 14, 18 and 22 of 30 at p0 = 0.001, 0.01
+and 0.1 (stronger ridges); 69 of 90 at p0 = 1; 48 of 60 at 3; 84, 85 and 81 of 90 at 10, 30 and 100; 28 and
+27 of 30 at 1000 and 10^4. p0 = 10, the smallest value on that plateau, was chosen there. This experiment runs, on seeds used for nothing else:
 - p0 = 1 (the paper), 10 (chosen) and 1000 (ridge 10^-3: almost none) on SEEDS;
 - p0 = 1 and 10 on the paper experiment's reported trot seeds 0-9, both on this experiment's machine (data/elm's
   own runs were written on another machine, whose arithmetic differs; notebook 06's last section); and

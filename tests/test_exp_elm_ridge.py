@@ -1,0 +1,96 @@
+"""Experiment elm-ridge: the trot controller trained from P = p0 I (elm.EpisodeConfig.p0), the sweep and its table."""
+import numpy as np
+import pytest
+
+from locolab import errors, paths, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_stop, exp_elm_ridge as er
+from locolab.elm import EpisodeConfig, run_episode
+from _close import check_elm_run, need
+
+SHORT = dict(H=12, B=0, seed=3, train1_s=1.0, train2_s=1.0, run_s=0.3, cut_s=0.2, recover_s=0.1, qpos_every=0)
+
+
+def test_p0_one_is_the_papers_episode_and_another_p0_changes_the_readout():
+    a, _, _ = run_episode(EpisodeConfig(**SHORT))
+    b, _, _ = run_episode(EpisodeConfig(p0=1.0, **SHORT))
+    c, _, _ = run_episode(EpisodeConfig(p0=10.0, **SHORT))
+    assert a.equals(b) and not a.equals(c)
+    # the teacher drives phase 1 alone, so the encoders agree there; the learned commands of phase 2 do not
+    p1 = (a["phase"] == 1).to_numpy()
+    assert np.array_equal(a.loc[p1, "enc_RH_hip"], c.loc[p1, "enc_RH_hip"])
+    assert not np.array_equal(a.loc[~p1, "cmd_RH_hip"], c.loc[~p1, "cmd_RH_hip"])
+    with pytest.raises(ValueError, match="p0"):
+        run_episode(EpisodeConfig(p0=0.0, **SHORT))
+
+
+def test_task_list():
+    full = er.tasks(False)
+    ids = [t["id"] for t in full]
+    n_min = sum(len(exp_elm.SWEEPS[s]["grid"]) * len(exp_elm.SWEEPS[s]["seeds"]) for s in er.MIN_SWEEPS)
+    assert len(ids) == len(set(ids)) == len(er.P0S) * len(er.SEEDS) + len(er.REPORTED_P0S) * len(er.REPORTED_SEEDS) + n_min
+    assert er.PAPER_P0 == 1.0 and er.CHOSEN_P0 in er.P0S
+    fresh = [t for t in full if t["part"] == "fresh"]
+    assert {(t["H"], t["B"], t["train_s"]) for t in fresh} == {(50, 5, 10.0)}
+    rep = [t for t in full if t["part"] == "reported"]
+    assert {t["p0"] for t in rep} == set(er.REPORTED_P0S) >= {er.PAPER_P0, er.CHOSEN_P0}
+    assert {t["seed"] for t in rep} == set(exp_elm.SWEEPS["trot"]["seeds"])
+    mins = [t for t in full if t["part"] == "minimal"]
+    assert {t["p0"] for t in mins} == {er.CHOSEN_P0}
+    for s in er.MIN_SWEEPS:      # the paper experiment's grids and seeds, one for one
+        sw = exp_elm.SWEEPS[s]
+        assert sorted((t["H"], t["B"], t["train_s"], t["seed"]) for t in mins if t["sweep"] == s) == sorted(
+            (h, b, x, seed) for h, b, x in sw["grid"] for seed in sw["seeds"])
+    used = set(range(100, 120)) | set(range(800, 920))          # the body's tuning, elm-cut's exploration
+    for sw in exp_elm.SWEEPS.values():
+        used |= set(sw["seeds"])
+    used |= set(exp_elm_stop.SEEDS) | set(exp_elm_body.SEEDS) | set(exp_elm_cut.SEEDS)
+    assert not used & set(er.SEEDS) and min(er.SEEDS) >= 1090   # above this experiment's exploration 1000-1089
+    quick = er.tasks(True)
+    assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
+
+
+@pytest.mark.parametrize("task_id", ["p10-s1101", "p1-s1102", "p10-s3", "p1000-s7", "minT-H250-B0-T1.18-s2-p10"])
+def test_regenerated_task_matches_committed(tmp_path, task_id):
+    check_elm_run(tmp_path, er.NAME, task_id, er.DATA)
+
+
+def test_summary_rates_table_and_minimal_values_are_the_runs():
+    need(er.DATA / "summary.parquet")
+    s = er.load_summary()
+    assert sorted(s["id"]) == sorted(t["id"] for t in er.tasks(False))
+    r = er.rates(s)
+    assert list(r["p0"]) == [f"{p:g}" for p in er.P0S]
+    fresh = s[s["part"] == "fresh"]
+    base = r.set_index("p0").loc["1"]
+    for row, p0 in zip(r.itertuples(), er.P0S):
+        g = fresh[fresh["p0"] == p0]
+        assert row.seeds == len(g) == len(er.SEEDS) and row.stable == int(g["stable"].sum())
+        assert row.only_this - row.only_paper == row.stable - base["stable"]      # paired seeds
+    assert base["only_this"] == base["only_paper"] == 0
+    rep = er.reported(s)
+    trot = exp_elm.load_summary().query("experiment == 'trot'").set_index("seed")["kind"]
+    assert list(rep["p0_1_data_elm"]) == list(trot.reindex(rep["seed"])) and rep.notna().all().all()
+    for p0 in er.REPORTED_P0S:
+        here = s[(s["part"] == "reported") & (s["p0"] == p0)].set_index("seed")["kind"]
+        assert list(rep[f"p0_{p0:g}"]) == list(here.reindex(rep["seed"]))
+    t = er.elm_ridge_table()
+    assert list(t.columns) == er.TABLE_COLS and len(t) == len(r) + len(er.REPORTED_P0S)
+    assert list(t["stable_seeds"])[len(r):] == [int((rep[f"p0_{p:g}"] == "stable").sum()) for p in er.REPORTED_P0S]
+    m = er.minimal_values(s)
+    assert list(m["sweep"]) == list(er.MIN_SWEEPS)
+    for row in m.itertuples():
+        runs = s[(s["part"] == "minimal") & (s["sweep"] == row.sweep)]
+        per = exp_elm.minimal_per_seed(runs, row.parameter).dropna()
+        assert row.p0_10_per_seed == " ".join(f"{v:g}" for v in per)
+
+
+def test_the_papers_ridge_hides_many_directions_of_x_rls():
+    need(paths.DATA / "elm" / "runs" / "trot-H50-B5-T10-s0.parquet")
+    sp = er.ridge_spectrum()
+    assert list(sp["input_noise_sd"]) == [0.0, 0.01] and (sp["N"] == 301).all()
+    assert (sp["below_ridge_1"] > sp["below_ridge_0.1"]).all()       # a weaker ridge hides fewer
+    assert (sp["largest"] > 1e4).all()                               # the cycle itself is far above any ridge
+
+
+def test_missing_data_is_a_clear_error(tmp_path):
+    with pytest.raises(errors.DataMissing, match="regenerate elm-ridge"):
+        er.load_summary(tmp_path)
