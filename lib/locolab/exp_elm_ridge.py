@@ -223,7 +223,8 @@ def plot(summary: pd.DataFrame | None = None):
     s = load_summary() if summary is None else summary
     s = s[s["part"] == "fresh"]
     colors = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
-    labels = [f"P = {p:g} I\n(ridge {1 / p:g}){' : paper' if p == PAPER_P0 else ''}" for p in P0S]
+    labels = [("P = I" if p == 1 else f"P = {p:g} I") + f"\n(ridge {1 / p:g}){': the paper' if p == PAPER_P0 else ''}"
+              for p in P0S]
     fig, ax = plt.subplots(figsize=(6, 3.6))
     bottom = np.zeros(len(P0S))
     for kind in KINDS:
@@ -234,6 +235,7 @@ def plot(summary: pd.DataFrame | None = None):
     ax.set_ylabel(f"seeds (of {len(SEEDS)})")
     ax.set_title(f"ELM trot H = {H}, B = {B}, {TRAIN_S:g} s stages, seeds {SEEDS[0]}-{SEEDS[-1]}:\n"
                  "RLS started from P = p0 I", fontsize=9)
-    ax.legend(fontsize=7, loc="lower right", ncol=2)
+    ax.set_ylim(0, len(SEEDS) * 1.25)
+    ax.legend(fontsize=7, loc="upper center", ncol=4)
     fig.tight_layout()
     return fig

@@ -17,12 +17,14 @@
 REGENERATE = False
 
 # %%
-from locolab import elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_stop, figures, paper, runner, tables
+from locolab import (elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_ridge, exp_elm_stop, figures, paper,
+                     runner, tables)
 if REGENERATE:
     runner.regenerate("elm")
     runner.regenerate("elm-stop", workers=2)
     runner.regenerate("elm-body", workers=2)
     runner.regenerate("elm-cut", workers=2)
+    runner.regenerate("elm-ridge", workers=2)
 summary = exp_elm.load_summary()
 
 # %% [markdown]
@@ -266,6 +268,88 @@ for rest, g in fp.groupby("spring_rest_rad", sort=False):
 # pretensioned springs two of the four fixed points stop with the knee against its extension limit, the same
 # kind of dead zone, moved: commands above −0.05 rad move nothing there either. So the dead zone is where
 # many frozen controllers come to rest, not why controllers fail.
+
+# %% [markdown]
+# ### The start of RLS is a ridge: P = I against weaker ones
+# RLS started from P = p0 I and W = 0 gives, after every step, exactly the ridge-regression readout over
+# all the samples seen so far, with the penalty 1/p0 on W (`tests/test_elm.py`). So the paper's start,
+# P = I, is a ridge of 1. Whether that is small depends on how strongly training excites each direction
+# of x_rls. Our simulated robot repeats its cycle almost exactly. Over the first training phase of trot
+# seed 0 (its own hidden weights and normalisation, its logged encoders; `exp_elm_ridge.ridge_spectrum`),
+# about half of the 301 eigenvalues of Σ x xᵀ lie below 1, with or without the input noise of 0.01
+# (fresh draws: the run's own are not logged):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(exp_elm_ridge.ridge_spectrum().round(2).to_string(index=False))
+
+# %% [markdown]
+# Those weak directions lie off the cycle, and they are the ones along which the readout has to learn to
+# correct its own errors. A ridge of 1 holds their weights near zero. On the real robot, sensor noise and
+# an irregular body probably excite them far more (we cannot check this), and there the same P = I would
+# be a weaker ridge.
+#
+# The experiment `elm-ridge` (beyond the paper) trains the trot controller (H = 50, B = 5, 10 s stages)
+# from P = p0 I.
+# * **Exploration** (seeds 1000-1089, not committed). Stronger ridges than the paper's did worse: 14, 18
+#   and 22 of 30 seeds stable at p0 = 0.001, 0.01 and 0.1. The paper's p0 = 1 had 69 of 90 and p0 = 3 had
+#   48 of 60. Weaker ridges did better: 84, 85 and 81 of 90 at p0 = 10, 30 and 100, and 28 and 27 of 30 at
+#   p0 = 1000 and 10⁴. We chose p0 = 10, the smallest value on that plateau.
+# * **Fresh seeds 1100-1149:** the paper's start, the chosen one, and p0 = 1000 (almost no ridge) on 50
+#   seeds used for nothing else. `only_this` and `only_paper` count the seeds stable with one start only;
+#   `p_mcnemar` is McNemar's exact test on those seeds.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+ridge = exp_elm_ridge.load_summary()
+tables.save(exp_elm_ridge.elm_ridge_table(), "elm-ridge")
+print(exp_elm_ridge.rates(ridge).to_string(index=False))
+print()
+print(exp_elm_ridge.reported(ridge).to_string(index=False))
+
+# %%
+fig = exp_elm_ridge.plot(ridge)
+figures.save(fig, "elm_ridge");
+
+# %% [markdown]
+# The ridge is the first training detail whose effect the seeds can detect. On the fresh seeds:
+#
+# | start | stable of 50 | McNemar p against P = I |
+# | --- | --- | --- |
+# | P = I (the paper) | 38 | — |
+# | 10 I | 46 | 0.04 |
+# | 1000 I | 48 | 0.006 |
+#
+# With the weaker ridges, erratic and fixed-point runs become rare.
+#
+# The second table is the reported trot seeds 0-9, every run on this experiment's machine (the first
+# column is `data/elm`'s own, written on another machine):
+# * P = I: 9 of 10 (seed 9 does not return);
+# * 10 I: 9 of 10 (seed 7 does not return);
+# * 1000 I: all 10. We added this start after seeing the fresh seeds, so the reported seeds are its only
+#   test that did not take part in choosing it.
+#
+# So with a readout that has almost no ridge, and only the input noise to regularise it, the H = 50,
+# B = 5 trot comes back on every reported seed. But 2 of the 50 fresh seeds still fail (one erratic, one
+# no return), so "every seed" holds for the ten reported seeds, not for all 60 seeds tried with that
+# start. A smaller p0 also makes RLS learn more slowly in the first steps; the single number p0 changes
+# both, and we have not separated the two effects.
+#
+# Does the ridge explain why our minimal values differ from the paper's? The paper's three descending
+# searches, rerun with p0 = 10 (the grids and seeds 0-4 of `data/elm`), beside `data/elm`'s with P = I:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(exp_elm_ridge.minimal_values(ridge).to_string(index=False))
+
+# %% [markdown]
+# It does not explain them:
+# * the minimal B at H = 12 is 15 ± 7 (4 of 5 seeds find one) against 8.8 ± 3 with P = I (paper: 16);
+# * the minimal H at B = 0 is 198 ± 51 against 179 ± 38 (paper: 128 ± 32), no closer;
+# * the minimal training time at H = 250, B = 0 is 3.5 ± 1.2 s per stage (4 seeds) against 3.9 ± 1.1 s
+#   (3 seeds), still three times the paper's 1.18 s.
+#
+# With five seeds per grid value, none of these differences is more than the spread.
 
 # %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
@@ -528,7 +612,11 @@ render.show_clip(clip)
 #   more seeds come back; nor does taking the knee's dead zone away (a teacher that visits it, or
 #   pretensioned knee springs), nor halving the hidden layer's input weights, nor a power cut during
 #   training that shows the readout a restart (`elm-cut`: 50-52 of 60 fresh seeds at its best placements
-#   against 44, not significant, and 6 of the reported 10 against 9 on the same machine). The walk
+#   against 44, not significant, and 6 of the reported 10 against 9 on the same machine). The one change
+#   whose effect the seeds can detect is where RLS starts (`elm-ridge`, beyond the paper). The paper's
+#   P = I is a ridge penalty of 1 on the readout; from P = 1000 I (a ridge of 0.001), 48 of 50 fresh seeds
+#   are stable against 38 with P = I, and so are all 10 reported seeds. That start was chosen after the
+#   fresh seeds, and 2 of those 50 still fail, so even then not every seed tried is stable. The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
