@@ -1,7 +1,13 @@
 """Provenance: data/MANIFEST.json holds, for every file that `regenerate` wrote under data/ or models/,
-its sha256, size, the exact command, seed, config, locolab version and git commit."""
+its sha256, size, the exact command, seed, config, locolab version and git commit.
+
+On disk (format 2) an experiment's config, the same for each of its files, is stored once under
+"experiment_configs" by the first 16 hex digits of its sha256, and each entry's config names it as
+"@<digits>"; the entries sit one per line under "files". `load` gives every entry its config back in full,
+and reads the older format (a plain map of paths to entries) too."""
 from __future__ import annotations
 
+import copy
 import fcntl
 import hashlib
 import json
@@ -48,21 +54,54 @@ def _locked(manifest: Path):
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
+FORMAT = 2
+
+
+def _compact(value) -> str:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
+
+
 def _write(manifest: Path, entries: dict) -> None:
-    """Atomic rewrite, sorted, so that the same entries give the same bytes."""
+    """Atomic rewrite, sorted, so that the same entries give the same bytes (format 2, module docstring)."""
+    configs, files = {}, []
+    for path, e in sorted(entries.items()):
+        cfg = e.get("config")
+        if isinstance(cfg, dict) and isinstance(cfg.get("experiment"), dict):
+            text = _compact(cfg["experiment"])
+            key = hashlib.sha256(text.encode()).hexdigest()[:16]
+            configs[key] = text
+            e = {**e, "config": {**cfg, "experiment": "@" + key}}
+        files.append(f"  {json.dumps(path)}: {_compact(e)}")
+    lines = (["{", f' "format": {FORMAT},', ' "experiment_configs": {',
+              ",\n".join(f"  {json.dumps(k)}: {v}" for k, v in sorted(configs.items())), " },", ' "files": {',
+              ",\n".join(files), " }", "}"])
     tmp = manifest.with_suffix(".tmp")
     with open(tmp, "w") as out:
-        json.dump(dict(sorted(entries.items())), out, indent=1, sort_keys=True, default=str)
-        out.write("\n")
+        out.write("\n".join(line for line in lines if line) + "\n")
     os.replace(tmp, manifest)
 
 
 def load(manifest: Path = paths.MANIFEST) -> dict:
+    """Path -> entry, each with its full config; {} when there is no manifest."""
     manifest = Path(manifest)
     if not manifest.exists():
         return {}
     with open(manifest) as f:
-        return json.load(f)
+        raw = json.load(f)
+    if raw.get("format") != FORMAT:          # the older format: a plain map of paths to entries
+        return raw
+    configs = raw["experiment_configs"]
+    out = {}
+    for path, e in raw["files"].items():
+        cfg = e.get("config")
+        if isinstance(cfg, dict) and isinstance(cfg.get("experiment"), str) and cfg["experiment"].startswith("@"):
+            key = cfg["experiment"][1:]
+            if key not in configs:
+                raise ValueError(f"{manifest}: files/{path}: config.experiment names {key!r}, which is not "
+                                 "in experiment_configs")
+            e = {**e, "config": {**cfg, "experiment": copy.deepcopy(configs[key])}}
+        out[path] = e
+    return out
 
 
 def record(files, *, command: str, seed, config: dict, root: Path = paths.REPO) -> None:
