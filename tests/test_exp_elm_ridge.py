@@ -26,7 +26,8 @@ def test_task_list():
     full = er.tasks(False)
     ids = [t["id"] for t in full]
     n_min = sum(len(exp_elm.SWEEPS[s]["grid"]) * len(exp_elm.SWEEPS[s]["seeds"]) for s in er.MIN_SWEEPS)
-    assert len(ids) == len(set(ids)) == len(er.P0S) * len(er.SEEDS) + len(er.REPORTED_P0S) * len(er.REPORTED_SEEDS) + n_min
+    assert len(ids) == len(set(ids)) == (len(er.P0S) * len(er.SEEDS) + len(er.REPORTED_P0S) * len(er.REPORTED_SEEDS)
+                                         + len(er.MIN_P0S) * n_min)
     assert er.PAPER_P0 == 1.0 and er.CHOSEN_P0 in er.P0S
     fresh = [t for t in full if t["part"] == "fresh"]
     assert {(t["H"], t["B"], t["train_s"]) for t in fresh} == {(50, 5, 10.0)}
@@ -34,11 +35,13 @@ def test_task_list():
     assert {t["p0"] for t in rep} == set(er.REPORTED_P0S) >= {er.PAPER_P0, er.CHOSEN_P0}
     assert {t["seed"] for t in rep} == set(exp_elm.SWEEPS["trot"]["seeds"])
     mins = [t for t in full if t["part"] == "minimal"]
-    assert {t["p0"] for t in mins} == {er.CHOSEN_P0}
-    for s in er.MIN_SWEEPS:      # the paper experiment's grids and seeds, one for one
+    assert {t["p0"] for t in mins} == set(er.MIN_P0S) and er.CHOSEN_P0 in er.MIN_P0S
+    for s in er.MIN_SWEEPS:      # the paper experiment's grids and seeds, one for one, for each p0
         sw = exp_elm.SWEEPS[s]
-        assert sorted((t["H"], t["B"], t["train_s"], t["seed"]) for t in mins if t["sweep"] == s) == sorted(
-            (h, b, x, seed) for h, b, x in sw["grid"] for seed in sw["seeds"])
+        for p0 in er.MIN_P0S:
+            assert sorted((t["H"], t["B"], t["train_s"], t["seed"]) for t in mins
+                          if t["sweep"] == s and t["p0"] == p0) == sorted(
+                (h, b, x, seed) for h, b, x in sw["grid"] for seed in sw["seeds"])
     used = set(range(100, 120)) | set(range(800, 920))          # the body's tuning, elm-cut's exploration
     for sw in exp_elm.SWEEPS.values():
         used |= set(sw["seeds"])
@@ -48,7 +51,7 @@ def test_task_list():
     assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
 
 
-@pytest.mark.parametrize("task_id", ["p10-s1101", "p1-s1102", "p10-s3", "p1000-s7", "minT-H250-B0-T1.18-s2-p10"])
+@pytest.mark.parametrize("task_id", ["p10-s1101", "p1-s1102", "p10-s3", "p1000-s7", "minT-H250-B0-T1.18-s2-p10", "minH-H128-B0-T10-s3-p1000"])
 def test_regenerated_task_matches_committed(tmp_path, task_id):
     check_elm_run(tmp_path, er.NAME, task_id, er.DATA)
 
@@ -77,10 +80,14 @@ def test_summary_rates_table_and_minimal_values_are_the_runs():
     assert list(t["stable_seeds"])[len(r):] == [int((rep[f"p0_{p:g}"] == "stable").sum()) for p in er.REPORTED_P0S]
     m = er.minimal_values(s)
     assert list(m["sweep"]) == list(er.MIN_SWEEPS)
-    for row in m.itertuples():
-        runs = s[(s["part"] == "minimal") & (s["sweep"] == row.sweep)]
-        per = exp_elm.minimal_per_seed(runs, row.parameter).dropna()
-        assert row.p0_10_per_seed == " ".join(f"{v:g}" for v in per)
+    trot = exp_elm.load_summary()
+    for row in m.to_dict("records"):
+        runs = s[(s["part"] == "minimal") & (s["sweep"] == row["sweep"])]
+        for p0 in er.MIN_P0S:
+            per = exp_elm.minimal_per_seed(runs[runs["p0"] == p0], row["parameter"]).dropna()
+            assert row[f"p0_{p0:g}_per_seed"] == " ".join(f"{v:g}" for v in per)
+        per = exp_elm.minimal_per_seed(trot[trot["experiment"] == row["sweep"]], row["parameter"]).dropna()
+        assert row["p0_1_data_elm_per_seed"] == " ".join(f"{v:g}" for v in per)
 
 
 def test_the_papers_ridge_hides_many_directions_of_x_rls():

@@ -16,8 +16,8 @@ and 0.1 (stronger ridges); 69 of 90 at p0 = 1; 48 of 60 at 3; 84, 85 and 81 of 9
 - p0 = 1 and 10 on the paper experiment's reported trot seeds 0-9, both on this experiment's machine (data/elm's
   own runs were written on another machine, whose arithmetic differs; notebook 06's last section); and
   p0 = 1000, which did best on SEEDS, added on seeds 0-9 after SEEDS had been run;
-- the paper's three minimal-value sweeps (exp_elm's minB, minH and minT grids and seeds 0-4) with p0 = 10,
-  beside data/elm's with the paper's P = I.
+- the paper's three minimal-value sweeps (exp_elm's minB, minH and minT grids and seeds 0-4) with p0 = 10
+  and with p0 = 1000 (added with it), beside data/elm's with the paper's P = I.
 
 Tasks: p<p0>-s<seed>, and <sweep>-H<H>-B<B>-T<s>-p<p0>-s<seed>; data/elm-ridge/runs/<task id>.parquet
 (exp_elm's compact log, every COMPACT_EVERY-th step) and summary.parquet.
@@ -42,7 +42,8 @@ WEAKEST_P0 = 1000.0              # ridge 10^-3: almost none
 P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
 # on the reported seeds: the paper's, the chosen, and the weakest ridge, which did best on SEEDS (run after them)
 REPORTED_P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
-MIN_SWEEPS = ("minB", "minH", "minT")   # exp_elm.SWEEPS' grids and seeds, run with CHOSEN_P0
+MIN_SWEEPS = ("minB", "minH", "minT")   # exp_elm.SWEEPS' grids and seeds, run with each of MIN_P0S
+MIN_P0S = (CHOSEN_P0, WEAKEST_P0)
 COMPACT_EVERY = 288              # the runs' logs keep every 288th controller step (one per 4 gait periods; the data budget)
 SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "seed", "kind", "stable", "rec_upright",
                 "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
@@ -67,12 +68,13 @@ def tasks(quick: bool) -> list[dict]:
         for seed in REPORTED_SEEDS:
             out.append(dict(base, id=task_id(p0, seed), part="reported", sweep="trot", seed=int(seed), H=H, B=B,
                             train_s=TRAIN_S, p0=p0))
-    for sweep in MIN_SWEEPS:
-        sw = exp_elm.SWEEPS[sweep]
-        for h, b, t in sw["grid"]:
-            for seed in sw["seeds"]:
-                out.append(dict(base, id=f"{exp_elm._task_id(sweep, h, b, t, seed)}-{p0_tag(CHOSEN_P0)}",
-                                part="minimal", sweep=sweep, seed=int(seed), H=h, B=b, train_s=t, p0=CHOSEN_P0))
+    for p0 in MIN_P0S:
+        for sweep in MIN_SWEEPS:
+            sw = exp_elm.SWEEPS[sweep]
+            for h, b, t in sw["grid"]:
+                for seed in sw["seeds"]:
+                    out.append(dict(base, id=f"{exp_elm._task_id(sweep, h, b, t, seed)}-{p0_tag(p0)}",
+                                    part="minimal", sweep=sweep, seed=int(seed), H=h, B=b, train_s=t, p0=p0))
     if quick:        # the paper's and the chosen start on one fresh seed, shortened
         out = [dict(t, run_s=6.0, recover_s=6.0) for t in out
                if t["part"] == "fresh" and t["seed"] == SEEDS[0] and t["p0"] in (PAPER_P0, CHOSEN_P0)]
@@ -103,6 +105,7 @@ registry.experiment(Experiment(
             "chosen_on": "exploration seeds 1000-1089, not committed",
             "reported_seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]}", "reported_p0": list(REPORTED_P0S),
             "minimal_sweeps": {s: exp_elm._sweep_text(exp_elm.SWEEPS[s]) for s in MIN_SWEEPS},
+            "minimal_p0": list(MIN_P0S),
             "cut_s": exp_elm.CUT_S, "freq_hz": exp_elm.FREQ_HZ},
     notebook="06-elm-gait"))
 
@@ -146,7 +149,7 @@ def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | No
 
 def minimal_values(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The paper's three minimal values (exp_elm.minimal_per_seed: per seed, the descending search of the
-    grid), mean +- SD over the seeds that found one, with P = I (data/elm) and with the chosen p0, beside
+    grid), mean +- SD over the seeds that found one, with P = I (data/elm) and with each of MIN_P0S, beside
     the paper's figure."""
     from . import paper
     s = load_summary() if summary is None else summary
@@ -157,8 +160,9 @@ def minimal_values(summary: pd.DataFrame | None = None, elm_summary: pd.DataFram
     for sweep, param, pv in (("minB", "B", f"{P['min_B_at_H12']}"), ("minH", "H", f"{mean} +- {spread}"),
                              ("minT", "train_s", f"{P['min_train_s_per_stage_at_H250_B0']}")):
         row = {"sweep": sweep, "parameter": param}
+        mine = s[(s["part"] == "minimal") & (s["sweep"] == sweep)]
         for col, runs in (("p0_1_data_elm", e[e["experiment"] == sweep]),
-                          (f"p0_{CHOSEN_P0:g}", s[(s["part"] == "minimal") & (s["sweep"] == sweep)])):
+                          *((f"p0_{p0:g}", mine[mine["p0"] == p0]) for p0 in MIN_P0S)):
             per = exp_elm.minimal_per_seed(runs, param).dropna()
             row[col] = f"{per.mean():.3g} +- {per.std(ddof=0):.2g} ({len(per)} seeds)" if len(per) else "none"
             row[f"{col}_per_seed"] = " ".join(f"{v:g}" for v in per)
