@@ -26,8 +26,13 @@ def test_task_list():
     full = er.tasks(False)
     ids = [t["id"] for t in full]
     n_min = sum(len(exp_elm.SWEEPS[s]["grid"]) * len(exp_elm.SWEEPS[s]["seeds"]) for s in er.MIN_SWEEPS)
+    n_late = len(exp_elm_cut.LATE_S) * len(exp_elm_cut.LATE_SEEDS)
     assert len(ids) == len(set(ids)) == (len(er.P0S) * len(er.SEEDS) + len(er.REPORTED_P0S) * len(er.REPORTED_SEEDS)
-                                         + len(er.MIN_P0S) * n_min)
+                                         + len(er.MIN_P0S) * n_min + n_late)
+    late = [t for t in full if t["part"] == "late"]
+    assert len(late) == n_late and all(t["p0"] == er.LATE_P0 and t["run_s"] == 30.0 + t["late_s"] for t in late)
+    assert {(t["seed"], t["late_s"]) for t in late} == {(s, x) for s in exp_elm_cut.LATE_SEEDS
+                                                        for x in exp_elm_cut.LATE_S}
     assert er.PAPER_P0 == 1.0 and er.CHOSEN_P0 in er.P0S
     fresh = [t for t in full if t["part"] == "fresh"]
     assert {(t["H"], t["B"], t["train_s"]) for t in fresh} == {(50, 5, 10.0)}
@@ -88,6 +93,22 @@ def test_summary_rates_table_and_minimal_values_are_the_runs():
             assert row[f"p0_{p0:g}_per_seed"] == " ".join(f"{v:g}" for v in per)
         per = exp_elm.minimal_per_seed(trot[trot["experiment"] == row["sweep"]], row["parameter"]).dropna()
         assert row["p0_1_data_elm_per_seed"] == " ".join(f"{v:g}" for v in per)
+
+
+def test_late_cuts_with_the_weak_ridge():
+    need(er.DATA / "summary.parquet")
+    s = er.load_summary()
+    late = er.late_runs(s)
+    cols = [f"late_{round(x * 1000)}ms" for x in exp_elm_cut.LATE_S]
+    assert list(late["seed"]) == list(exp_elm_cut.LATE_SEEDS) and late[cols].notna().all().all()
+    # the cut 0 s later is the reported part's run on the reported seeds: the same configuration, the same outcome
+    rep = s[(s["part"] == "reported") & (s["p0"] == er.LATE_P0)].set_index("seed")["kind"]
+    first = late.set_index("seed")[cols[0]]
+    assert all(first[seed] == rep[seed] for seed in er.REPORTED_SEEDS)
+    c = er.late_compared(s)
+    assert list(c["returns"]) == ["always", "sometimes", "never", "no 30 s gait"]
+    assert c[f"p0_{er.LATE_P0:g}"].sum() == c["p0_1_data_elm_cut"].sum() == len(exp_elm_cut.LATE_SEEDS)
+    assert c.set_index("returns")[f"p0_{er.LATE_P0:g}"]["always"] == int((late["returns"] == "always").sum())
 
 
 def test_the_papers_ridge_hides_many_directions_of_x_rls():

@@ -17,9 +17,12 @@ and 0.1 (stronger ridges); 69 of 90 at p0 = 1; 48 of 60 at 3; 84, 85 and 81 of 9
   own runs were written on another machine, whose arithmetic differs; notebook 06's last section); and
   p0 = 1000, which did best on SEEDS, added on seeds 0-9 after SEEDS had been run;
 - the paper's three minimal-value sweeps (exp_elm's minB, minH and minT grids and seeds 0-4) with p0 = 10
-  and with p0 = 1000 (added with it), beside data/elm's with the paper's P = I.
+  and with p0 = 1000 (added with it), beside data/elm's with the paper's P = I;
+- the second part of elm-cut with p0 = 1000: the evaluation's cut later by 0 ... 4/5 of a gait period
+  (exp_elm_cut.LATE_S) on the held-out seeds 300-329 and the reported 0-9 (exp_elm_cut.LATE_SEEDS): does a
+  controller come back from a cut at any moment of its cycle?
 
-Tasks: p<p0>-s<seed>, and <sweep>-H<H>-B<B>-T<s>-p<p0>-s<seed>; data/elm-ridge/runs/<task id>.parquet
+Tasks: p<p0>-s<seed>, <sweep>-H<H>-B<B>-T<s>-p<p0>-s<seed> and late<ms>ms-p<p0>-s<seed>; data/elm-ridge/runs/<task id>.parquet
 (exp_elm's compact log, every COMPACT_EVERY-th step) and summary.parquet.
 """
 from __future__ import annotations
@@ -27,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import exp_elm, paths, registry
+from . import exp_elm, exp_elm_cut, paths, registry
 from .registry import Experiment
 
 NAME = "elm-ridge"
@@ -44,8 +47,9 @@ P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
 REPORTED_P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
 MIN_SWEEPS = ("minB", "minH", "minT")   # exp_elm.SWEEPS' grids and seeds, run with each of MIN_P0S
 MIN_P0S = (CHOSEN_P0, WEAKEST_P0)
+LATE_P0 = WEAKEST_P0             # the late cuts (exp_elm_cut.LATE_S, LATE_SEEDS) with this start
 COMPACT_EVERY = 288              # the runs' logs keep every 288th controller step (one per 4 gait periods; the data budget)
-SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "seed", "kind", "stable", "rec_upright",
+SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "late_s", "seed", "kind", "stable", "rec_upright",
                 "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
 
 
@@ -75,6 +79,10 @@ def tasks(quick: bool) -> list[dict]:
                 for seed in sw["seeds"]:
                     out.append(dict(base, id=f"{exp_elm._task_id(sweep, h, b, t, seed)}-{p0_tag(p0)}",
                                     part="minimal", sweep=sweep, seed=int(seed), H=h, B=b, train_s=t, p0=p0))
+    for late in exp_elm_cut.LATE_S:
+        for seed in exp_elm_cut.LATE_SEEDS:
+            out.append(dict(base, id=f"late{round(late * 1000)}ms-{p0_tag(LATE_P0)}-s{seed}", part="late", sweep="trot",
+                            seed=int(seed), H=H, B=B, train_s=TRAIN_S, p0=LATE_P0, run_s=30.0 + late, late_s=late))
     if quick:        # the paper's and the chosen start on one fresh seed, shortened
         out = [dict(t, run_s=6.0, recover_s=6.0) for t in out
                if t["part"] == "fresh" and t["seed"] == SEEDS[0] and t["p0"] in (PAPER_P0, CHOSEN_P0)]
@@ -88,7 +96,8 @@ def run(task: dict, out) -> dict:
 def summary_frame(data_dir) -> pd.DataFrame:
     def row(t, meta):
         return {"part": t["part"], "sweep": t["sweep"], "p0": float(t["p0"]), "H": t["H"], "B": t["B"],
-                "train_s": float(t["train_s"]), "rec_upright": bool(meta["eval"]["rec_upright"])}
+                "train_s": float(t["train_s"]), "late_s": float(t.get("late_s", 0.0)),
+                "rec_upright": bool(meta["eval"]["rec_upright"])}
     return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "rec_shape_corr",
                                                         "run_speed_m_s"), row)
 
@@ -105,7 +114,8 @@ registry.experiment(Experiment(
             "chosen_on": "exploration seeds 1000-1089, not committed",
             "reported_seeds": f"{REPORTED_SEEDS[0]}-{REPORTED_SEEDS[-1]}", "reported_p0": list(REPORTED_P0S),
             "minimal_sweeps": {s: exp_elm._sweep_text(exp_elm.SWEEPS[s]) for s in MIN_SWEEPS},
-            "minimal_p0": list(MIN_P0S),
+            "minimal_p0": list(MIN_P0S), "late_p0": LATE_P0, "late_s": list(exp_elm_cut.LATE_S),
+            "late_seeds": "300-329 and 0-9",
             "cut_s": exp_elm.CUT_S, "freq_hz": exp_elm.FREQ_HZ},
     notebook="06-elm-gait"))
 
@@ -169,6 +179,21 @@ def minimal_values(summary: pd.DataFrame | None = None, elm_summary: pd.DataFram
         row["paper"] = pv
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The late-cut runs with LATE_P0, one row per seed and moment of the cut: exp_elm_cut.late_runs' table
+    (its classes "always", "sometimes", "never", "no 30 s gait")."""
+    s = load_summary() if summary is None else summary
+    return exp_elm_cut.late_runs(s[s["part"] == "late"])
+
+
+def late_compared(summary: pd.DataFrame | None = None, cut_summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Seeds per class of exp_elm_cut.late_runs, with the paper's P = I (data/elm-cut) and with LATE_P0."""
+    ours = exp_elm_cut.late_summary(late_runs(summary))[1]
+    paper_start = exp_elm_cut.late_summary(exp_elm_cut.late_runs(cut_summary))[1]
+    return pd.DataFrame({"returns": ours.index, "p0_1_data_elm_cut": paper_start.to_numpy(),
+                         f"p0_{LATE_P0:g}": ours.to_numpy()})
 
 
 def ridge_spectrum(task_id: str = "trot-H50-B5-T10-s0", p0: float = PAPER_P0) -> pd.DataFrame:
