@@ -105,8 +105,11 @@ def test_late_cuts_with_the_weak_ridge():
     rep = s[(s["part"] == "reported") & (s["p0"] == er.LATE_P0)].set_index("seed")["kind"]
     first = late.set_index("seed")[cols[0]]
     assert all(first[seed] == rep[seed] for seed in er.REPORTED_SEEDS)
-    c = er.late_compared(s)
+    pm, c = er.late_compared(s)
     assert list(c["returns"]) == ["always", "sometimes", "never", "no 30 s gait"]
+    ran = late[late["returns"] != "no 30 s gait"]
+    assert list(pm[f"returned_p0_{er.LATE_P0:g}"]) == [f"{int((ran[col] == 'stable').sum())} of {len(ran)}"
+                                                        for col in cols]
     assert c[f"p0_{er.LATE_P0:g}"].sum() == c["p0_1_data_elm_cut"].sum() == len(exp_elm_cut.LATE_SEEDS)
     assert c.set_index("returns")[f"p0_{er.LATE_P0:g}"]["always"] == int((late["returns"] == "always").sum())
 

@@ -188,12 +188,19 @@ def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     return exp_elm_cut.late_runs(s[s["part"] == "late"])
 
 
-def late_compared(summary: pd.DataFrame | None = None, cut_summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Seeds per class of exp_elm_cut.late_runs, with the paper's P = I (data/elm-cut) and with LATE_P0."""
-    ours = exp_elm_cut.late_summary(late_runs(summary))[1]
-    paper_start = exp_elm_cut.late_summary(exp_elm_cut.late_runs(cut_summary))[1]
-    return pd.DataFrame({"returns": ours.index, "p0_1_data_elm_cut": paper_start.to_numpy(),
-                         f"p0_{LATE_P0:g}": ours.to_numpy()})
+def late_compared(summary: pd.DataFrame | None = None,
+                  cut_summary: pd.DataFrame | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """exp_elm_cut.late_summary with the paper's P = I (data/elm-cut) beside LATE_P0's: per moment of the cut,
+    of the controllers that trot through the 30 s, how many come back; and the seeds per class."""
+    pm_paper, cl_paper = exp_elm_cut.late_summary(exp_elm_cut.late_runs(cut_summary))
+    pm, cl = exp_elm_cut.late_summary(late_runs(summary))
+    tag = f"p0_{LATE_P0:g}"
+    per_moment = pd.DataFrame({"late_s": pm["late_s"], "late_period": pm["late_period"],
+                               "returned_p0_1_data_elm_cut": [f"{r} of {n}" for r, n in
+                                                              zip(pm_paper["returned"], pm_paper["seeds"])],
+                               f"returned_{tag}": [f"{r} of {n}" for r, n in zip(pm["returned"], pm["seeds"])]})
+    classes = pd.DataFrame({"returns": cl.index, "p0_1_data_elm_cut": cl_paper.to_numpy(), tag: cl.to_numpy()})
+    return per_moment, classes
 
 
 def ridge_spectrum(task_id: str = "trot-H50-B5-T10-s0", p0: float = PAPER_P0) -> pd.DataFrame:

@@ -335,21 +335,54 @@ figures.save(fig, "elm_ridge");
 # start. A smaller p0 also makes RLS learn more slowly in the first steps; the single number p0 changes
 # both, and we have not separated the two effects.
 #
-# Does the ridge explain why our minimal values differ from the paper's? The paper's three descending
-# searches, rerun with p0 = 10 (the grids and seeds 0-4 of `data/elm`), beside `data/elm`'s with P = I:
+# Does the ridge explain why our minimal values differ from the paper's? We reran the paper's three
+# descending searches (the grids and seeds 0-4 of `data/elm`) with p0 = 10 and with p0 = 1000, beside
+# `data/elm`'s with P = I. The p0 = 1000 sweeps were added after the fresh seeds, with that start, and
+# they were not used to choose anything. Mean ± SD over the seeds whose search finds a minimum, then each
+# seed's minimum:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-print(exp_elm_ridge.minimal_values(ridge).to_string(index=False))
+mins = exp_elm_ridge.minimal_values(ridge)
+print(mins[[c for c in mins.columns if not c.endswith("_per_seed")]].to_string(index=False))
+print()
+print(mins[["sweep"] + [c for c in mins.columns if c.endswith("_per_seed")]].to_string(index=False))
 
 # %% [markdown]
-# It does not explain them:
-# * the minimal B at H = 12 is 15 ± 7 (4 of 5 seeds find one) against 8.8 ± 3 with P = I (paper: 16);
-# * the minimal H at B = 0 is 198 ± 51 against 179 ± 38 (paper: 128 ± 32), no closer;
-# * the minimal training time at H = 250, B = 0 is 3.5 ± 1.2 s per stage (4 seeds) against 3.9 ± 1.1 s
-#   (3 seeds), still three times the paper's 1.18 s.
+# With the weak ridge (p0 = 1000), our minimal values move toward the paper's, except the training time:
+# * **minimal H at B = 0:** 122 ± 42, the paper's 128 ± 32 (P = I: 179 ± 38). One seed trots with H = 64.
+# * **minimal B at H = 12:** 12 ± 6 (4 of 5 seeds find one), nearer the paper's 16 (P = I: 8.8 ± 3).
+#   Both values lie within the spread of either start.
+# * **minimal training time at H = 250, B = 0:** longer, 6.0 ± 2.3 s per stage (4 seeds) against
+#   3.9 ± 1.1 s (3 seeds), five times the paper's 1.18 s.
 #
-# With five seeds per grid value, none of these differences is more than the spread.
+# With p0 = 10 only the minimal B moves (to 15 ± 7); H and the training time stay within their spread.
+# That is what a ridge does: it matters least when the samples
+# are many (10 s stages, the H and B sweeps) and most when they are few (the shortest stages), where
+# less of it lets the readout fit the noise. With five seeds per grid value, these are indications, not
+# measurements.
+#
+# Does the weak ridge also make the restart independent of the moment of the cut? The late cuts of
+# `elm-cut` with P = 1000 I: the power goes 0 to 4/5 of a gait period after the 30 s run, on the
+# held-out seeds 300-329 and the reported 0-9. The first table counts, per moment, the controllers that
+# trot through the 30 s and come back; the second sorts the seeds into the classes above.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+per_moment_ridge, classes_ridge = exp_elm_ridge.late_compared(ridge, cut)
+print(per_moment_ridge.to_string(index=False))
+print()
+print(classes_ridge.to_string(index=False))
+
+# %% [markdown]
+# More controllers restart, and from more poses:
+# * 39 of the 40 controllers trot through the 30 s (P = I: 36);
+# * 36 to 38 of them come back at any one moment (P = I: 30 to 33 of 36);
+# * 30 come back at all five moments (P = I: 22), and none never comes back (P = I: one).
+#
+# But nine still fail at one moment or two of the cycle. One of them is a reported seed: seed 6 does
+# not come back when the cut comes 2/5 or 3/5 of a period late. So a weak ridge makes a restart from an
+# unlucky pose rarer; it does not rule it out.
 
 # %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
@@ -616,7 +649,8 @@ render.show_clip(clip)
 #   whose effect the seeds can detect is where RLS starts (`elm-ridge`, beyond the paper). The paper's
 #   P = I is a ridge penalty of 1 on the readout; from P = 1000 I (a ridge of 0.001), 48 of 50 fresh seeds
 #   are stable against 38 with P = I, and so are all 10 reported seeds. That start was chosen after the
-#   fresh seeds, and 2 of those 50 still fail, so even then not every seed tried is stable. The walk
+#   fresh seeds, and 2 of those 50 still fail, so even then not every seed tried is stable. With it, 30
+#   of 40 controllers come back from a cut at every one of five moments of the cycle (P = I: 22). The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
@@ -634,7 +668,10 @@ render.show_clip(clip)
 #   below the paper's 16) and at B = 0 (H = 179 +- 38, above the paper's 128 +- 32); the minimal training
 #   time at H = 250, B = 0 is found for 3 of 5 seeds only and is longer than the paper's 1.18 s per stage
 #   (2 of 5 seeds are stable at 1.18 s, and two seeds fail even at 10 s). The looser "first stable value"
-#   reading gives smaller values.
+#   reading gives smaller values. From P = 1000 I instead of the paper's I (`elm-ridge`), the minimal H
+#   is the paper's (122 ± 42) and the minimal B nearer it (12 ± 6), but the minimal training time is
+#   longer (6.0 ± 2.3 s): the paper's P = I is a ridge that suits short training on our body and holds
+#   back long training.
 # * **MSE as a stopping rule.** As the paper argues, runs that end training with a higher MSE fail more
 #   often (erratic and fixed-point runs: a median MSE over the last training period 10–15 times that of
 #   stable ones, table above), but the ranges overlap, and *no return* runs end training with the MSE of
