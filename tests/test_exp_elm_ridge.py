@@ -18,8 +18,9 @@ def test_p0_one_is_the_papers_episode_and_another_p0_changes_the_readout():
     p1 = (a["phase"] == 1).to_numpy()
     assert np.array_equal(a.loc[p1, "enc_RH_hip"], c.loc[p1, "enc_RH_hip"])
     assert not np.array_equal(a.loc[~p1, "cmd_RH_hip"], c.loc[~p1, "cmd_RH_hip"])
-    with pytest.raises(ValueError, match="p0"):
-        run_episode(EpisodeConfig(p0=0.0, **SHORT))
+    for bad in (0.0, -1.0, float("nan"), None):
+        with pytest.raises(errors.UsageError, match="p0"):
+            run_episode(EpisodeConfig(p0=bad, **SHORT))
 
 
 def test_task_list():
@@ -56,7 +57,8 @@ def test_task_list():
     assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
 
 
-@pytest.mark.parametrize("task_id", ["p10-s1101", "p1-s1102", "p10-s3", "p1000-s7", "minT-H250-B0-T1.18-s2-p10", "minH-H128-B0-T10-s3-p1000"])
+@pytest.mark.parametrize("task_id", ["p10-s1101", "p1-s1102", "p10-s3", "p1000-s7", "minT-H250-B0-T1.18-s2-p10",
+                                     "minH-H128-B0-T10-s3-p1000", "late235ms-p1000-s6"])
 def test_regenerated_task_matches_committed(tmp_path, task_id):
     check_elm_run(tmp_path, er.NAME, task_id, er.DATA)
 

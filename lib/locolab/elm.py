@@ -29,7 +29,7 @@ import numpy as np
 import pandas as pd
 
 from .errors import LogError, UsageError
-from .rls import RLS, PanelRLS
+from .rls import RLS, PanelRLS, check_p0
 
 N_SENSORS = 8
 N_MOTORS = 12
@@ -86,6 +86,10 @@ class ELMController:
         self.x_rls[-1] = 1.0                            # constant bias input
         # "packed": BLAS dspmv + dspr on the packed triangle (used for every logged run);
         # "panel": the one-pass panel kernel (same numbers to rounding; faster at large N)
+        try:
+            check_p0(p0)
+        except ValueError as e:
+            raise UsageError(f"ELM: {e}") from None
         self.rls = {"packed": RLS, "panel": PanelRLS}[kernel](self.N, n_out, p0=p0)   # P = p0 I (paper: 1)
         self.mean = None
         self.sd = None

@@ -2,28 +2,28 @@
 
 The paper starts RLS's precision matrix at the identity, P = I (Sec. III.B). RLS from P = p0 I and W = 0 is
 ridge regression on every sample seen so far with the penalty 1/p0 on W (tests/test_elm.py), so the
-paper's start is a ridge of 1. On our simulated body the gait cycle repeats almost exactly, and the
-directions of x_rls off the cycle are excited only by the 0.01 input noise and the controller's own
-errors in phase 2: over one 10 s stage their sums of squares are of the order of a ridge of 1
-(`ridge_spectrum`), so the paper's start can hide from the readout the very signals it needs to correct
-its own errors. Here the paper's trot controller (H = 50, B = 5, 10 s stages) is trained from P = p0 I
-with weaker ridges.
+paper's start is a ridge of 1. On our simulated body the gait cycle repeats almost exactly, and many
+directions of x_rls are barely excited: over the first 10 s stage of trot seed 0, half of the eigenvalues
+of sum x x' lie below 1, with or without the 0.01 input noise (`ridge_spectrum`). A ridge of 1 holds the
+readout's weights along them near zero. Here the paper's trot controller (H = 50, B = 5, 10 s stages) is
+trained from P = p0 I with weaker ridges.
 
 p0 was explored on seeds 1000-1089 (not committed). Stable seeds: 14, 18 and 22 of 30 at p0 = 0.001, 0.01
-and 0.1 (stronger ridges); 69 of 90 at p0 = 1; 48 of 60 at 3; 84, 85 and 81 of 90 at 10, 30 and 100; 28 and
-27 of 30 at 1000 and 10^4. p0 = 10, the smallest value on that plateau, was chosen there. This experiment runs, on seeds used for nothing else:
+and 0.1 (stronger ridges); 69 of 90 at p0 = 1; 48 of 60 at 3; 84, 85 and 81 of 90 at 10, 30 and 100; 28
+and 27 of 30 at 1000 and 10^4. p0 = 10, the smallest value on that plateau, was chosen there. This
+experiment runs, on seeds used for nothing else:
 - p0 = 1 (the paper), 10 (chosen) and 1000 (ridge 10^-3: almost none) on SEEDS;
-- p0 = 1 and 10 on the paper experiment's reported trot seeds 0-9, both on this experiment's machine (data/elm's
-  own runs were written on another machine, whose arithmetic differs; notebook 06's last section); and
-  p0 = 1000, which did best on SEEDS, added on seeds 0-9 after SEEDS had been run;
+- p0 = 1 and 10 on the paper experiment's reported trot seeds 0-9, both on this experiment's machine
+  (data/elm's own runs were written on another machine, whose arithmetic differs; notebook 06's last
+  section); and p0 = 1000, which did best on SEEDS, added on seeds 0-9 after SEEDS had been run;
 - the paper's three minimal-value sweeps (exp_elm's minB, minH and minT grids and seeds 0-4) with p0 = 10
   and with p0 = 1000 (added with it), beside data/elm's with the paper's P = I;
 - the second part of elm-cut with p0 = 1000: the evaluation's cut later by 0 ... 4/5 of a gait period
   (exp_elm_cut.LATE_S) on the held-out seeds 300-329 and the reported 0-9 (exp_elm_cut.LATE_SEEDS): does a
   controller come back from a cut at any moment of its cycle?
 
-Tasks: p<p0>-s<seed>, <sweep>-H<H>-B<B>-T<s>-p<p0>-s<seed> and late<ms>ms-p<p0>-s<seed>; data/elm-ridge/runs/<task id>.parquet
-(exp_elm's compact log, every COMPACT_EVERY-th step) and summary.parquet.
+Tasks: p<p0>-s<seed>, <sweep>-H<H>-B<B>-T<s>-p<p0>-s<seed> and late<ms>ms-p<p0>-s<seed>;
+data/elm-ridge/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th step) and summary.parquet.
 """
 from __future__ import annotations
 
@@ -48,9 +48,9 @@ REPORTED_P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
 MIN_SWEEPS = ("minB", "minH", "minT")   # exp_elm.SWEEPS' grids and seeds, run with each of MIN_P0S
 MIN_P0S = (CHOSEN_P0, WEAKEST_P0)
 LATE_P0 = WEAKEST_P0             # the late cuts (exp_elm_cut.LATE_S, LATE_SEEDS) with this start
-COMPACT_EVERY = 288              # the runs' logs keep every 288th controller step (one per 4 gait periods; the data budget)
-SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "late_s", "seed", "kind", "stable", "rec_upright",
-                "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
+COMPACT_EVERY = 288              # the logs keep every 288th controller step (one per 4 gait periods; the data budget)
+SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "late_s", "seed", "kind", "stable",
+                "rec_upright", "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
 
 
 def p0_tag(p0: float) -> str:
@@ -203,33 +203,31 @@ def late_compared(summary: pd.DataFrame | None = None,
     return per_moment, classes
 
 
-def ridge_spectrum(task_id: str = "trot-H50-B5-T10-s0", p0: float = PAPER_P0) -> pd.DataFrame:
-    """How much of x_rls a ridge of 1/p0 hides: the eigenvalues of sum x x' over the first training phase of
-    a committed full-log run of data/elm (its own hidden weights and normalisation, the logged encoders and
-    the same input noise draws are not logged, so without noise), counted against 1/p0, and the same with
-    the 0.01 noise of training added to the standardised inputs (fresh draws, seeded)."""
+def ridge_spectrum(task_id: str = "trot-H50-B5-T10-s0", ridges=(1.0, 0.1)) -> pd.DataFrame:
+    """How much of x_rls a ridge hides: the eigenvalues of sum x x' over the first training phase of a
+    committed full-log run of data/elm, with the run's own hidden weights, normalisation and logged
+    encoders; the largest, the median, and how many lie below each of `ridges` (1/p0; the paper's is 1).
+    Once without input noise and once with the training's 0.01 added to the standardised inputs (fresh
+    seeded draws: the run's own draws are not logged)."""
     from .elm import ELMController, NOISE_SD, PHASES
     log, meta = exp_elm.load_run(task_id)
     cfg = meta["config"]
     if not meta["task"]["full"]:
         raise ValueError(f"ridge_spectrum: {task_id} has no full log (only seed 0 of trot and walk)")
-    ctrl = ELMController(cfg["H"], cfg["B"], np.random.default_rng([cfg["seed"], 1]), w_scale=cfg.get("w_scale", 1.0))
     enc = log[[c for c in log.columns if c.startswith("enc_")]].to_numpy(np.float64)
     ph = log["phase"].to_numpy()
-    ctrl.set_normalization(enc[ph == PHASES["norm"]], task_id)
     rows = []
     for noise_sd in (0.0, NOISE_SD):
         rng = np.random.default_rng(0)
         c = ELMController(cfg["H"], cfg["B"], np.random.default_rng([cfg["seed"], 1]), w_scale=cfg.get("w_scale", 1.0))
-        c.mean, c.sd = ctrl.mean, ctrl.sd
+        c.set_normalization(enc[ph == PHASES["norm"]], task_id)
         G = np.zeros((c.N, c.N))
         for s in enc[ph == PHASES["train1"]]:
             x = c.features(s, rng.normal(0.0, noise_sd, s.shape) if noise_sd else None)
             G += np.outer(x, x)
         ev = np.linalg.eigvalsh(G)
-        rows.append({"input_noise_sd": noise_sd, "N": c.N, "largest": float(ev[-1]),
-                     "median": float(np.median(ev)), f"below_ridge_{1 / p0:g}": int((ev < 1 / p0).sum()),
-                     "below_ridge_0.1": int((ev < 0.1).sum())})
+        rows.append({"input_noise_sd": noise_sd, "N": c.N, "largest": float(ev[-1]), "median": float(np.median(ev)),
+                     **{f"below_ridge_{r:g}": int((ev < r).sum()) for r in ridges}})
     return pd.DataFrame(rows)
 
 

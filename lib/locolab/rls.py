@@ -80,7 +80,7 @@ class RLS:
         n = self.n_in
         self.ap = np.zeros(n * (n + 1) // 2)
         j = np.arange(n)
-        self.ap[j * (j + 1) // 2 + j] = check_p0(p0)          # P = p0 I
+        self.ap[j * (j + 1) // 2 + j] = check_p0(p0)   # P = p0 I
         self.W = np.zeros((self.n_out, n))           # W = 0
         self.updates = 0
 
@@ -153,10 +153,11 @@ class PanelRLS:
         self.n_in, self.n_out, self.nb = int(n_in), int(n_out), int(nb)
         n = self.n_in
         self.bounds = [(j0, min(n, j0 + self.nb)) for j0 in range(0, n, self.nb)]
+        p0 = check_p0(p0)
         self.panels = []
         for j0, j1 in self.bounds:
             a = np.zeros((j1, j1 - j0))
-            a[np.arange(j0, j1), np.arange(j1 - j0)] = check_p0(p0)   # P = p0 I
+            a[np.arange(j0, j1), np.arange(j1 - j0)] = p0             # P = p0 I
             self.panels.append(a)
         self.W = np.zeros((self.n_out, n))                          # W = 0
         self._c = 0.0

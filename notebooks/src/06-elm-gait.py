@@ -284,10 +284,10 @@ for rest, g in fp.groupby("spring_rest_rad", sort=False):
 print(exp_elm_ridge.ridge_spectrum().round(2).to_string(index=False))
 
 # %% [markdown]
-# Those weak directions lie off the cycle, and they are the ones along which the readout has to learn to
-# correct its own errors. A ridge of 1 holds their weights near zero. On the real robot, sensor noise and
-# an irregular body probably excite them far more (we cannot check this), and there the same P = I would
-# be a weaker ridge.
+# A ridge of 1 holds the readout's weights along those weak directions near zero. They are where states
+# near the cycle differ from it, so they may be what the readout needs to correct its own errors (a
+# reading, not a measurement). On the real robot, sensor noise and an irregular body probably excite
+# them far more (we cannot check this), and there the same P = I would be a weaker ridge.
 #
 # The experiment `elm-ridge` (beyond the paper) trains the trot controller (H = 50, B = 5, 10 s stages)
 # from P = p0 I.
