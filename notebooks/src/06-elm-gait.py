@@ -131,8 +131,9 @@ print(elm_figures.sensitivity_rates(summary).to_string(index=False))
 # Yet every variant changes the outcome of many seeds (`same_as_paper`), and the failed seeds differ from
 # variant to variant: *which* seed fails is fragile, *how many* fail is not. So the failure rate is not
 # an artefact of how we read the schedule, the noise or the period; it belongs to this body with a
-# controller of this size (in the stability map below, more RLS inputs N help up to N ≈ 150; above it
-# about one run in six still fails, up to N = 1101).
+# controller of this size trained the paper's way (in the stability map below, more RLS inputs N help up
+# to N ≈ 150; above it about one run in six still fails, up to N = 1101). One thing the paper does fix
+# changes the rate by more than the seeds' noise: where RLS starts (below, "The start of RLS is a ridge").
 
 # %% [markdown]
 # ### Do the failures come from the robot falling over?
@@ -198,8 +199,9 @@ figures.save(fig, "elm_cut");
 # breaks four that the paper's training got right (2 and 3 do not return, 6 is erratic, 8 freezes): 6 of
 # 10 against 9. So
 # the pattern of the sensitivity sweep holds once more: the training change moves the failures to other
-# seeds, and one controller in four to seven fails whichever way it is trained. A restart in the training
-# data is not what the failing controllers lack; the issue's target, every seed stable, stays unmet.
+# seeds, and one controller in four to seven fails whichever of these ways it is trained. A restart in the
+# training data is not what the failing controllers lack; with the paper's P = I, the issue's target,
+# every seed stable, stays unmet.
 
 # %% [markdown]
 # ### Is *no return* a property of the controller, or of the moment of the cut?
