@@ -29,7 +29,11 @@ def test_task_list():
     n_min = sum(len(exp_elm.SWEEPS[s]["grid"]) * len(exp_elm.SWEEPS[s]["seeds"]) for s in er.MIN_SWEEPS)
     n_late = len(exp_elm_cut.LATE_S) * len(exp_elm_cut.LATE_SEEDS)
     assert len(ids) == len(set(ids)) == (len(er.P0S) * len(er.SEEDS) + len(er.REPORTED_P0S) * len(er.REPORTED_SEEDS)
-                                         + len(er.MIN_P0S) * n_min + n_late)
+                                         + len(er.MIN_P0S) * n_min + n_late
+                                         + len(er.CONFIRM_P0S) * len(er.CONFIRM_SEEDS))
+    conf = [t for t in full if t["part"] == "confirm"]
+    assert {t["p0"] for t in conf} == set(er.CONFIRM_P0S) == {er.PAPER_P0, er.WEAKEST_P0}
+    assert not set(er.CONFIRM_SEEDS) & (set(er.SEEDS) | set(range(1000, 1090)))
     late = [t for t in full if t["part"] == "late"]
     assert len(late) == n_late and all(t["p0"] == er.LATE_P0 and t["run_s"] == 30.0 + t["late_s"] for t in late)
     assert {(t["seed"], t["late_s"]) for t in late} == {(s, x) for s in exp_elm_cut.LATE_SEEDS
@@ -53,6 +57,7 @@ def test_task_list():
         used |= set(sw["seeds"])
     used |= set(exp_elm_stop.SEEDS) | set(exp_elm_body.SEEDS) | set(exp_elm_cut.SEEDS)
     assert not used & set(er.SEEDS) and min(er.SEEDS) >= 1090   # above this experiment's exploration 1000-1089
+    assert not used & set(er.CONFIRM_SEEDS)
     quick = er.tasks(True)
     assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
 
@@ -82,9 +87,18 @@ def test_summary_rates_table_and_minimal_values_are_the_runs():
     for p0 in er.REPORTED_P0S:
         here = s[(s["part"] == "reported") & (s["p0"] == p0)].set_index("seed")["kind"]
         assert list(rep[f"p0_{p0:g}"]) == list(here.reindex(rep["seed"]))
+    c = er.rates(s, part="confirm")
+    assert list(c["p0"]) == [f"{p:g}" for p in er.CONFIRM_P0S]
+    conf = s[s["part"] == "confirm"]
+    for row, p0 in zip(c.itertuples(), er.CONFIRM_P0S):
+        g = conf[conf["p0"] == p0]
+        assert row.seeds == len(g) == len(er.CONFIRM_SEEDS) and row.stable == int(g["stable"].sum())
     t = er.elm_ridge_table()
-    assert list(t.columns) == er.TABLE_COLS and len(t) == len(r) + len(er.REPORTED_P0S)
-    assert list(t["stable_seeds"])[len(r):] == [int((rep[f"p0_{p:g}"] == "stable").sum()) for p in er.REPORTED_P0S]
+    n = len(r) + len(c)
+    assert list(t.columns) == er.TABLE_COLS and len(t) == n + len(er.REPORTED_P0S)
+    assert list(t["part"]) == ["fresh"] * len(r) + ["confirm"] * len(c) + ["reported"] * len(er.REPORTED_P0S)
+    assert list(t["stable_seeds"])[len(r):n] == list(c["stable"])
+    assert list(t["stable_seeds"])[n:] == [int((rep[f"p0_{p:g}"] == "stable").sum()) for p in er.REPORTED_P0S]
     m = er.minimal_values(s)
     assert list(m["sweep"]) == list(er.MIN_SWEEPS)
     trot = exp_elm.load_summary()

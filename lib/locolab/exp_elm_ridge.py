@@ -18,6 +18,8 @@ experiment runs, on seeds used for nothing else:
   section); and p0 = 1000, which did best on SEEDS, added on seeds 0-9 after SEEDS had been run;
 - the paper's three minimal-value sweeps (exp_elm's minB, minH and minT grids and seeds 0-4) with p0 = 10
   and with p0 = 1000 (added with it), beside data/elm's with the paper's P = I;
+- p0 = 1 and 1000 on CONFIRM_SEEDS, run after all of the above and decided before any of them were run: the
+  test of p0 = 1000 on seeds that took no part in choosing it;
 - the second part of elm-cut with p0 = 1000: the evaluation's cut later by 0 ... 4/5 of a gait period
   (exp_elm_cut.LATE_S) on the held-out seeds 300-329 and the reported 0-9 (exp_elm_cut.LATE_SEEDS): does a
   controller come back from a cut at any moment of its cycle?
@@ -48,6 +50,8 @@ REPORTED_P0S = (PAPER_P0, CHOSEN_P0, WEAKEST_P0)
 MIN_SWEEPS = ("minB", "minH", "minT")   # exp_elm.SWEEPS' grids and seeds, run with each of MIN_P0S
 MIN_P0S = (CHOSEN_P0, WEAKEST_P0)
 LATE_P0 = WEAKEST_P0             # the late cuts (exp_elm_cut.LATE_S, LATE_SEEDS) with this start
+CONFIRM_SEEDS = range(1200, 1250)   # p0 = 1000 chosen on SEEDS, then tested here against the paper's p0 = 1
+CONFIRM_P0S = (PAPER_P0, WEAKEST_P0)
 COMPACT_EVERY = 288              # the logs keep every 288th controller step (one per 4 gait periods; the data budget)
 SUMMARY_COLS = ["id", "part", "sweep", "p0", "H", "B", "train_s", "late_s", "seed", "kind", "stable",
                 "rec_upright", "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
@@ -79,6 +83,10 @@ def tasks(quick: bool) -> list[dict]:
                 for seed in sw["seeds"]:
                     out.append(dict(base, id=f"{exp_elm._task_id(sweep, h, b, t, seed)}-{p0_tag(p0)}",
                                     part="minimal", sweep=sweep, seed=int(seed), H=h, B=b, train_s=t, p0=p0))
+    for p0 in CONFIRM_P0S:
+        for seed in CONFIRM_SEEDS:
+            out.append(dict(base, id=task_id(p0, seed), part="confirm", sweep="trot", seed=int(seed), H=H, B=B,
+                            train_s=TRAIN_S, p0=p0))
     for late in exp_elm_cut.LATE_S:
         for seed in exp_elm_cut.LATE_SEEDS:
             out.append(dict(base, id=f"late{round(late * 1000)}ms-{p0_tag(LATE_P0)}-s{seed}", part="late", sweep="trot",
@@ -116,6 +124,7 @@ registry.experiment(Experiment(
             "minimal_sweeps": {s: exp_elm._sweep_text(exp_elm.SWEEPS[s]) for s in MIN_SWEEPS},
             "minimal_p0": list(MIN_P0S), "late_p0": LATE_P0, "late_s": list(exp_elm_cut.LATE_S),
             "late_seeds": "300-329 and 0-9",
+            "confirm_seeds": f"{CONFIRM_SEEDS[0]}-{CONFIRM_SEEDS[-1]}", "confirm_p0": list(CONFIRM_P0S),
             "cut_s": exp_elm.CUT_S, "freq_hz": exp_elm.FREQ_HZ},
     notebook="06-elm-gait"))
 
@@ -125,16 +134,18 @@ def load_summary(data_dir=None) -> pd.DataFrame:
     return exp_elm.read_summary(data_dir or DATA, SUMMARY_COLS, NAME)
 
 
-def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Per p0 on the fresh seeds: the ridge 1/p0, stable / seeds with a 95 % Wilson interval, the failures by
-    kind; against the paper's p0 = 1 on the same seeds, the seeds stable with this p0 only and with the
-    paper's only, and McNemar's exact two-sided p on those."""
+def rates(summary: pd.DataFrame | None = None, part: str = "fresh") -> pd.DataFrame:
+    """Per p0 on the fresh seeds (part "fresh", P0S) or the confirmation seeds ("confirm", CONFIRM_P0S): the
+    ridge 1/p0, stable / seeds with a 95 % Wilson interval, the failures by kind; against the paper's p0 = 1
+    on the same seeds, the seeds stable with this p0 only and with the paper's only, and McNemar's exact
+    two-sided p on those."""
     from .elm_figures import mcnemar_p, stable_counts
+    p0s = {"fresh": P0S, "confirm": CONFIRM_P0S}[part]
     s = load_summary() if summary is None else summary
-    s = s[s["part"] == "fresh"]
+    s = s[s["part"] == part]
     base = s[s["p0"] == PAPER_P0].set_index("seed")["stable"]
     rows = []
-    for p0 in P0S:
+    for p0 in p0s:
         g = s[s["p0"] == p0]
         r = g.set_index("seed")["stable"]
         b = base.reindex(r.index)
@@ -241,6 +252,12 @@ def elm_ridge_table() -> pd.DataFrame:
                       "seeds": f"{SEEDS[0]}-{SEEDS[-1]}", "n": r["seeds"], "stable_seeds": r["stable"],
                       "paper_value": ["the paper's start, P = I" if p == f"{PAPER_P0:g}" else "not in the paper"
                                       for p in r["p0"]]})
+    c = rates(part="confirm")
+    for row in c.itertuples():
+        t.loc[len(t)] = {"part": "confirm", "p0": row.p0, "ridge": row.ridge,
+                         "seeds": f"{CONFIRM_SEEDS[0]}-{CONFIRM_SEEDS[-1]}", "n": row.seeds,
+                         "stable_seeds": row.stable,
+                         "paper_value": "the paper's start, P = I" if row.p0 == f"{PAPER_P0:g}" else "not in the paper"}
     rep = reported()
     for p0 in REPORTED_P0S:
         t.loc[len(t)] = {"part": "reported", "p0": f"{p0:g}", "ridge": f"{1 / p0:g}",
