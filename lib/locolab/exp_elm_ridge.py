@@ -268,24 +268,27 @@ def elm_ridge_table() -> pd.DataFrame:
 
 
 def plot(summary: pd.DataFrame | None = None):
-    """Per p0 on the fresh seeds, the seeds by outcome (gait_eval's kinds), stacked; the paper's first."""
+    """Per p0, the seeds by outcome (gait_eval's kinds), stacked: on the fresh seeds, then on the
+    confirmation seeds; the paper's start first in each."""
     import matplotlib.pyplot as plt
     from .gait_eval import KINDS
     s = load_summary() if summary is None else summary
-    s = s[s["part"] == "fresh"]
     colors = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
-    labels = [("P = I" if p == 1 else f"P = {p:g} I") + f"\n(ridge {1 / p:g}){': the paper' if p == PAPER_P0 else ''}"
-              for p in P0S]
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    bottom = np.zeros(len(P0S))
+    bars = [("fresh", p) for p in P0S] + [("confirm", p) for p in CONFIRM_P0S]
+    seeds = {"fresh": SEEDS, "confirm": CONFIRM_SEEDS}
+    labels = [("P = I" if p == 1 else f"P = {p:g} I") + f"\nseeds {seeds[part][0]}-{seeds[part][-1]}"
+              for part, p in bars]
+    fig, ax = plt.subplots(figsize=(7.5, 3.6))
+    bottom = np.zeros(len(bars))
     for kind in KINDS:
-        n = np.array([int(((s["p0"] == p) & (s["kind"] == kind)).sum()) for p in P0S])
-        ax.bar(range(len(P0S)), n, bottom=bottom, color=colors[kind], label=kind.replace("_", " "))
+        n = np.array([int(((s["part"] == part) & (s["p0"] == p) & (s["kind"] == kind)).sum()) for part, p in bars])
+        ax.bar(range(len(bars)), n, bottom=bottom, color=colors[kind], label=kind.replace("_", " "))
         bottom += n
-    ax.set_xticks(range(len(P0S)), labels, fontsize=8)
+    ax.axvline(len(P0S) - 0.5, color="k", lw=0.8)
+    ax.set_xticks(range(len(bars)), labels, fontsize=8)
     ax.set_ylabel(f"seeds (of {len(SEEDS)})")
-    ax.set_title(f"ELM trot H = {H}, B = {B}, {TRAIN_S:g} s stages, seeds {SEEDS[0]}-{SEEDS[-1]}:\n"
-                 "RLS started from P = p0 I", fontsize=9)
+    ax.set_title(f"ELM trot H = {H}, B = {B}, {TRAIN_S:g} s stages, RLS from P = p0 I (the paper: P = I, a ridge "
+                 "of 1):\nthe fresh seeds (p0 = 1000 chosen on them), then the confirmation seeds", fontsize=9)
     ax.set_ylim(0, len(SEEDS) * 1.25)
     ax.legend(fontsize=7, loc="upper center", ncol=4)
     fig.tight_layout()

@@ -132,8 +132,9 @@ print(elm_figures.sensitivity_rates(summary).to_string(index=False))
 # variant to variant: *which* seed fails is fragile, *how many* fail is not. So the failure rate is not
 # an artefact of how we read the schedule, the noise or the period; it belongs to this body with a
 # controller of this size trained the paper's way (in the stability map below, more RLS inputs N help up
-# to N ≈ 150; above it about one run in six still fails, up to N = 1101). One thing the paper does fix
-# changes the rate by more than the seeds' noise: where RLS starts (below, "The start of RLS is a ridge").
+# to N ≈ 150; above it about one run in six still fails, up to N = 1101). Where RLS starts, which the
+# paper does fix, is tried below ("The start of RLS is a ridge"); on seeds fixed in advance it does not
+# change the rate either.
 
 # %% [markdown]
 # ### Do the failures come from the robot falling over?
@@ -199,9 +200,8 @@ figures.save(fig, "elm_cut");
 # breaks four that the paper's training got right (2 and 3 do not return, 6 is erratic, 8 freezes): 6 of
 # 10 against 9. So
 # the pattern of the sensitivity sweep holds once more: the training change moves the failures to other
-# seeds, and one controller in four to seven fails whichever of these ways it is trained. A restart in the
-# training data is not what the failing controllers lack; with the paper's P = I, the issue's target,
-# every seed stable, stays unmet.
+# seeds, and one controller in four to seven fails whichever way it is trained. A restart in the training
+# data is not what the failing controllers lack; the issue's target, every seed stable, stays unmet.
 
 # %% [markdown]
 # ### Is *no return* a property of the controller, or of the moment of the cut?
@@ -314,7 +314,7 @@ fig = exp_elm_ridge.plot(ridge)
 figures.save(fig, "elm_ridge");
 
 # %% [markdown]
-# The ridge is the first training detail whose effect the seeds can detect. On the fresh seeds:
+# On the fresh seeds the weaker ridges look better:
 #
 # | start | stable of 50 | McNemar p against P = I |
 # | --- | --- | --- |
@@ -328,14 +328,31 @@ figures.save(fig, "elm_ridge");
 # column is `data/elm`'s own, written on another machine):
 # * P = I: 9 of 10 (seed 9 does not return);
 # * 10 I: 9 of 10 (seed 7 does not return);
-# * 1000 I: all 10. We added this start after seeing the fresh seeds, so the reported seeds are its only
-#   test that did not take part in choosing it.
+# * 1000 I: all 10.
 #
-# So with a readout that has almost no ridge, and only the input noise to regularise it, the H = 50,
-# B = 5 trot comes back on every reported seed. But 2 of the 50 fresh seeds still fail (one erratic, one
-# no return), so "every seed" holds for the ten reported seeds, not for all 60 seeds tried with that
-# start. A smaller p0 also makes RLS learn more slowly in the first steps; the single number p0 changes
-# both, and we have not separated the two effects.
+# We chose p0 = 1000 after seeing the fresh seeds. So before running anything more we fixed a test of
+# it on 50 seeds that took no part in choosing it (1200-1249), against the paper's start on the same
+# seeds:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(exp_elm_ridge.rates(ridge, part="confirm").to_string(index=False))
+
+# %% [markdown]
+# **The confirmation does not confirm.** On these seeds P = I is stable on 43 of 50 and P = 1000 I on 44
+# (McNemar p = 1). Thirteen seeds change outcome between the two starts, 7 one way and 6 the other. The
+# paper's start had an unlucky draw on the fresh seeds: 38 of 50 there, against 43 here and 69 of 90 on
+# the exploration seeds. Whatever the ridge does to the rate, it is far smaller than the 10 seeds in 50
+# it first seemed. What the weak ridge still removes on both sets is most *erratic* and *fixed-point*
+# failures: 2 runs of 100 against 8 with P = I. *No return* stays, 6 of 100 against 11, and with the
+# weak ridge it is nearly the only way to fail.
+#
+# Against the issue's target, every seed stable:
+# * with P = 1000 I, all 10 reported seeds are stable, but 8 of the 100 fresh and confirmation seeds fail;
+# * with the paper's P = I, 9 of 10 reported seeds are stable on this machine (8 in `data/elm`).
+#
+# Neither start meets the target. p0 also sets how fast RLS learns in its first steps (faster with a
+# larger p0), and we have not separated that from the ridge.
 #
 # Does the ridge explain why our minimal values differ from the paper's? We reran the paper's three
 # descending searches (the grids and seeds 0-4 of `data/elm`) with p0 = 10 and with p0 = 1000, beside
@@ -377,14 +394,15 @@ print()
 print(classes_ridge.to_string(index=False))
 
 # %% [markdown]
-# More controllers restart, and from more poses:
+# On these 40 seeds more controllers restart, and from more poses:
 # * 39 of the 40 controllers trot through the 30 s (P = I: 36);
 # * 36 to 38 of them come back at any one moment (P = I: 30 to 33 of 36);
 # * 30 come back at all five moments (P = I: 22), and none never comes back (P = I: one).
 #
 # But nine still fail at one moment or two of the cycle. One of them is a reported seed: seed 6 does
-# not come back when the cut comes 2/5 or 3/5 of a period late. So a weak ridge makes a restart from an
-# unlucky pose rarer; it does not rule it out.
+# not come back when the cut comes 2/5 or 3/5 of a period late. These seeds took no part in choosing
+# p0. Still, after the confirmation seeds, a gap between two starts on one set of 40 seeds proves
+# little: it may be partly chance, as the first one was.
 
 # %% [markdown]
 # ## Fig. 4: right hind leg in joint space, teacher vs learned
@@ -647,12 +665,11 @@ render.show_clip(clip)
 #   more seeds come back; nor does taking the knee's dead zone away (a teacher that visits it, or
 #   pretensioned knee springs), nor halving the hidden layer's input weights, nor a power cut during
 #   training that shows the readout a restart (`elm-cut`: 50-52 of 60 fresh seeds at its best placements
-#   against 44, not significant, and 6 of the reported 10 against 9 on the same machine). The one change
-#   whose effect the seeds can detect is where RLS starts (`elm-ridge`, beyond the paper). The paper's
-#   P = I is a ridge penalty of 1 on the readout; from P = 1000 I (a ridge of 0.001), 48 of 50 fresh seeds
-#   are stable against 38 with P = I, and so are all 10 reported seeds. That start was chosen after the
-#   fresh seeds, and 2 of those 50 still fail, so even then not every seed tried is stable. With it, 30
-#   of 40 controllers come back from a cut at every one of five moments of the cycle (P = I: 22). The walk
+#   against 44, not significant, and 6 of the reported 10 against 9 on the same machine). Nor does where
+#   RLS starts (`elm-ridge`, beyond the paper). The paper's P = I is a ridge penalty of 1 on the readout.
+#   From P = 1000 I (a ridge of 0.001), 48 of 50 fresh seeds were stable against 38, and all 10 reported
+#   seeds were. But on 50 confirmation seeds fixed in advance the two starts are level (44 against 43).
+#   What the weak ridge does remove is most erratic and fixed-point failures, leaving *no return*. The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
@@ -672,8 +689,8 @@ render.show_clip(clip)
 #   (2 of 5 seeds are stable at 1.18 s, and two seeds fail even at 10 s). The looser "first stable value"
 #   reading gives smaller values. From P = 1000 I instead of the paper's I (`elm-ridge`), the minimal H
 #   is the paper's (122 ± 42) and the minimal B nearer it (12 ± 6), but the minimal training time is
-#   longer (6.0 ± 2.3 s): the paper's P = I is a ridge that suits short training on our body and holds
-#   back long training.
+#   longer (6.0 ± 2.3 s). That is consistent with a ridge that helps short training and holds back long
+#   training, on five seeds per grid value.
 # * **MSE as a stopping rule.** As the paper argues, runs that end training with a higher MSE fail more
 #   often (erratic and fixed-point runs: a median MSE over the last training period 10–15 times that of
 #   stable ones, table above), but the ranges overlap, and *no return* runs end training with the MSE of
