@@ -45,6 +45,7 @@ LATE_S = tuple(round(k / 5 / exp_elm.FREQ_HZ, 3) for k in range(5))
 LATE_SEEDS = tuple(range(300, 330)) + tuple(REPORTED_SEEDS)
 SUMMARY_COLS = ["id", "cut", "cut_at_s", "teacher_share_at_cut", "late_s", "seed", "kind", "stable", "rec_upright",
                 "train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s"]
+EVALS = ("train_mse_last_period", "run_shape_corr", "rec_shape_corr", "run_speed_m_s")   # gait_eval's, per run
 
 
 def teacher_share_at(cut_at_s: float | None) -> float:
@@ -97,8 +98,7 @@ def summary_frame(data_dir) -> pd.DataFrame:
         at = CUTS[t["cut"]]
         return {"cut": t["cut"], "cut_at_s": np.nan if at is None else at, "teacher_share_at_cut": teacher_share_at(at),
                 "late_s": float(t.get("late_s", 0.0)), "rec_upright": bool(meta["eval"]["rec_upright"])}
-    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "rec_shape_corr",
-                                                        "run_speed_m_s"), row)
+    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, EVALS, row)
 
 
 def finalize(summaries, out) -> list:
@@ -222,10 +222,9 @@ def elm_cut_table() -> pd.DataFrame:
 def plot(summary: pd.DataFrame | None = None):
     """Per cut placement, the 60 seeds by outcome (gait_eval's kinds), stacked; the paper's training first."""
     import matplotlib.pyplot as plt
-    from .gait_eval import KINDS
+    from .gait_eval import KIND_COLORS, KINDS
     s = training_runs(load_summary() if summary is None else summary)
     s = s[s["seed"].isin(SEEDS)]
-    colors = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
     names = [c for c in CUTS if (s["cut"] == c).any()]
     labels = ["paper: no cut" if c == "none" else
               f"{c}\n(share {teacher_share_at(CUTS[c]):.1f})" for c in names]
@@ -233,7 +232,7 @@ def plot(summary: pd.DataFrame | None = None):
     bottom = np.zeros(len(names))
     for kind in KINDS:
         n = np.array([int(((s["cut"] == c) & (s["kind"] == kind)).sum()) for c in names])
-        ax.bar(range(len(names)), n, bottom=bottom, color=colors[kind], label=kind.replace("_", " "))
+        ax.bar(range(len(names)), n, bottom=bottom, color=KIND_COLORS[kind], label=kind.replace("_", " "))
         bottom += n
     ax.set_xticks(range(len(names)), labels, fontsize=8)
     ax.set_ylabel(f"seeds (of {len(SEEDS)})")

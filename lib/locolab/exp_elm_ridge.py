@@ -106,8 +106,7 @@ def summary_frame(data_dir) -> pd.DataFrame:
         return {"part": t["part"], "sweep": t["sweep"], "p0": float(t["p0"]), "H": t["H"], "B": t["B"],
                 "train_s": float(t["train_s"]), "late_s": float(t.get("late_s", 0.0)),
                 "rec_upright": bool(meta["eval"]["rec_upright"])}
-    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, ("train_mse_last_period", "run_shape_corr", "rec_shape_corr",
-                                                        "run_speed_m_s"), row)
+    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, exp_elm_cut.EVALS, row)
 
 
 def finalize(summaries, out) -> list:
@@ -271,9 +270,8 @@ def plot(summary: pd.DataFrame | None = None):
     """Per p0, the seeds by outcome (gait_eval's kinds), stacked: on the fresh seeds, then on the
     confirmation seeds; the paper's start first in each."""
     import matplotlib.pyplot as plt
-    from .gait_eval import KINDS
+    from .gait_eval import KIND_COLORS, KINDS
     s = load_summary() if summary is None else summary
-    colors = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
     bars = [("fresh", p) for p in P0S] + [("confirm", p) for p in CONFIRM_P0S]
     seeds = {"fresh": SEEDS, "confirm": CONFIRM_SEEDS}
     labels = [("P = I" if p == 1 else f"P = {p:g} I") + f"\nseeds {seeds[part][0]}-{seeds[part][-1]}"
@@ -282,7 +280,7 @@ def plot(summary: pd.DataFrame | None = None):
     bottom = np.zeros(len(bars))
     for kind in KINDS:
         n = np.array([int(((s["part"] == part) & (s["p0"] == p) & (s["kind"] == kind)).sum()) for part, p in bars])
-        ax.bar(range(len(bars)), n, bottom=bottom, color=colors[kind], label=kind.replace("_", " "))
+        ax.bar(range(len(bars)), n, bottom=bottom, color=KIND_COLORS[kind], label=kind.replace("_", " "))
         bottom += n
     ax.axvline(len(P0S) - 0.5, color="k", lw=0.8)
     ax.set_xticks(range(len(bars)), labels, fontsize=8)

@@ -37,6 +37,7 @@ SHAPE_MIN = 0.8
 UP_MIN = 0.5
 Z_MIN = 0.10
 KINDS = ("stable", "fixed_point", "erratic", "no_return")
+KIND_COLORS = {"stable": "tab:green", "no_return": "tab:orange", "erratic": "tab:purple", "fixed_point": "0.5"}
 CMD_HK = [f"cmd_{a}" for a in ACTUATORS if not a.endswith("abd")]
 TEACH_HK = [f"teach_{a}" for a in ACTUATORS if not a.endswith("abd")]
 ENC = [f"enc_{e}" for e in ENCODERS]
