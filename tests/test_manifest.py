@@ -93,3 +93,18 @@ def test_an_experiment_config_is_stored_once_and_loaded_back_in_full(tmp_path):
     path.write_text(json.dumps(raw))
     with pytest.raises(ValueError, match="MANIFEST.json: files/data/exp/a.bin: .*not in experiment_configs"):
         manifest.load(path)
+
+
+def test_record_many_is_one_record_per_group(tmp_path):
+    f = _fake_repo(tmp_path)
+    g = tmp_path / "data" / "exp" / "b.bin"
+    g.write_bytes(b"b")
+    groups = [([f], 1, {"experiment": {"x": 1}, "task": {"id": "a"}}),
+              ([g], 2, {"experiment": {"x": 1}, "task": {"id": "b"}})]
+    manifest.record_many(groups, command="c", root=tmp_path)
+    many = (tmp_path / "data" / "MANIFEST.json").read_bytes()
+    (tmp_path / "data" / "MANIFEST.json").unlink()
+    for files, seed, config in groups:
+        manifest.record(files, command="c", seed=seed, config=config, root=tmp_path)
+    assert (tmp_path / "data" / "MANIFEST.json").read_bytes() == many
+    assert manifest.load(tmp_path / "data" / "MANIFEST.json")["data/exp/b.bin"]["seed"] == 2

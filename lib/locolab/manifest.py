@@ -106,17 +106,24 @@ def load(manifest: Path = paths.MANIFEST) -> dict:
 
 def record(files, *, command: str, seed, config: dict, root: Path = paths.REPO) -> None:
     """Add or replace the entries of `files` (paths under `root`) in root/data/MANIFEST.json."""
+    record_many([(files, seed, config)], command=command, root=root)
+
+
+def record_many(groups, *, command: str, root: Path = paths.REPO) -> None:
+    """`record` for many (files, seed, config) groups of one command, reading and writing the manifest once
+    (the same entries as one `record` per group, in order)."""
     root = Path(root).resolve()
     manifest = root / "data" / "MANIFEST.json"
     commit = git_commit()
     with _locked(manifest):
         entries = load(manifest)
-        for f in files:
-            f = Path(f)
-            entries[f.resolve().relative_to(root).as_posix()] = {
-                "sha256": sha256(f), "size": f.stat().st_size, "command": command, "seed": seed,
-                "config": config, "locolab_version": __version__, "git_commit": commit,
-            }
+        for files, seed, config in groups:
+            for f in files:
+                f = Path(f)
+                entries[f.resolve().relative_to(root).as_posix()] = {
+                    "sha256": sha256(f), "size": f.stat().st_size, "command": command, "seed": seed,
+                    "config": config, "locolab_version": __version__, "git_commit": commit,
+                }
         _write(manifest, entries)
 
 

@@ -105,9 +105,8 @@ def regenerate(name: str, *, quick: bool = False, workers: int = 1, scheduler: s
                           args=(exp.run, out))
     mroot = Path(root) if root is not None else paths.REPO
     if not quick:
-        for task, s in zip(tasks, summaries):
-            manifest.record(s["files"], command=command, seed=task.get("seed"),
-                            config={"experiment": exp.config, "task": task}, root=mroot)
+        manifest.record_many([(s["files"], task.get("seed"), {"experiment": exp.config, "task": task})
+                              for task, s in zip(tasks, summaries)], command=command, root=mroot)
     if exp.finalize is not None:
         files = exp.finalize(summaries, out) or []
         if not quick:
