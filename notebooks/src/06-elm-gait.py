@@ -273,6 +273,9 @@ for rest, g in fp.groupby("spring_rest_rad", sort=False):
 
 # %% [markdown]
 # ### The start of RLS is a ridge: P = I against weaker ones
+# In short: weaker ridges than the paper's looked far better on the first seeds, but on seeds fixed in
+# advance they are level with it (the confirmation below). They do change *how* controllers fail.
+#
 # RLS started from P = p0 I and W = 0 gives, after every step, exactly the ridge-regression readout over
 # all the samples seen so far, with the penalty 1/p0 on W (`tests/test_elm.py`). So the paper's start,
 # P = I, is a ridge of 1. Whether that is small depends on how strongly training excites each direction
