@@ -113,7 +113,7 @@ def run(task: dict, out, body: dict | None = None) -> dict:
     from .elm import EpisodeConfig, run_episode
     from .gait_eval import evaluate
     cfg = EpisodeConfig(gait=task["gait"], H=task["H"], B=task["B"], train1_s=task["train_s"],
-                        train2_s=task["train_s"], run_s=task.get("run_s", 30.0), cut_s=CUT_S,
+                        train2_s=task["train_s"], run_s=task.get("run_s", 30.0), cut_s=task.get("cut_s", CUT_S),
                         recover_s=task.get("recover_s", 10.0), seed=task["seed"],
                         qpos_every=4 if task["full"] else 0, stop_mse=task.get("stop_mse"),
                         **SENSITIVITY[task.get("variant", "paper")], **(body or {}))

@@ -36,6 +36,7 @@ PLUGINS = (
     "locolab.exp_elm_body",
     "locolab.exp_elm_cut",
     "locolab.exp_elm_ridge",
+    "locolab.exp_elm_cutlen",
 )
 
 

@@ -1,0 +1,114 @@
+"""Plugin: beyond the ELM gait paper -> experiment "elm-cutlen", table "elm-cutlen". Notebook 06.
+
+The paper powers the motors off and on again without saying for how long; our evaluation cuts them for
+exp_elm.CUT_S = 1 s, long enough for the limp robot to come to rest. Most trot controllers that fail do not
+come back after that cut (*no return*). Is that a property of the controllers or of the cut's length? The
+paper's trot controller (H = 50, B = 5, 10 s stages, P = I) is trained the paper's way and the evaluation's cut
+lasts CUT_LENGTHS_S, on the seeds of elm-cut's late cuts (the held-out 300-329 and the reported 0-9). Up to the
+cut the runs of a seed are one and the same run; the 1 s run has the configuration of exp_elm's own
+(heldout-H50-B5-T10-s<seed>, trot-H50-B5-T10-s<seed>) and of elm-cut's late0ms-s<seed>.
+
+Tasks: cut<ms>ms-s<seed>; data/elm-cutlen/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th
+step) and summary.parquet.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import exp_elm, exp_elm_cut, paths, registry
+from .registry import Experiment
+
+NAME = "elm-cutlen"
+DATA = paths.DATA / NAME
+H, B = 50, 5                     # the paper's trot controller
+TRAIN_S = 10.0                   # s per stage (the paper's trot)
+CUT_LENGTHS_S = (0.25, 0.5, 1.0, 2.0)    # how long the motors are off (s); exp_elm.CUT_S = 1 s is ours
+SEEDS = exp_elm_cut.LATE_SEEDS   # held-out 300-329 and reported 0-9
+COMPACT_EVERY = 288              # the logs keep every 288th controller step (one per 4 gait periods; the data budget)
+SUMMARY_COLS = ["id", "cut_s", "seed", "kind", "stable", "rec_upright", *exp_elm_cut.EVALS]
+
+
+def task_id(cut_s: float, seed: int) -> str:
+    return f"cut{round(cut_s * 1000)}ms-s{seed}"
+
+
+def tasks(quick: bool) -> list[dict]:
+    out = [dict(id=task_id(c, seed), seed=int(seed), experiment="cutlen", gait="trot", H=H, B=B, train_s=TRAIN_S,
+                full=False, compact_every=COMPACT_EVERY, cut_s=c) for c in CUT_LENGTHS_S for seed in SEEDS]
+    if quick:        # the shortest and ours on one seed, shortened
+        out = [dict(t, run_s=6.0, recover_s=6.0) for t in out
+               if t["seed"] == SEEDS[0] and t["cut_s"] in (CUT_LENGTHS_S[0], exp_elm.CUT_S)]
+    return out
+
+
+def run(task: dict, out) -> dict:
+    return exp_elm.run(task, out)
+
+
+def summary_frame(data_dir) -> pd.DataFrame:
+    def row(t, meta):
+        return {"cut_s": float(t["cut_s"]), "rec_upright": bool(meta["eval"]["rec_upright"])}
+    return exp_elm.runs_frame(data_dir, SUMMARY_COLS, exp_elm_cut.EVALS, row)
+
+
+def finalize(summaries, out) -> list:
+    return exp_elm.finalize(summaries, out, frame=summary_frame)
+
+
+registry.experiment(Experiment(
+    NAME, "ELM trot: the evaluation's power cut 0.25 to 2 s long: does the controller's return depend on it?",
+    tasks, run, finalize,
+    config={"controller_H_B": [H, B], "train_s_per_stage": TRAIN_S, "cut_lengths_s": list(CUT_LENGTHS_S),
+            "seeds": "300-329 and 0-9", "freq_hz": exp_elm.FREQ_HZ},
+    notebook="06-elm-gait"))
+
+
+# ------------------------------------------------------------------------------------------ loading
+def load_summary(data_dir=None) -> pd.DataFrame:
+    return exp_elm.read_summary(data_dir or DATA, SUMMARY_COLS, NAME)
+
+
+def by_seed(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per seed: the outcome (gait_eval's kind) at each cut length (columns cut_<ms>ms), how many are
+    stable, and the seed's class: "always" (back after every length), "never", "sometimes"; "no 30 s gait"
+    where the 30 s run already fails (fixed point or erratic, the same run before any cut)."""
+    s = load_summary() if summary is None else summary
+    s = s.assign(cut_s=s["cut_s"].astype(np.float64).round(3))
+    piv = s.pivot_table(index="seed", columns="cut_s", values="kind", aggfunc="first")
+    piv = piv.reindex(index=list(SEEDS), columns=list(CUT_LENGTHS_S))
+    out = pd.DataFrame({"seed": piv.index})
+    for c in CUT_LENGTHS_S:
+        out[f"cut_{round(c * 1000)}ms"] = piv[c].to_numpy()
+    kinds = piv.to_numpy()
+    out["stable"] = (kinds == "stable").sum(axis=1)
+    ran = ((kinds == "stable") | (kinds == "no_return")).all(axis=1)
+    out["returns"] = np.where(~ran, "no 30 s gait", np.where(out["stable"] == len(CUT_LENGTHS_S), "always",
+                                                              np.where(out["stable"] == 0, "never", "sometimes")))
+    return out
+
+
+def per_length(table: pd.DataFrame | None = None) -> pd.DataFrame:
+    """Per cut length, of the seeds whose controller trots through the 30 s: how many come back, and how
+    many of those came back after our 1 s cut too."""
+    t = by_seed() if table is None else table
+    ran = t[t["returns"] != "no 30 s gait"]
+    ours = ran[f"cut_{round(exp_elm.CUT_S * 1000)}ms"] == "stable"
+    rows = []
+    for c in CUT_LENGTHS_S:
+        back = ran[f"cut_{round(c * 1000)}ms"] == "stable"
+        rows.append({"cut_s": c, "seeds": len(ran), "returned": int(back.sum()),
+                     "returned_not_after_1s": int((back & ~ours).sum()),
+                     "not_returned_after_1s_only": int((~back & ours).sum())})
+    return pd.DataFrame(rows)
+
+
+TABLE_COLS = ["cut_s", "seeds", "n", "returned", "paper_value"]
+
+
+@registry.table(NAME, "ELM trot: seeds whose gait returns after a power cut of each length", experiment=NAME)
+def elm_cutlen_table() -> pd.DataFrame:
+    p = per_length()
+    return pd.DataFrame({"cut_s": p["cut_s"], "seeds": "300-329 and 0-9 that trot the 30 s", "n": p["seeds"],
+                         "returned": p["returned"],
+                         "paper_value": "not stated (the paper's controllers return after its cut)"})[TABLE_COLS]
