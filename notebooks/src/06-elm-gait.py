@@ -17,14 +17,15 @@
 REGENERATE = False
 
 # %%
-from locolab import (elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_ridge, exp_elm_stop, figures, paper,
-                     runner, tables)
+from locolab import (elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_ridge, exp_elm_stop,
+                     figures, paper, runner, tables)
 if REGENERATE:
     runner.regenerate("elm")
     runner.regenerate("elm-stop", workers=2)
     runner.regenerate("elm-body", workers=2)
     runner.regenerate("elm-cut", workers=2)
     runner.regenerate("elm-ridge", workers=2)
+    runner.regenerate("elm-cutlen", workers=2)
 summary = exp_elm.load_summary()
 
 # %% [markdown]
@@ -232,6 +233,50 @@ print(classes.to_string())
 # lower, about three in five here. The paper's test, one cut per controller, cannot tell the two apart.
 # Seed 9 shows it on the reported seeds: on this experiment's machine it trots the 30 s and does not come
 # back at the end of the run, yet comes back when the cut comes 1/5, 2/5 or 3/5 of a period later.
+
+# %% [markdown]
+# ### ... and how long the power is off?
+# The paper powers the motors "off" and "back on" without saying for how long. Ours are off for 1 s,
+# long enough for the limp robot to come to rest. The experiment `elm-cutlen` (beyond the paper) trains
+# the same controllers the paper's way, on the same 40 seeds, and cuts the power after the 30 s run for
+# 0.25, 0.5, 1 or 2 s. Up to the cut the four runs of a seed are one run. The 1 s runs are `elm-cut`'s
+# late0ms runs, outcome for outcome.
+# * First table, per length, counting the controllers that trot through the 30 s: how many come back;
+#   how many of those did not come back after 1 s; how many came back after 1 s but not after this length.
+# * Second table: each seed's class over the four lengths.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+cutlen = exp_elm_cutlen.by_seed()
+tables.save(exp_elm_cutlen.elm_cutlen_table(), "elm-cutlen")
+print(exp_elm_cutlen.per_length(cutlen).to_string(index=False))
+print()
+print(cutlen["returns"].value_counts().reindex(["always", "sometimes", "never", "no 30 s gait"], fill_value=0)
+      .to_string())
+
+# %% [markdown]
+# How often a controller comes back depends on how long the power is off. Of the 36 controllers that
+# trot through the 30 s:
+#
+# | power off | come back |
+# | --- | --- |
+# | 0.25 s | 35 |
+# | 0.5 s | 34 |
+# | 1 s (ours) | 31 |
+# | 2 s | 23 |
+#
+# Our reading, not measured here: after a short cut the robot has not come to rest when the power
+# returns, and the learned cycle can pick up from where it is. After a long one it has settled, and the
+# controller must start the cycle from a standstill, which training never showed it (see "Can training
+# teach the restart?" above).
+#
+# The trend is not a rule for each seed, though. Seed 9, a reported one, does not come back after
+# 0.25 s or 1 s but does after 0.5 s and 2 s. Only 19 of the 40 controllers come back after every length.
+#
+# So a good part of our *no return* rate is set by a figure the paper does not give: with a 0.25 s cut,
+# 35 of 36 controllers return. What stays is the 4 of 40 that fail before any cut, in the 30 s run
+# (3 erratic, 1 fixed point). Those, and the one that does not come back after 0.25 s, keep even the
+# shortest cut from "every seed stable". The reported seeds 0-9 come back after a 0.25 s cut in 9 of 10.
 
 # %% [markdown]
 # ### Where a frozen controller stops: the knee's dead zone
@@ -652,7 +697,9 @@ render.show_clip(clip)
 #   friction on the hip and abduction joints while unpowered (our choice). The robot then stands, stops
 #   moving, and the controller must restart the cycle from rest. Like the paper we cut once per run;
 #   cut at five moments of the gait cycle instead (`elm-cut`), 22 of the 36 controllers that trot the
-#   30 s come back from every one, 30 to 33 from any one.
+#   30 s come back from every one, 30 to 33 from any one. The paper does not say how long its power was
+#   off, and the length matters (`elm-cutlen`): of the same 36, 35 come back after 0.25 s, 31 after our
+#   1 s, 23 after 2 s.
 # * **Not every seed works.** The paper reports one working controller per configuration; we run
 #   several seeds (W_hidden, noise and jitter) and classify every run. At H = 50, B = 5, 8 of the 10
 #   seeds trot stably and come back after the cut; seeds 4 and 9 are *erratic* during the 30 s run
