@@ -126,25 +126,29 @@ def training_runs(summary: pd.DataFrame) -> pd.DataFrame:
     return summary[~summary["id"].str.startswith("late")]
 
 
-def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """The second part's runs: one row per seed, the outcome (gait_eval's kind) with the evaluation's cut
-    LATE_S later (columns late_<ms>ms), the number of those stable, and the seed's class: "always" (stable at
-    every moment of the cut), "never", "sometimes"; "no 30 s gait" where no run keeps the gait through
-    the 30 s (fixed point or erratic before any cut)."""
-    s = load_summary() if summary is None else summary
-    s = s[s["id"].str.startswith("late")]
-    s = s.assign(late_s=s["late_s"].astype(np.float64).round(3))      # stored as float32
-    piv = s.pivot_table(index="seed", columns="late_s", values="kind", aggfunc="first")
-    piv = piv.reindex(index=list(LATE_SEEDS), columns=list(LATE_S))
+def seed_classes(runs: pd.DataFrame, by: str, values, seeds, prefix: str) -> pd.DataFrame:
+    """One row per seed of `seeds`: the outcome (gait_eval's kind) of its run at each of `values` of column
+    `by` (s; columns <prefix>_<ms>ms), the number of those stable, and the seed's class: "always" (stable at
+    every value), "never", "sometimes"; "no 30 s gait" where no run keeps the gait through the 30 s (fixed
+    point or erratic before any cut)."""
+    runs = runs.assign(**{by: runs[by].astype(np.float64).round(3)})      # stored as float32
+    piv = runs.pivot_table(index="seed", columns=by, values="kind", aggfunc="first")
+    piv = piv.reindex(index=list(seeds), columns=list(values))
     out = pd.DataFrame({"seed": piv.index})
-    for late in LATE_S:
-        out[f"late_{round(late * 1000)}ms"] = piv[late].to_numpy()
+    for v in values:
+        out[f"{prefix}_{round(v * 1000)}ms"] = piv[v].to_numpy()
     kinds = piv.to_numpy()
     out["stable"] = (kinds == "stable").sum(axis=1)
     ran = ((kinds == "stable") | (kinds == "no_return")).all(axis=1)
-    out["returns"] = np.where(~ran, "no 30 s gait", np.where(out["stable"] == len(LATE_S), "always",
+    out["returns"] = np.where(~ran, "no 30 s gait", np.where(out["stable"] == len(values), "always",
                                                               np.where(out["stable"] == 0, "never", "sometimes")))
     return out
+
+
+def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The second part's runs by seed_classes: the evaluation's cut LATE_S later (columns late_<ms>ms)."""
+    s = load_summary() if summary is None else summary
+    return seed_classes(s[s["id"].str.startswith("late")], "late_s", LATE_S, LATE_SEEDS, "late")
 
 
 def late_summary(late: pd.DataFrame | None = None) -> tuple[pd.DataFrame, pd.Series]:

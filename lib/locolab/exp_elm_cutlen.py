@@ -13,7 +13,6 @@ step) and summary.parquet.
 """
 from __future__ import annotations
 
-import numpy as np
 import pandas as pd
 
 from . import exp_elm, exp_elm_cut, paths, registry
@@ -70,22 +69,11 @@ def load_summary(data_dir=None) -> pd.DataFrame:
 
 
 def by_seed(summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """One row per seed: the outcome (gait_eval's kind) at each cut length (columns cut_<ms>ms), how many are
-    stable, and the seed's class: "always" (back after every length), "never", "sometimes"; "no 30 s gait"
-    where the 30 s run already fails (fixed point or erratic, the same run before any cut)."""
+    """One row per seed (exp_elm_cut.seed_classes): the outcome at each cut length (columns cut_<ms>ms), how
+    many are stable, and the seed's class ("always": back after every length, "sometimes", "never", "no 30 s
+    gait")."""
     s = load_summary() if summary is None else summary
-    s = s.assign(cut_s=s["cut_s"].astype(np.float64).round(3))
-    piv = s.pivot_table(index="seed", columns="cut_s", values="kind", aggfunc="first")
-    piv = piv.reindex(index=list(SEEDS), columns=list(CUT_LENGTHS_S))
-    out = pd.DataFrame({"seed": piv.index})
-    for c in CUT_LENGTHS_S:
-        out[f"cut_{round(c * 1000)}ms"] = piv[c].to_numpy()
-    kinds = piv.to_numpy()
-    out["stable"] = (kinds == "stable").sum(axis=1)
-    ran = ((kinds == "stable") | (kinds == "no_return")).all(axis=1)
-    out["returns"] = np.where(~ran, "no 30 s gait", np.where(out["stable"] == len(CUT_LENGTHS_S), "always",
-                                                              np.where(out["stable"] == 0, "never", "sometimes")))
-    return out
+    return exp_elm_cut.seed_classes(s, "cut_s", CUT_LENGTHS_S, SEEDS, "cut")
 
 
 def per_length(table: pd.DataFrame | None = None) -> pd.DataFrame:
