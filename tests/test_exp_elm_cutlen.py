@@ -9,9 +9,20 @@ from _close import check_elm_run, need
 def test_task_list():
     full = ecl.tasks(False)
     ids = [t["id"] for t in full]
-    assert len(ids) == len(set(ids)) == len(ecl.CUT_LENGTHS_S) * len(ecl.SEEDS)
+    assert len(ids) == len(set(ids)) == (len(ecl.CUT_LENGTHS_S) * len(ecl.SEEDS)
+                                         + len(ecl.COMBINED_P0S) * len(ecl.COMBINED_SEEDS))
     assert exp_elm.CUT_S in ecl.CUT_LENGTHS_S and ecl.SEEDS == exp_elm_cut.LATE_SEEDS
     assert all((t["H"], t["B"], t["train_s"]) == (50, 5, 10.0) and "variant" not in t for t in full)
+    assert all(t["p0"] == 1.0 for t in full if t["part"] == "lengths")
+    comb = [t for t in full if t["part"] == "combined"]
+    assert {t["cut_s"] for t in comb} == {ecl.SHORT_CUT_S} and {t["p0"] for t in comb} == {1.0, 1000.0}
+    used = set(range(100, 120)) | set(range(800, 920)) | set(range(1000, 1090))     # tuning and explorations
+    for sw in exp_elm.SWEEPS.values():
+        used |= set(sw["seeds"])
+    from locolab import exp_elm_body, exp_elm_ridge, exp_elm_stop
+    used |= (set(exp_elm_stop.SEEDS) | set(exp_elm_body.SEEDS) | set(exp_elm_cut.SEEDS) | set(exp_elm_ridge.SEEDS)
+             | set(exp_elm_ridge.CONFIRM_SEEDS))
+    assert not used & set(ecl.COMBINED_SEEDS)
     quick = ecl.tasks(True)
     assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
 
@@ -27,7 +38,7 @@ def test_each_run_cut_the_power_for_its_tasks_length():
         assert t[4] - t[3] == pytest.approx(c) and t[3] - t[2] == pytest.approx(30.0)
 
 
-@pytest.mark.parametrize("task_id", ["cut250ms-s301", "cut2000ms-s4"])
+@pytest.mark.parametrize("task_id", ["cut250ms-s301", "cut2000ms-s4", "short-p1000-s1401"])
 def test_regenerated_task_matches_committed(tmp_path, task_id):
     check_elm_run(tmp_path, ecl.NAME, task_id, ecl.DATA)
 
@@ -36,6 +47,13 @@ def test_summary_table_and_classes_are_the_runs():
     need(ecl.DATA / "summary.parquet")
     s = ecl.load_summary()
     assert sorted(s["id"]) == sorted(t["id"] for t in ecl.tasks(False))
+    c = ecl.combined(s)
+    comb = s[s["part"] == "combined"]
+    assert list(c["p0"]) == ["1", "1000"]
+    for row, p0 in zip(c.itertuples(), ecl.COMBINED_P0S):
+        g = comb[comb["p0"] == p0]
+        assert row.seeds == len(g) == len(ecl.COMBINED_SEEDS) and row.stable == int(g["stable"].sum())
+    assert c["only_this"][1] - c["only_paper"][1] == c["stable"][1] - c["stable"][0]
     t = ecl.by_seed(s)
     cols = [f"cut_{round(c * 1000)}ms" for c in ecl.CUT_LENGTHS_S]
     assert list(t["seed"]) == list(ecl.SEEDS) and t[cols].notna().all().all()

@@ -8,14 +8,18 @@ lasts CUT_LENGTHS_S, on the seeds of elm-cut's late cuts (the held-out 300-329 a
 cut the runs of a seed are one and the same run; the 1 s run has the configuration of exp_elm's own
 (heldout-H50-B5-T10-s<seed>, trot-H50-B5-T10-s<seed>) and of elm-cut's late0ms-s<seed>.
 
-Tasks: cut<ms>ms-s<seed>; data/elm-cutlen/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th
-step) and summary.parquet.
+Second part, decided before it was run: the two findings together. elm-ridge's weak ridge (P = 1000 I) took away
+most erratic and fixed-point failures, and a short cut most no-return ones. On COMBINED_SEEDS, used for nothing
+else, the controller is trained from P = I and from P = 1000 I and cut for SHORT_CUT_S.
+
+Tasks: cut<ms>ms-s<seed> and short-p<p0>-s<seed>; data/elm-cutlen/runs/<task id>.parquet (exp_elm's compact
+log, every COMPACT_EVERY-th step) and summary.parquet.
 """
 from __future__ import annotations
 
 import pandas as pd
 
-from . import exp_elm, exp_elm_cut, paths, registry
+from . import exp_elm, exp_elm_cut, exp_elm_ridge, paths, registry
 from .registry import Experiment
 
 NAME = "elm-cutlen"
@@ -24,8 +28,11 @@ H, B = 50, 5                     # the paper's trot controller
 TRAIN_S = 10.0                   # s per stage (the paper's trot)
 CUT_LENGTHS_S = (0.25, 0.5, 1.0, 2.0)    # how long the motors are off (s); exp_elm.CUT_S = 1 s is ours
 SEEDS = exp_elm_cut.LATE_SEEDS   # held-out 300-329 and reported 0-9
+SHORT_CUT_S = 0.25
+COMBINED_SEEDS = range(1400, 1450)
+COMBINED_P0S = (exp_elm_ridge.PAPER_P0, exp_elm_ridge.WEAKEST_P0)
 COMPACT_EVERY = 288              # the logs keep every 288th controller step (one per 4 gait periods; the data budget)
-SUMMARY_COLS = ["id", "cut_s", "seed", "kind", "stable", "rec_upright", *exp_elm_cut.EVALS]
+SUMMARY_COLS = ["id", "part", "cut_s", "p0", "seed", "kind", "stable", "rec_upright", *exp_elm_cut.EVALS]
 
 
 def task_id(cut_s: float, seed: int) -> str:
@@ -33,21 +40,26 @@ def task_id(cut_s: float, seed: int) -> str:
 
 
 def tasks(quick: bool) -> list[dict]:
-    out = [dict(id=task_id(c, seed), seed=int(seed), experiment="cutlen", gait="trot", H=H, B=B, train_s=TRAIN_S,
-                full=False, compact_every=COMPACT_EVERY, cut_s=c) for c in CUT_LENGTHS_S for seed in SEEDS]
+    base = dict(experiment="cutlen", gait="trot", H=H, B=B, train_s=TRAIN_S, full=False, compact_every=COMPACT_EVERY)
+    out = [dict(base, id=task_id(c, seed), part="lengths", seed=int(seed), cut_s=c, p0=1.0)
+           for c in CUT_LENGTHS_S for seed in SEEDS]
+    out += [dict(base, id=f"short-{exp_elm_ridge.p0_tag(p0)}-s{seed}", part="combined", seed=int(seed),
+                 cut_s=SHORT_CUT_S, p0=p0) for p0 in COMBINED_P0S for seed in COMBINED_SEEDS]
     if quick:        # the shortest and ours on one seed, shortened
         out = [dict(t, run_s=6.0, recover_s=6.0) for t in out
-               if t["seed"] == SEEDS[0] and t["cut_s"] in (CUT_LENGTHS_S[0], exp_elm.CUT_S)]
+               if t["part"] == "lengths" and t["seed"] == SEEDS[0] and t["cut_s"] in (CUT_LENGTHS_S[0], exp_elm.CUT_S)]
     return out
 
 
 def run(task: dict, out) -> dict:
-    return exp_elm.run(task, out)
+    p0 = float(task["p0"])
+    return exp_elm.run(task, out, body={"p0": p0} if p0 != 1.0 else None)
 
 
 def summary_frame(data_dir) -> pd.DataFrame:
     def row(t, meta):
-        return {"cut_s": float(t["cut_s"]), "rec_upright": bool(meta["eval"]["rec_upright"])}
+        return {"part": t["part"], "cut_s": float(t["cut_s"]), "p0": float(t["p0"]),
+                "rec_upright": bool(meta["eval"]["rec_upright"])}
     return exp_elm.runs_frame(data_dir, SUMMARY_COLS, exp_elm_cut.EVALS, row)
 
 
@@ -59,7 +71,8 @@ registry.experiment(Experiment(
     NAME, "ELM trot: the evaluation's power cut 0.25 to 2 s long: does the controller's return depend on it?",
     tasks, run, finalize,
     config={"controller_H_B": [H, B], "train_s_per_stage": TRAIN_S, "cut_lengths_s": list(CUT_LENGTHS_S),
-            "seeds": "300-329 and 0-9", "freq_hz": exp_elm.FREQ_HZ},
+            "seeds": "300-329 and 0-9", "freq_hz": exp_elm.FREQ_HZ, "short_cut_s": SHORT_CUT_S,
+            "combined_seeds": f"{COMBINED_SEEDS[0]}-{COMBINED_SEEDS[-1]}", "combined_p0": list(COMBINED_P0S)},
     notebook="06-elm-gait"))
 
 
@@ -73,7 +86,7 @@ def by_seed(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     many are stable, and the seed's class ("always": back after every length, "sometimes", "never", "no 30 s
     gait")."""
     s = load_summary() if summary is None else summary
-    return exp_elm_cut.seed_classes(s, "cut_s", CUT_LENGTHS_S, SEEDS, "cut")
+    return exp_elm_cut.seed_classes(s[s["part"] == "lengths"], "cut_s", CUT_LENGTHS_S, SEEDS, "cut")
 
 
 def per_length(table: pd.DataFrame | None = None) -> pd.DataFrame:
@@ -88,6 +101,25 @@ def per_length(table: pd.DataFrame | None = None) -> pd.DataFrame:
         rows.append({"cut_s": c, "seeds": len(ran), "returned": int(back.sum()),
                      "returned_not_after_1s": int((back & ~ours).sum()),
                      "not_returned_after_1s_only": int((~back & ours).sum())})
+    return pd.DataFrame(rows)
+
+
+def combined(summary: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The second part: per start (P = I, P = 1000 I) with the SHORT_CUT_S cut on COMBINED_SEEDS, stable /
+    seeds with a 95 % Wilson interval and the failures by kind; against P = I on the same seeds, the seeds
+    stable with one start only and McNemar's exact p."""
+    from .elm_figures import mcnemar_p, stable_counts
+    s = load_summary() if summary is None else summary
+    s = s[s["part"] == "combined"]
+    base = s[s["p0"] == exp_elm_ridge.PAPER_P0].set_index("seed")["stable"]
+    rows = []
+    for p0 in COMBINED_P0S:
+        g = s[s["p0"] == p0]
+        r = g.set_index("seed")["stable"]
+        b = base.reindex(r.index)
+        only_this, only_paper = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
+        rows.append({"p0": f"{p0:g}", "cut_s": SHORT_CUT_S, **stable_counts(g), "only_this": only_this,
+                     "only_paper": only_paper, "p_mcnemar": round(mcnemar_p(only_this, only_paper), 4)})
     return pd.DataFrame(rows)
 
 
