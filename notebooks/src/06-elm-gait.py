@@ -277,6 +277,25 @@ print(cutlen["returns"].value_counts().reindex(["always", "sometimes", "never", 
 # 35 of 36 controllers return. What stays is the 4 of 40 that fail before any cut, in the 30 s run
 # (3 erratic, 1 fixed point). Those, and the one that does not come back after 0.25 s, keep even the
 # shortest cut from "every seed stable". The reported seeds 0-9 come back after a 0.25 s cut in 9 of 10.
+#
+# Do the two findings add up? The weak ridge of the last section took away most erratic and fixed-point
+# failures, and a short cut most *no return* ones. Before running it, we fixed one test of both together
+# on 50 seeds used for nothing else (1400-1449): a 0.25 s cut, with the controller trained from P = I and
+# from P = 1000 I.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(exp_elm_cutlen.combined().to_string(index=False))
+
+# %% [markdown]
+# With both changes, 48 of 50 controllers trot through the 30 s and come back, and none fails to come
+# back. The two failures are erratic in the 30 s run itself. With P = I and the same short cut, 45 of 50
+# are stable. The difference between the two starts is within what 50 seeds cannot tell apart
+# (p = 0.45).
+#
+# This is the closest any version of the controller comes to the target, every seed stable, and
+# it still misses: about one controller in 25 goes wrong before any cut. Both changes are ours, not the
+# paper's. The paper gives no cut length, but it does start RLS at P = I.
 
 # %% [markdown]
 # ### Where a frozen controller stops: the knee's dead zone
@@ -719,7 +738,9 @@ render.show_clip(clip)
 #   RLS starts (`elm-ridge`, beyond the paper). The paper's P = I is a ridge penalty of 1 on the readout.
 #   From P = 1000 I (a ridge of 0.001), 48 of 50 fresh seeds were stable against 38, and all 10 reported
 #   seeds were. But on 50 confirmation seeds fixed in advance the two starts are level (44 against 43).
-#   What the weak ridge does remove is most erratic and fixed-point failures, leaving *no return*. The walk
+#   What the weak ridge does remove is most erratic and fixed-point failures, leaving *no return*. With a
+#   shorter power cut as well (0.25 s; the paper gives no length), 48 of 50 fresh seeds are stable, the
+#   closest we come, still short of every seed (`elm-cutlen`, fixed before it was run). The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
