@@ -417,6 +417,22 @@ def leg_stalls(task_id: str, window_s: float = 1.0, frac: float = 0.3) -> pd.Dat
     return pd.DataFrame(rows, columns=["run_s", "hip_sd_ratio", "knee_rad", "knee_minus_rest_rad"])
 
 
+def paired_rates(runs: pd.DataFrame, by: str, values, base, row=None) -> pd.DataFrame:
+    """Per value of column `by` (in the order of `values`): row(value)'s own columns, stable_counts, and
+    against the runs at `base` on the same seeds, the seeds stable at this value only (only_this) and at
+    the base only (only_paper), with McNemar's exact two-sided p on those."""
+    base_stable = runs[runs[by] == base].set_index("seed")["stable"]
+    rows = []
+    for v in values:
+        g = runs[runs[by] == v]
+        r = g.set_index("seed")["stable"]
+        b = base_stable.reindex(r.index)
+        only_this, only_paper = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
+        rows.append({**(row(v) if row else {}), **stable_counts(g), "only_this": only_this,
+                     "only_paper": only_paper, "p_mcnemar": round(mcnemar_p(only_this, only_paper), 4)})
+    return pd.DataFrame(rows)
+
+
 def mcnemar_p(only_a: int, only_b: int) -> float:
     """McNemar's exact two-sided p on paired outcomes: a binomial test of the only_a seeds stable under one
     condition only against the only_b stable under the other only; 1 when no seed differs."""

@@ -108,19 +108,10 @@ def combined(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """The second part: per start (P = I, P = 1000 I) with the SHORT_CUT_S cut on COMBINED_SEEDS, stable /
     seeds with a 95 % Wilson interval and the failures by kind; against P = I on the same seeds, the seeds
     stable with one start only and McNemar's exact p."""
-    from .elm_figures import mcnemar_p, stable_counts
+    from .elm_figures import paired_rates
     s = load_summary() if summary is None else summary
-    s = s[s["part"] == "combined"]
-    base = s[s["p0"] == exp_elm_ridge.PAPER_P0].set_index("seed")["stable"]
-    rows = []
-    for p0 in COMBINED_P0S:
-        g = s[s["p0"] == p0]
-        r = g.set_index("seed")["stable"]
-        b = base.reindex(r.index)
-        only_this, only_paper = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
-        rows.append({"p0": f"{p0:g}", "cut_s": SHORT_CUT_S, **stable_counts(g), "only_this": only_this,
-                     "only_paper": only_paper, "p_mcnemar": round(mcnemar_p(only_this, only_paper), 4)})
-    return pd.DataFrame(rows)
+    return paired_rates(s[s["part"] == "combined"], "p0", COMBINED_P0S, exp_elm_ridge.PAPER_P0,
+                        lambda p0: {"p0": f"{p0:g}", "cut_s": SHORT_CUT_S})
 
 
 TABLE_COLS = ["cut_s", "seeds", "n", "returned", "paper_value"]

@@ -138,20 +138,10 @@ def rates(summary: pd.DataFrame | None = None, part: str = "fresh") -> pd.DataFr
     ridge 1/p0, stable / seeds with a 95 % Wilson interval, the failures by kind; against the paper's p0 = 1
     on the same seeds, the seeds stable with this p0 only and with the paper's only, and McNemar's exact
     two-sided p on those."""
-    from .elm_figures import mcnemar_p, stable_counts
+    from .elm_figures import paired_rates
     p0s = {"fresh": P0S, "confirm": CONFIRM_P0S}[part]
     s = load_summary() if summary is None else summary
-    s = s[s["part"] == part]
-    base = s[s["p0"] == PAPER_P0].set_index("seed")["stable"]
-    rows = []
-    for p0 in p0s:
-        g = s[s["p0"] == p0]
-        r = g.set_index("seed")["stable"]
-        b = base.reindex(r.index)
-        only_this, only_paper = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
-        rows.append({"p0": f"{p0:g}", "ridge": f"{1 / p0:g}", **stable_counts(g), "only_this": only_this,
-                     "only_paper": only_paper, "p_mcnemar": round(mcnemar_p(only_this, only_paper), 4)})
-    return pd.DataFrame(rows)
+    return paired_rates(s[s["part"] == part], "p0", p0s, PAPER_P0, lambda p0: {"p0": f"{p0:g}", "ridge": f"{1 / p0:g}"})
 
 
 def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
