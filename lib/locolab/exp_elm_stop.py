@@ -11,7 +11,7 @@ N = 301) and its minimal-training-time one (H = 250, B = 0, N = 251). Seeds 600-
 Every run is judged by exp_elm's evaluation (30 s run, 1 s power cut, 10 s of recovery; gait_eval).
 
 Tasks: H<H>-B<B>-T<s>-s<seed> (fixed stages) and H<H>-B<B>-mse<tau>-s<seed> (the rule);
-data/elm-stop/runs/<task id>.parquet (exp_elm's compact log) and summary.parquet.
+data/elm-stop/runs/<task id>.parquet (exp_elm's compact log, every COMPACT_EVERY-th step) and summary.parquet.
 """
 from __future__ import annotations
 
@@ -28,6 +28,7 @@ SEEDS = range(600, 640)
 FIXED_S = (1.18, 2.36, 4.72, 10.0)              # fixed stage lengths (s): two gait periods ... the paper's 10 s
 TAUS = (1e-4, 5e-5, 2.5e-5, 1.25e-5)           # thresholds (rad^2) of the stopping rule
 CAP_S = 10.0                                    # the rule's longest stage 1 (s): the paper's
+COMPACT_EVERY = 72                              # the logs keep one controller step per gait period (the data budget)
 SUMMARY_COLS = ["id", "H", "B", "N", "rule", "stop_mse", "stage_s", "seed", "kind", "stable",
                 "train_mse_last_period", "run_shape_corr", "run_speed_m_s"]
 
@@ -46,7 +47,8 @@ def tasks(quick: bool) -> list[dict]:
     out = []
     for H, B in CONTROLLERS:
         for seed in SEEDS:
-            base = dict(seed=int(seed), experiment="stop", gait="trot", H=H, B=B, full=False)
+            base = dict(seed=int(seed), experiment="stop", gait="trot", H=H, B=B, full=False,
+                        compact_every=COMPACT_EVERY)
             for T in FIXED_S:
                 out.append(dict(base, id=task_id(H, B, seed, train_s=T), train_s=T))
             for tau in TAUS:
