@@ -52,8 +52,7 @@ def tasks(quick: bool) -> list[dict]:
 
 
 def run(task: dict, out) -> dict:
-    p0 = float(task["p0"])
-    return exp_elm.run(task, out, body={"p0": p0} if p0 != 1.0 else None)
+    return exp_elm.run(task, out, body={"p0": float(task["p0"])})
 
 
 def summary_frame(data_dir) -> pd.DataFrame:
@@ -90,8 +89,8 @@ def by_seed(summary: pd.DataFrame | None = None) -> pd.DataFrame:
 
 
 def per_length(table: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Per cut length, of the seeds whose controller trots through the 30 s: how many come back, and how
-    many of those came back after our 1 s cut too."""
+    """Per cut length, of the seeds whose controller trots through the 30 s: how many come back; of those,
+    how many did not come back after our 1 s cut; and how many came back after 1 s but not after this length."""
     t = by_seed() if table is None else table
     ran = t[t["returns"] != "no 30 s gait"]
     ours = ran[f"cut_{round(exp_elm.CUT_S * 1000)}ms"] == "stable"

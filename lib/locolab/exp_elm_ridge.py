@@ -182,8 +182,8 @@ def minimal_values(summary: pd.DataFrame | None = None, elm_summary: pd.DataFram
 
 
 def late_runs(summary: pd.DataFrame | None = None) -> pd.DataFrame:
-    """The late-cut runs with LATE_P0, one row per seed and moment of the cut: exp_elm_cut.late_runs' table
-    (its classes "always", "sometimes", "never", "no 30 s gait")."""
+    """The late-cut runs with LATE_P0, one row per seed with its outcome at each moment of the cut:
+    exp_elm_cut.late_runs' table (its classes "always", "sometimes", "never", "no 30 s gait")."""
     s = load_summary() if summary is None else summary
     return exp_elm_cut.late_runs(s[s["part"] == "late"])
 
