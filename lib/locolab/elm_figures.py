@@ -417,10 +417,11 @@ def leg_stalls(task_id: str, window_s: float = 1.0, frac: float = 0.3) -> pd.Dat
     return pd.DataFrame(rows, columns=["run_s", "hip_sd_ratio", "knee_rad", "knee_minus_rest_rad"])
 
 
-def paired_rates(runs: pd.DataFrame, by: str, values, base, row=None) -> pd.DataFrame:
+def paired_rates(runs: pd.DataFrame, by: str, values, base, row=None, names=("only_this", "only_paper"),
+                 digits: int = 4) -> pd.DataFrame:
     """Per value of column `by` (in the order of `values`): row(value)'s own columns, stable_counts, and
-    against the runs at `base` on the same seeds, the seeds stable at this value only (only_this) and at
-    the base only (only_paper), with McNemar's exact two-sided p on those."""
+    against the runs at `base` on the same seeds, the seeds stable at this value only and at the base only
+    (columns `names`), with McNemar's exact two-sided p on those (rounded to `digits`)."""
     base_stable = runs[runs[by] == base].set_index("seed")["stable"]
     rows = []
     for v in values:
@@ -428,8 +429,8 @@ def paired_rates(runs: pd.DataFrame, by: str, values, base, row=None) -> pd.Data
         r = g.set_index("seed")["stable"]
         b = base_stable.reindex(r.index)
         only_this, only_paper = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
-        rows.append({**(row(v) if row else {}), **stable_counts(g), "only_this": only_this,
-                     "only_paper": only_paper, "p_mcnemar": round(mcnemar_p(only_this, only_paper), 4)})
+        rows.append({**(row(v) if row else {}), **stable_counts(g), names[0]: only_this, names[1]: only_paper,
+                     "p_mcnemar": round(mcnemar_p(only_this, only_paper), digits)})
     return pd.DataFrame(rows)
 
 

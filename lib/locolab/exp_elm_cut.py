@@ -167,24 +167,16 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     Wilson interval, the failures by kind; and against the paper's training on the same seeds, the seeds
     stable with the cut only and without it only, with McNemar's exact two-sided p on those (a binomial
     test; a large p: no detectable difference)."""
-    from .elm_figures import mcnemar_p, stable_counts
+    from .elm_figures import paired_rates
     s = training_runs(load_summary() if summary is None else summary)
     s = s[s["seed"].isin(SEEDS)]
-    base = s[s["cut"] == "none"].set_index("seed")["stable"]
-    rows = []
-    for cut, at in CUTS.items():
-        g = s[s["cut"] == cut]
-        if g.empty:
-            continue
-        r = g.set_index("seed")["stable"]
-        b = base.reindex(r.index)
-        only_cut, only_none = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712
-        p = mcnemar_p(only_cut, only_none)
-        rows.append({"cut": cut, "cut_at_s": "-" if at is None else f"{at:g}",
-                     "teacher_share": "-" if at is None else f"{teacher_share_at(at):.1f}",
-                     **stable_counts(g), "only_cut": only_cut, "only_none": only_none,
-                     "p_mcnemar": round(float(p), 3)})
-    return pd.DataFrame(rows)
+
+    def row(cut):
+        at = CUTS[cut]
+        return {"cut": cut, "cut_at_s": "-" if at is None else f"{at:g}",
+                "teacher_share": "-" if at is None else f"{teacher_share_at(at):.1f}"}
+    present = [c for c in CUTS if (s["cut"] == c).any()]
+    return paired_rates(s, "cut", present, "none", row, names=("only_cut", "only_none"), digits=3)
 
 
 def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:
