@@ -37,6 +37,7 @@ PLUGINS = (
     "locolab.exp_elm_cut",
     "locolab.exp_elm_ridge",
     "locolab.exp_elm_cutlen",
+    "locolab.exp_elm_knee",
 )
 
 
