@@ -17,8 +17,8 @@
 REGENERATE = False
 
 # %%
-from locolab import (elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_ridge, exp_elm_stop,
-                     figures, paper, runner, tables)
+from locolab import (elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_knee, exp_elm_ridge,
+                     exp_elm_stop, figures, paper, runner, tables)
 if REGENERATE:
     runner.regenerate("elm")
     runner.regenerate("elm-stop", workers=2)
@@ -26,6 +26,7 @@ if REGENERATE:
     runner.regenerate("elm-cut", workers=2)
     runner.regenerate("elm-ridge", workers=2)
     runner.regenerate("elm-cutlen", workers=2)
+    runner.regenerate("elm-knee", workers=2)
 summary = exp_elm.load_summary()
 
 # %% [markdown]
@@ -687,6 +688,39 @@ print(exp_elm_body.n50(body).drop(columns=["knee_spring_nm_rad", "hip_kp_nm_rad"
 # at a time, not the body's nonlinearity as such.
 
 # %% [markdown]
+# ### A softer knee for the paper's trot controller? Fixed in advance on fresh seeds
+# **It does not help at our 1 s cut: 42 of 50 fresh seeds against 43 on the MJCF's knee.** The knee spring
+# (25 N m/rad) is our choice; the Oncilla's is not published. Above, springs half as stiff gave the trot
+# controller 19 of 20 seeds against 17. That was a hint on one small seed set, seen before this test was
+# planned. The experiment `elm-knee` tests it on seeds 1500-1549, used for nothing else. Everything else
+# is as in the paper: H = 50, B = 5, P = I, 10 s stages. Each seed runs on knee springs of 25, 12.5 and
+# 6.25 N m/rad, with the power off for 1 s (ours) or 0.25 s (`elm-cutlen`'s shortest). The questions were
+# fixed before the run: is 12.5 N m/rad stable on more seeds than 25 at the 1 s cut (McNemar's exact
+# test), and is any body and cut stable on all 50? 6.25 N m/rad and the 0.25 s cut are descriptive.
+# `only_this` and `only_mjcf` count the seeds stable on this body only and on the MJCF's only, at the same cut.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+tables.save(exp_elm_knee.elm_knee_table(), "elm-knee")
+knee = exp_elm_knee.rates()
+print(knee.to_string(index=False))
+
+# %% [markdown]
+# * **The hint does not replicate.** At the 1 s cut the half-stiff knee is level with the MJCF's (42
+#   against 43; 6 seeds work only on it, 7 only on the MJCF's, p = 1). It changes the kind of failure
+#   rather than the count: 1 run fails before the cut (erratic) against 5 on the MJCF's knee, but 7 do
+#   not come back after it, against 2.
+# * **Still softer is worse.** At 6.25 N m/rad the teacher trots fastest (0.30 m/s) and 33 of 50 seeds are
+#   stable (p = 0.04 against the MJCF's knee). The failures come in every kind.
+# * **With the short cut as well**, the half-stiff knee reaches 46 of 50 (3 no return, 1 erratic), against 43
+#   on the MJCF's knee. That is not a detectable difference (p = 0.55). The MJCF's knee scores 43 at
+#   both cuts, but not on the same seeds: one seed comes back only after the short cut, one only after the long.
+# * **No body and cut is stable on every seed.** The best, 46 of 50, is below `elm-cutlen`'s 48 of 50,
+#   which also needs a weaker ridge than the paper's P = I.
+#
+# So the target stays out of reach by changing the knee too. The MJCF's knee stays as it is.
+
+# %% [markdown]
 # ## The learned trot and its recovery after the power cut (seed 0)
 # 3 s of running, the 1 s power cut, then 4 s with power back (rendered from the logged poses).
 
@@ -740,7 +774,9 @@ render.show_clip(clip)
 #   seeds were. But on 50 confirmation seeds fixed in advance the two starts are level (44 against 43).
 #   What the weak ridge does remove is most erratic and fixed-point failures, leaving *no return*. With a
 #   shorter power cut as well (0.25 s; the paper gives no length), 48 of 50 fresh seeds are stable, the
-#   closest we come, still short of every seed (`elm-cutlen`, fixed before it was run). The walk
+#   closest we come, still short of every seed (`elm-cutlen`, fixed before it was run). Nor does a
+#   softer knee, tested the same way on 50 fresh seeds (`elm-knee`): springs half as stiff are level with
+#   the MJCF's at the 1 s cut (42 against 43), and reach 46 of 50 with the short cut. The walk
 #   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
