@@ -112,3 +112,22 @@ def quick_outputs(tmp_path, experiment: str, committed):
     runner.regenerate(experiment, quick=True, root=tmp_path)
     assert committed.read_bytes() == before
     return runner.outputs_for(experiment, True, tmp_path)
+
+
+def elm_seed_sets() -> dict:
+    """Every ELM seed set by its use: tuning and explorations (never committed) and each experiment's own."""
+    from locolab import exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_knee, exp_elm_ridge, exp_elm_stop
+    return {"body tuning": set(range(100, 120)), "elm-cut exploration": set(range(800, 920)),
+            "elm-ridge exploration": set(range(1000, 1090)),
+            "elm": set().union(*(sw["seeds"] for sw in exp_elm.SWEEPS.values())),
+            "elm-stop": set(exp_elm_stop.SEEDS), "elm-body": set(exp_elm_body.SEEDS),
+            "elm-cut": set(exp_elm_cut.SEEDS), "elm-cut late": set(exp_elm_cut.LATE_SEEDS),
+            "elm-ridge": set(exp_elm_ridge.SEEDS), "elm-ridge confirm": set(exp_elm_ridge.CONFIRM_SEEDS),
+            "elm-cutlen combined": set(exp_elm_cutlen.COMBINED_SEEDS), "elm-knee": set(exp_elm_knee.FRESH_SEEDS)}
+
+
+def elm_seeds_used_elsewhere(*own: str) -> set:
+    """The seeds of every set of elm_seed_sets but the `own` ones."""
+    sets = elm_seed_sets()
+    assert set(own) <= set(sets), own
+    return set().union(*(s for k, s in sets.items() if k not in own))

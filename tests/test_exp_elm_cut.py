@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from locolab import errors, exp_elm, exp_elm_body, exp_elm_stop, exp_elm_cut as ec
+from locolab import errors, exp_elm, exp_elm_cut as ec
 from locolab.elm import PHASES, EpisodeConfig, run_episode
-from _close import check_elm_run, need
+from _close import check_elm_run, elm_seeds_used_elsewhere, need
 
 SHORT = dict(H=12, B=0, seed=3, train1_s=1.0, train2_s=2.0, run_s=0.3, cut_s=0.5, recover_s=0.1, qpos_every=0)
 
@@ -66,11 +66,7 @@ def test_task_list():
     full = [t for t in full if not t["id"].startswith("late")]
     rep = [t for t in full if t["seed"] in ec.REPORTED_SEEDS]
     assert {t["cut"] for t in rep} == {ec.CHOSEN} and {t["seed"] for t in rep} == set(exp_elm.SWEEPS["trot"]["seeds"])
-    used = set()
-    for sw in exp_elm.SWEEPS.values():
-        used |= set(sw["seeds"])
-    used |= set(exp_elm_stop.SEEDS) | set(exp_elm_body.SEEDS) | set(range(100, 120))   # 100-119: the body's tuning
-    assert not used & set(ec.SEEDS) and min(ec.SEEDS) >= 920     # above the exploration seeds 800-919 too
+    assert not elm_seeds_used_elsewhere("elm-cut") & set(ec.SEEDS)     # its exploration 800-919 included
     assert not set(ec.REPORTED_SEEDS) & set(ec.SEEDS)
     for t in full:
         at = ec.CUTS[t["cut"]]

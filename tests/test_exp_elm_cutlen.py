@@ -1,9 +1,8 @@
 """Experiment elm-cutlen: the evaluation's power cut of several lengths (exp_elm task cut_s), the sweep and its table."""
-import numpy as np
 import pytest
 
 from locolab import errors, exp_elm, exp_elm_cut, exp_elm_cutlen as ecl
-from _close import check_elm_run, need
+from _close import check_elm_run, elm_seeds_used_elsewhere, need
 
 
 def test_task_list():
@@ -16,13 +15,7 @@ def test_task_list():
     assert all(t["p0"] == 1.0 for t in full if t["part"] == "lengths")
     comb = [t for t in full if t["part"] == "combined"]
     assert {t["cut_s"] for t in comb} == {ecl.SHORT_CUT_S} and {t["p0"] for t in comb} == {1.0, 1000.0}
-    used = set(range(100, 120)) | set(range(800, 920)) | set(range(1000, 1090))     # tuning and explorations
-    for sw in exp_elm.SWEEPS.values():
-        used |= set(sw["seeds"])
-    from locolab import exp_elm_body, exp_elm_ridge, exp_elm_stop
-    used |= (set(exp_elm_stop.SEEDS) | set(exp_elm_body.SEEDS) | set(exp_elm_cut.SEEDS) | set(exp_elm_ridge.SEEDS)
-             | set(exp_elm_ridge.CONFIRM_SEEDS))
-    assert not used & set(ecl.COMBINED_SEEDS)
+    assert not elm_seeds_used_elsewhere("elm-cutlen combined") & set(ecl.COMBINED_SEEDS)
     quick = ecl.tasks(True)
     assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
 

@@ -1,8 +1,8 @@
 """Experiment elm-knee: the paper's trot controller on softer knee springs, two cut lengths, fresh seeds."""
 import pytest
 
-from locolab import errors, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_knee as ek
-from _close import check_elm_run, need
+from locolab import errors, exp_elm, exp_elm_body, exp_elm_knee as ek
+from _close import check_elm_run, elm_seeds_used_elsewhere, need
 
 
 def test_task_list():
@@ -12,13 +12,7 @@ def test_task_list():
     assert ek.KNEE_SPRINGS_NM_RAD[0] == exp_elm_body.KNEE_SPRING_NM_RAD and exp_elm.CUT_S in ek.CUTS_S
     assert all((t["H"], t["B"], t["train_s"]) == (50, 5, 10.0) and "variant" not in t and "p0" not in t
                for t in full)
-    used = set(range(100, 120)) | set(range(800, 920)) | set(range(1000, 1090))     # tuning and explorations
-    for sw in exp_elm.SWEEPS.values():
-        used |= set(sw["seeds"])
-    from locolab import exp_elm_ridge, exp_elm_stop
-    used |= (set(exp_elm_stop.SEEDS) | set(exp_elm_body.SEEDS) | set(exp_elm_cut.SEEDS) | set(exp_elm_cut.LATE_SEEDS)
-             | set(exp_elm_ridge.SEEDS) | set(exp_elm_ridge.CONFIRM_SEEDS) | set(exp_elm_cutlen.COMBINED_SEEDS))
-    assert not used & set(ek.FRESH_SEEDS)
+    assert not elm_seeds_used_elsewhere("elm-knee") & set(ek.FRESH_SEEDS)
     assert ek.body_config(exp_elm_body.KNEE_SPRING_NM_RAD) == {}
     assert ek.body_config(12.5) == {"knee_spring": (exp_elm_body.KNEE_REST_RAD, 12.5)}
     quick = ek.tasks(True)

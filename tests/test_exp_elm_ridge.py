@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from locolab import errors, paths, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_stop, exp_elm_ridge as er
+from locolab import errors, paths, exp_elm, exp_elm_cut, exp_elm_ridge as er
 from locolab.elm import EpisodeConfig, run_episode
-from _close import check_elm_run, need
+from _close import check_elm_run, elm_seeds_used_elsewhere, need
 
 SHORT = dict(H=12, B=0, seed=3, train1_s=1.0, train2_s=1.0, run_s=0.3, cut_s=0.2, recover_s=0.1, qpos_every=0)
 
@@ -52,12 +52,8 @@ def test_task_list():
             assert sorted((t["H"], t["B"], t["train_s"], t["seed"]) for t in mins
                           if t["sweep"] == s and t["p0"] == p0) == sorted(
                 (h, b, x, seed) for h, b, x in sw["grid"] for seed in sw["seeds"])
-    used = set(range(100, 120)) | set(range(800, 920))          # the body's tuning, elm-cut's exploration
-    for sw in exp_elm.SWEEPS.values():
-        used |= set(sw["seeds"])
-    used |= set(exp_elm_stop.SEEDS) | set(exp_elm_body.SEEDS) | set(exp_elm_cut.SEEDS)
-    assert not used & set(er.SEEDS) and min(er.SEEDS) >= 1090   # above this experiment's exploration 1000-1089
-    assert not used & set(er.CONFIRM_SEEDS)
+    used = elm_seeds_used_elsewhere("elm-ridge", "elm-ridge confirm")   # its exploration 1000-1089 included
+    assert not used & set(er.SEEDS) and not used & set(er.CONFIRM_SEEDS) and not set(er.SEEDS) & set(er.CONFIRM_SEEDS)
     quick = er.tasks(True)
     assert len(quick) == 2 and all(t["run_s"] < 30 for t in quick)
 
