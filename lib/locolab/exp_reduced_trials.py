@@ -31,7 +31,8 @@ def tasks(quick: bool) -> list[dict]:
 
 
 def _overhang(obstacle: str, qpos) -> int:
-    """Modules whose centre lies off the obstacle's top on the near side (x < near face), final pose."""
+    """Links (the N_MODULES + 1 rigid bodies between and beyond the joints) whose centre lies off the
+    obstacle's top on the near side (x < near face), final pose."""
     import mujoco
     m = sw.load_model(obstacle)
     d = mujoco.MjData(m)

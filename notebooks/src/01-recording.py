@@ -239,7 +239,7 @@ print("smallest wheel that rolls up at mu = %.1f:" % sr.SURFACE_FRICTION,
                 for o, h in (("beam", sw.BEAM_SIDE_M), ("ledge", sw.LEDGE_HEIGHT_M))))
 
 # %% [markdown]
-# The body's own radius is a quarter of the beam's height; the helix the committed roll's wave bends the
+# The body's own radius is under a third of the beam's height (2.55 of 8.89 cm); the helix the committed roll's wave bends the
 # body into (a continuum estimate, `recording_figures.serpenoid_helix_radius`) and even the whole snake
 # closed into a hoop would need well over twice our friction on the beam and far more on the ledge. So
 # a snake cannot *roll* over either obstacle as a rigid wheel: some part must be lifted onto the top, by
@@ -286,7 +286,7 @@ print(f"data/recording: {size_mb:.0f} MB (budget 60 MB)")
 #   kept) — and on the ledge no roll that got up at all. Waves with a lag of 0.6 that did cross the beam
 #   hardly roll (under one turn), so the search does not count them as rolls. Run again on the 20 m
 #   beam (40 candidates), it found the same: at best 4 of 8. Both roll rows keep the first search's
-#   numbers (their tuning scores in the table above were earned on the 3 m beam, by going round it). The paper's rolls were a person's; what they did at the face we cannot tell
+#   numbers (the beam roll's tuning score in the table above was earned on the 3 m beam, by going round it). The paper's rolls were a person's; what they did at the face we cannot tell
 #   from the text.
 # - **Fragile climbs.** The
 #   ledge climbs are dynamic (the body is flung up within a few seconds) and fragile: ledge flop's first

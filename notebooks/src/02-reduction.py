@@ -120,8 +120,8 @@ if HAVE_DATA:
 #   the paper's 10–14 (a median of 13–13.5 on the beam, 11.5 for ledge tail to head; 7.5–8 for ledge flop
 #   and head to tail). Where it repeats a wave many times (roll on both obstacles; see the
 #   Fig. 4 panels), a piecewise-linear fit needs a few endpoints per half-wave, so those joints
-#   keep ten times more. The two pinches (found by the stricter operator search of notebook 01) climb
-#   within seconds and keep as few endpoints as the other short climbs. Most of our recordings are also shorter (about 60 s, 1200 samples, against the
+#   keep six to twenty times more. The two pinches (found by the stricter operator search of notebook 01)
+#   climb within seconds and keep about as few endpoints as the other short climbs. Most of our recordings are also shorter (about 60 s, 1200 samples, against the
 #   paper's 2000–3000 samples), and the reduction factor is samples per parameter (two per endpoint): with the same endpoint
 #   counts it is lower than the paper's 120 by the same ratio. The algorithm is the paper's; the
 #   differences are in what was recorded.

@@ -52,7 +52,8 @@ df = rt.load()
 over = df[df.variant.isin(rt.VARIANTS)].groupby(["obstacle", "approach", "variant"]).overhang_modules.mean().unstack()
 orig = {(o, a): rt.original_overhang(o, a)[0] for o, a in over.index}
 over.insert(0, "original (trial 1)", [orig[i] for i in over.index])
-print("modules off the obstacle's top at the end (reduced/refined: mean over 5 trials)")
+print("links (of 17: rigid links between the 16 joints, half-links at the ends) off the obstacle's top at the end "
+      "(reduced/refined: mean over 5 trials)")
 print(over.round(1).to_string())
 
 # %% [markdown]
@@ -379,7 +380,7 @@ figures.save(fig, "03-robust-lift");
 # outcome jumps from one gap to the next), and ledge pinch climbs from every start pose tried. One
 # optimised number, the lift scale searched on tuning seeds, makes ledge flop climb from 49 of 70 start
 # poses × trials instead of 21; for the other two ledge throws the recording's own scale is the best.
-# Over a gap, the paper's first obstacle of future work: the beam's approaches cross gaps up to 6 to 10 cm
+# Over a gap, the paper's first obstacle of future work: the beam's approaches cross gaps up to 2 to 10 cm
 # (flop 10, head to tail and tail to head 6, roll 2); recorded anew, pinch crosses 12 cm and sometimes
 # 20; a small search widens head to tail's and tail to head's swing and brings them to 10 cm, and
 # nothing crosses 14 cm or more reliably.

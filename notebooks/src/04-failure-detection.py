@@ -44,7 +44,8 @@ print(counts.rename(columns={"sum": "successes", "count": "trials"}).to_string()
 # %% [markdown]
 # ## Fig 6 — accelerometer of the first module, baseline against a failed and a successful trial
 # We take the approach with both a failed and a second successful trial, preferring the paper's
-# (ledge, roll).
+# (ledge, roll). Neither roll succeeds in any trial here (Table I), so there is no roll baseline and the
+# pair printed below is another approach's.
 
 # %%
 pair = fd.example_pair(summary)

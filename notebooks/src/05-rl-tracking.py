@@ -364,7 +364,7 @@ print(ra.under_paper(runs).to_string())
 # The filter helps PPO learn, though four seeds show it less clearly than two did. Over its four seeds
 # the mean training reward is −25.2 (SD 3.5), against −30.7 for the same layout without it and −28.6 for
 # the paper's layout (the means over their three seeds, above; the paper's Table 2 gives −18.1 for its
-# PPO); its worst seed, `ppo4n-s3` (−29.6), is no better than those means. Three of the four filtered runs
+# PPO); its worst seed, `ppo4n-s3` (−29.6), lies between those two means. Three of the four filtered runs
 # reach the end of all four test trajectories; `ppo4n-s3` fails on 0° at step 300 of 305 (eq. 6). Against
 # the target (the table just above): `ppo4n-s1` stays under the paper's maximum errors, x and y, on 0° and
 # on +22.5° (x 0.098 against 0.099 there, a millimetre), `ppo4n-s2` on 0°, `ppo4n-s0` and `ppo4n-s3` on
@@ -506,8 +506,8 @@ print(f"halving e_d from 0.10 to 0.05 m earns {per_step:.4f} per step, {per_step
       f"305 steps of the 0° path; failing costs {-st.FAIL_REWARD:.0f} at once")
 
 # %% [markdown]
-# On 0° the reset wave alone ends the path with maximum errors of 0.115 / 0.041 m, a centimetre or two
-# from `ppo-s0`'s 0.111 / 0.045 m and the paper's 0.093 / 0.040 m, and the policy earns only 0.7 over it
+# On 0° the reset wave alone ends the path with maximum errors of 0.115 / 0.041 m, 4 mm from `ppo-s0`'s
+# 0.111 / 0.045 m and, in x, 2 cm from the paper's 0.093 / 0.040 m, and the policy earns only 0.7 over it
 # on a return of about −3. On the ±22.5° paths the zero action loses the reference (−100 and the episode
 # ends), and there the policy's gain is over 150. On the combined path the zero action keeps its
 # straight line to the end while `ppo-s0` passes the reference point at a turn, so doing nothing scores
@@ -725,8 +725,8 @@ figures.save(fig, "rl-lag-offsets-fast-wave");
 
 # %% [markdown]
 # ### Paths that turn
-# Every run above trained on the paper's straight lines, and on the combined path every one is over the
-# paper's x maximum, most by the widest margin of its four paths. Where on that path (simulated here; the
+# Every run above trained on the paper's straight lines, and on the combined path most are over the
+# paper's x maximum (some are under only because eq. 6 ended them early, by a pass). Where on that path (simulated here; the
 # piece is the one that holds the reference point):
 
 # %%
@@ -771,22 +771,21 @@ fig = rlg.plot_offsets(("ppow2along30-s2", "ppow2turns30-s0", "ppow3turns30-s2")
 figures.save(fig, "rl-lag-offsets-turns");
 
 # %% [markdown]
-# * **On the combined path the corner is no longer where the errors peak, and the x maximum comes down, not
-#   under.** The rollouts that reach the end of it have x maxima of 0.095 and 0.099 m (`ppow2turns30`) and
+# * **On the combined path the corner matters less, and the x maximum comes down, not under.** The rollouts that reach the end of it have x maxima of 0.095 and 0.099 m (`ppow2turns30`) and
 #   0.093–0.100 m (`ppow3turns30`), against 0.114–0.132 m for `ppow2along30` and the paper's 0.079 m:
 #   about where `ppof-s0` is (0.092 m), which trained at our ω and with eq. 6 alone. Eq. 6 ends
 #   `ppow2turns30-s2`'s rollout by a pass after 132 steps (0.065 / 0.036 m); let go on, it loses the path
 #   (0.106 / 0.133 m). Per piece the x maxima are now 0.066–0.095 m, and what is left is the margin: the mean
 #   e_x per piece is 0.05–0.08 m, and the slow part of the x maximum 0.072–0.082 m for the two runs shown,
 #   with a sway of 3 cm about it.
-# * **The y maxima on the combined path fall under the paper's.** They are 0.037–0.053 m for
+# * **The y maxima on the combined path mostly fall under the paper's.** They are 0.037–0.053 m for
 #   `ppow3turns30` and 0.048 and 0.063 m for `ppow2turns30` (paper: 0.056 m; `ppow2along30`: 0.060–0.104 m):
 #   four of the five rollouts that reach the end are under.
 # * **The straight paths: 8 of 18 rollouts reach the end under both maxima** (`ppow2along30`: 3 of 9), and
 #   2 more that eq. 6 ends by a pass are under both let go on. `ppow2turns30-s2` is under both on all three
 #   straight paths (0.071 / 0.026, 0.063 / 0.050 and 0.065 / 0.054 m; on +22.5° let go on past the point).
 #   `ppow3turns30-s2` is under on 0° and +22.5° (0.080 / 0.034 and 0.080 / 0.031 m) and misses −22.5° by
-#   4 mm in x and 0.1 mm in y (0.081 / 0.0561 m against 0.076 / 0.056 m).
+#   5 mm in x and 0.1 mm in y (0.081 / 0.0561 m against 0.076 / 0.056 m).
 # * **The faster wave does not sway less.** `ppow3turns30`'s sway is 1.7–3.9 cm in x and 1.4–4.1 cm in y
 #   (`rlg.sway_split` over its four paths), about as at ω = 0.2; its policies again hold a quarter to two
 #   thirds of the amplitudes at a bound on 0° (`rlg.wave_at_bounds`).
@@ -833,7 +832,7 @@ figures.save(fig, "rl-lag-offsets-free");
 #   +22.5° at 0.062 / 0.039 m, −22.5° at 0.057 / 0.045 m and the combined path at 0.058 / 0.053 m, against
 #   the paper's 0.093 / 0.040, 0.099 / 0.052, 0.076 / 0.056 and 0.079 / 0.056 m. Of the other five, `-s4`
 #   misses only 0°, by 0.6 mm in y (0.0406 m); `-s5` is under on the three straight paths and over in y on
-#   the combined one (0.072 m); `-s0` is under on −22.5° and the combined path and misses 0° by 4 mm in y
+#   the combined one (0.071 m); `-s0` is under on −22.5° and the combined path and misses 0° by 4 mm in y
 #   and +22.5° by 0.6 mm; `-s3` is under on 0° and −22.5°; `-s1` is over in y on all four (0.055–0.087 m).
 #   In all, 14 of the 24 rollouts are under both. y is again the limit, now with no margin in x to trade:
 #   the slow part of the y error is 1.0–6.1 cm, its sway 1.9–4.4 cm.
@@ -896,7 +895,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 # * **Trained aiming 1 cm behind, the margin comes back all the same.** `ppow2trail10e6` is `ppow2trail30e6`
 #   aiming 1 cm behind the point (the aim that the validation paths of the next subsection chose for
 #   `ppow2trail30e6-s2`). `-s0` and `-s2` reach the end of all four paths with a mean e_x of 0.044–0.062 m,
-#   no closer than the 3 cm-trained runs, and are over in x on every path (0.077–0.119 m); `-s1` did not
+#   no closer than the 3 cm-trained runs, and are over in x or y on every path (x 0.077–0.119 m); `-s1` did not
 #   learn to track (its training episodes still last about 60 steps at 10⁶ steps, against 220 for `-s0`)
 #   and loses the point on three paths. None of its 12 rollouts is under both maxima.
 #
@@ -912,8 +911,9 @@ figures.save(fig, "rl-lag-offsets-trail");
 # look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
 # the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
 # paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
-# them a test trajectory): every one of the 36 policies of `rl-lag` trained on paths that turn runs each
-# of them at aims of 0–5 cm, under eq. 6's rule. The paper's maxima belong to its four test paths, so the
+# them a test trajectory): every one of the 36 policies of `rl-lag` trained on paths that turn with the
+# wave at ω = 0.2 (`rla.TURN_POLICIES`; not `ppow3turns30`) runs each of them at aims of 0–5 cm, under
+# eq. 6's rule. The paper's maxima belong to its four test paths, so the
 # bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
 # aim with the most rollouts under both, then the smallest mean of each rollout's worse error over its bar.
 # Only then is each policy, at its chosen aim, judged on the test trajectories. (In fairness: a sweep of
@@ -1422,7 +1422,7 @@ print(flat.pivot(index="controller", columns="trajectory", values=["max_err_x_m"
 # The price is the price paid for every robustness we trained for. On the flat ground all three reach the
 # end of all four test paths, but with maximum errors of 0.09–0.36 m in x and 0.09–0.18 m in y, against
 # 0.06–0.16 and 0.04–0.09 m for `ppof-s0..s2`. Their training reward ends far lower (−25, −47 and −48
-# against −6, −13 and −5 for `ppof-s0..s2`, the curves above): a slope costs reward that no policy can win
+# against −6, −12 and −5 for `ppof-s0..s2`, the curves above): a slope costs reward that no policy can win
 # back. Like training on random grounds (`ppor`) and among posts (`ppoo`), training on inclines buys the
 # robot a wider range of ground and costs it the accuracy the paper's error table measures. The three seeds
 # span 46 to 71 rollouts: the direction is clear (each beats every flat-trained policy and LOS), its size
@@ -1638,7 +1638,7 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   of its rollouts reach the end under either drive. That is every rollout, against 6 for `ppo` and 8 for
 #   `ppof`, and as many as LOS. Its commands are the smoothest of any PPO (1.41–1.51 rad/s² RMS through the
 #   CPG, largest 10–14). But it keeps behind the reference point: 0.094 m/s, worst x errors 0.26–0.37 m,
-#   against 0.13–0.16 m for `ppof`. Its training reward ends lower too (−12, −13, −12 against −6, −13 and −5
+#   against 0.13–0.16 m for `ppof`. Its training reward ends lower too (−12, −13, −12 against −6, −12 and −5
 #   for `ppof`). Eq. 6 charges −100 for a pass and only the squared error for lagging, and with a lagging
 #   interface the policy buys safety from passes with distance.
 # * **Showing the policy the CPG's own state (`ppocs`) changes nothing in kind.** All 12 rollouts reach the

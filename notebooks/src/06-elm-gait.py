@@ -83,9 +83,9 @@ for r in summary[(summary["experiment"] == "trot") & ~summary["stable"]].itertup
 # They fail in two different ways. Seed 4 *stops*: 24 s into the run the hind leg stands still for about
 # 3 s, its knee flexed 0.03–0.09 rad below the spring's rest angle (not resting at it, as the dead-zone
 # fixed points below do), then the cycle starts again; the last 5 s, which the rules judge, mix standing
-# and trotting. It is a fixed point the controller escapes from. Seed 9 never stops: it trots a little
-# faster than the teacher with a joint pattern that no longer matches the teacher's (correlation below
-# the rule's 0.8).
+# and trotting. It is a fixed point the controller escapes from. Seed 9 never stops: it trots at a little
+# higher frequency than the teacher (and slower over the ground) with a joint pattern that no longer
+# matches the teacher's (correlation below the rule's 0.8).
 
 # %% [markdown]
 # ## Beyond the paper: how often does the trot controller work?
@@ -279,7 +279,7 @@ print(cutlen["returns"].value_counts().reindex(["always", "sometimes", "never", 
 # (3 erratic, 1 fixed point). Those, and the one that does not come back after 0.25 s, keep even the
 # shortest cut from "every seed stable". The reported seeds 0-9 come back after a 0.25 s cut in 9 of 10.
 #
-# Do the two findings add up? The weak ridge of the last section took away most erratic and fixed-point
+# Do the two findings add up? The weak ridge (`elm-ridge`, next section) took away most erratic and fixed-point
 # failures, and a short cut most *no return* ones. Before running it, we fixed one test of both together
 # on 50 seeds used for nothing else (1400-1449): a 0.25 s cut, with the controller trained from P = I and
 # from P = 1000 I.
@@ -794,7 +794,7 @@ render.show_clip(clip)
 #   below the paper's 16) and at B = 0 (H = 179 +- 38, above the paper's 128 +- 32); the minimal training
 #   time at H = 250, B = 0 is found for 3 of 5 seeds only and is longer than the paper's 1.18 s per stage
 #   (2 of 5 seeds are stable at 1.18 s, and two seeds fail even at 10 s). The looser "first stable value"
-#   reading gives smaller values. From P = 1000 I instead of the paper's I (`elm-ridge`), the minimal H
+#   reading gives smaller minimal H and training times; the minimal B is the same. From P = 1000 I instead of the paper's I (`elm-ridge`), the minimal H
 #   is the paper's (122 ± 42) and the minimal B nearer it (12 ± 6), but the minimal training time is
 #   longer (6.0 ± 2.3 s). That is consistent with a ridge that helps short training and holds back long
 #   training, on five seeds per grid value.
@@ -803,7 +803,7 @@ render.show_clip(clip)
 #   stable ones, table above), but the ranges overlap, and *no return* runs end training with the MSE of
 #   stable ones, so the MSE alone does not predict a single run.
 # * **Does N alone decide?** Stability rises with N, as the paper says, up to N ≈ 150, and then stays at
-#   about four seeds in five (0.6 to 1.0 per cell). An earlier version of this notebook read the band table (3 seeds
+#   about five runs in six (0.6 to 1.0 per cell). An earlier version of this notebook read the band table (3 seeds
 #   per map cell then) as "at equal N, buffered controllers do better than memoryless ones". With 10 seeds
 #   per cell and memoryless controllers at exactly the buffered cells' N (`equalN`), that difference is no
 #   longer detectable: at equal N the buffer's memory is worth about its share of N, as the paper's claim
