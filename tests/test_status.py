@@ -1,0 +1,48 @@
+"""Table status: each headline row is the committed tables' own numbers; missing data is named, not invented."""
+import pandas as pd
+import pytest
+
+from locolab import errors, exp_elm, exp_recording, exp_reduced_trials, exp_rl_aim, paper, paths, rl_analysis, status
+from _close import need
+
+
+def _row(t: pd.DataFrame, start: str) -> pd.Series:
+    r = t[t["result"].str.startswith(start)]
+    assert len(r) == 1, start
+    return r.iloc[0]
+
+
+def test_rows_are_the_tables_numbers():
+    need(paths.DATA / "recording" / "trials.parquet")
+    t = status.status_table()
+    assert list(t.columns) == status.COLUMNS and not t["ours"].str.startswith("no data").any()
+    t1 = exp_recording.table1()
+    r = _row(t, "Table I:")
+    assert r["ours"].startswith(f"{t1['successes'].sum()}/{t1['trials'].sum()}; "
+                                f"{int((t1['successes'] >= 4).sum())} of {len(t1)} approaches")
+    for row in t1[t1["successes"] < 4].itertuples():
+        assert f"{row.obstacle} {row.approach} {row.successes}/{row.trials}" in r["ours"]
+    assert r["paper_value"].startswith("46/49")          # the rows of paper.py's Table I
+    t2 = exp_reduced_trials.table2()
+    assert f"refined {t2['refined_successes'].sum()}/{t2['refined_trials'].sum()}" in _row(t, "Table II")["ours"]
+    rw = rl_analysis.rewards_table().sort_values("mean", ascending=False)
+    assert _row(t, "Table 2")["ours"] == ", ".join(f"{a} {m:.1f}" for a, m in zip(rw["algorithm"], rw["mean"]))
+    n = int(rl_analysis.under_paper(["ppo-s0"])["of_4"].iloc[0])
+    assert _row(t, "PPO's maximum")["ours"].endswith(f"under both on {n} of 4")
+    test = exp_rl_aim.load_test(chosen_only=False)
+    best = int(test.groupby(["controller", "aim_m"])["below_paper"].sum().max())
+    chosen = int(test[test["chosen"]].groupby("controller")["below_paper"].sum().max())
+    assert f"at most {chosen} of 4; at the test's own best aim: {best} of 4" in _row(t, "... the 36 policies of rl-aim")["ours"]
+    e = exp_elm.elm_table().set_index("experiment")
+    assert _row(t, "trot")["ours"].startswith(f"{e.loc[['trot'], 'stable_seeds'].iloc[0]}/{e.loc[['trot'], 'seeds'].iloc[0]}")
+    assert _row(t, "minimal H")["ours"].startswith(str(e.loc[["minH"], "H"].iloc[0]))
+    assert _row(t, "minimal H")["paper_value"] == f"H = {paper.ELM['min_H_at_B0'][0]} +- {paper.ELM['min_H_at_B0'][1]}"
+
+
+def test_missing_data_is_named_not_invented(monkeypatch):
+    def missing():
+        raise errors.DataMissing("data/recording is missing: run `python -m locolab regenerate recording`")
+    monkeypatch.setattr(exp_recording, "table1", missing)
+    r = _row(status.status_table(), "Table I:")
+    assert r["ours"] == "no data: data/recording is missing: run `python -m locolab regenerate recording`"
+    assert r["paper_value"] == ""
