@@ -116,14 +116,16 @@ def quick_outputs(tmp_path, experiment: str, committed):
 
 def elm_seed_sets() -> dict:
     """Every ELM seed set by its use: tuning and explorations (never committed) and each experiment's own."""
-    from locolab import exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_knee, exp_elm_ridge, exp_elm_stop
+    from locolab import (exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_knee, exp_elm_ridge, exp_elm_stop,
+                         exp_elm_walk)
     return {"body tuning": set(range(100, 120)), "elm-cut exploration": set(range(800, 920)),
             "elm-ridge exploration": set(range(1000, 1090)),
             "elm": set().union(*(sw["seeds"] for sw in exp_elm.SWEEPS.values())),
             "elm-stop": set(exp_elm_stop.SEEDS), "elm-body": set(exp_elm_body.SEEDS),
             "elm-cut": set(exp_elm_cut.SEEDS), "elm-cut late": set(exp_elm_cut.LATE_SEEDS),
             "elm-ridge": set(exp_elm_ridge.SEEDS), "elm-ridge confirm": set(exp_elm_ridge.CONFIRM_SEEDS),
-            "elm-cutlen combined": set(exp_elm_cutlen.COMBINED_SEEDS), "elm-knee": set(exp_elm_knee.FRESH_SEEDS)}
+            "elm-cutlen combined": set(exp_elm_cutlen.COMBINED_SEEDS), "elm-knee": set(exp_elm_knee.FRESH_SEEDS),
+            "elm-walk": set(exp_elm_walk.FRESH_SEEDS)}
 
 
 def elm_seeds_used_elsewhere(*own: str) -> set:

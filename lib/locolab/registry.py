@@ -38,6 +38,7 @@ PLUGINS = (
     "locolab.exp_elm_ridge",
     "locolab.exp_elm_cutlen",
     "locolab.exp_elm_knee",
+    "locolab.exp_elm_walk",
     "locolab.status",
 )
 
