@@ -621,3 +621,21 @@ def test_a_run_log_with_bad_encoders_is_refused(tmp_path, task_id):
     logs.write_table(log.assign(**{enc[-1]: col}), bad, metadata=meta)
     with pytest.raises(errors.LogError, match=f"{enc[-1]}.*non-finite"):
         load_run(task_id, tmp_path)
+
+
+def test_encoder_spread_reads_the_training_encoders():
+    from locolab.elm import PHASES
+    from locolab.elm_figures import encoder_spread
+    from locolab.exp_elm import load_run
+    _need(DATA / "runs" / "walk-H50-B12-T30-s0.parquet")
+    t = encoder_spread().set_index("gait")
+    assert list(t.index) == ["trot", "walk"] and (t["encoders"] == 8).all()
+    # the trot moves its diagonal legs together, the walk each leg on its own
+    assert (t.loc["trot", ["r_hip_LF_RH", "r_hip_RF_LH", "r_knee_LF_RH"]] > 0.9).all()
+    assert (t.loc["walk", ["r_hip_LF_RH", "r_hip_RF_LH"]].abs() < 0.5).all()
+    log = load_run("trot-H50-B5-T10-s0")[0]
+    x = log.loc[log["phase"] == PHASES["train1"], "enc_LF_hip":"enc_RH_knee"]
+    assert t.loc["trot", "r_hip_LF_RH"] == pytest.approx(np.corrcoef(x["enc_LF_hip"], x["enc_RH_hip"])[0, 1], abs=1e-3)
+    ev = np.linalg.eigvalsh(np.corrcoef(x.to_numpy(float).T))[::-1]     # the standardised encoders' spectrum
+    assert t.loc["trot", "components_99pct"] == int(np.searchsorted(np.cumsum(ev) / ev.sum(), 0.99) + 1)
+    assert t.loc["trot", "first_share"] == pytest.approx(ev[0] / ev.sum(), abs=1e-3)

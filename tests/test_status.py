@@ -35,6 +35,9 @@ def test_rows_are_the_tables_numbers():
     assert f"at most {chosen} of 4; at the test's own best aim: {best} of 4" in _row(t, "... the 36 policies of rl-aim")["ours"]
     e = exp_elm.elm_table().set_index("experiment")
     assert _row(t, "trot")["ours"].startswith(f"{e.loc[['trot'], 'stable_seeds'].iloc[0]}/{e.loc[['trot'], 'seeds'].iloc[0]}")
+    from locolab import exp_elm_walk
+    w = exp_elm_walk.rates().iloc[0]
+    assert _row(t, "walk")["ours"].endswith(f"(fresh seeds, elm-walk: {w['stable']}/{w['seeds']})")
     assert _row(t, "minimal H")["ours"].startswith(str(e.loc[["minH"], "H"].iloc[0]))
     assert _row(t, "minimal H")["paper_value"] == f"H = {paper.ELM['min_H_at_B0'][0]} +- {paper.ELM['min_H_at_B0'][1]}"
 

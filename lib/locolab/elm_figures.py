@@ -417,6 +417,29 @@ def leg_stalls(task_id: str, window_s: float = 1.0, frac: float = 0.3) -> pd.Dat
     return pd.DataFrame(rows, columns=["run_s", "hip_sd_ratio", "knee_rad", "knee_minus_rest_rad"])
 
 
+def encoder_spread(task_ids=("trot-H50-B5-T10-s0", "walk-H50-B12-T30-s0"), share: float = 0.99) -> pd.DataFrame:
+    """How the 8 encoders read each gait: over training phase 1 (the teacher drives the robot) of each run of
+    data/elm (full logs), each encoder standardised, the principal components needed for `share` of the
+    variance, the first component's share, and the correlation of the diagonal legs' hips and knees (the
+    trot moves LF with RH and RF with LH)."""
+    rows = []
+    for tid in task_ids:
+        log, meta = load_run(tid)
+        enc = log.loc[log["phase"] == PHASES["train1"], [c for c in log.columns if c.startswith("enc_")]]
+        x = ((enc - enc.mean()) / enc.std()).to_numpy(float)
+        sv = np.linalg.svd(x, compute_uv=False) ** 2
+        cum = np.cumsum(sv) / sv.sum()
+        c = enc.corr()
+        rows.append({"run": tid, "gait": meta["task"]["gait"], "encoders": x.shape[1],
+                     f"components_{round(share * 100)}pct": int(np.searchsorted(cum, share) + 1),
+                     "first_share": round(float(cum[0]), 3),
+                     "r_hip_LF_RH": round(float(c.loc["enc_LF_hip", "enc_RH_hip"]), 3),
+                     "r_hip_RF_LH": round(float(c.loc["enc_RF_hip", "enc_LH_hip"]), 3),
+                     "r_knee_LF_RH": round(float(c.loc["enc_LF_knee", "enc_RH_knee"]), 3),
+                     "r_knee_RF_LH": round(float(c.loc["enc_RF_knee", "enc_LH_knee"]), 3)})
+    return pd.DataFrame(rows)
+
+
 def paired_rates(runs: pd.DataFrame, by: str, values, base, row=None, names=("only_this", "only_paper"),
                  digits: int = 4) -> pd.DataFrame:
     """Per value of column `by` (in the order of `values`): row(value)'s own columns, stable_counts, and

@@ -112,6 +112,14 @@ def elm_rows() -> list[dict]:
     h10 = held[held["train_s_per_stage"].astype(str) == "10"]
     if len(h10):
         out[0]["ours"] += f" (held-out seeds: {_frac(h10['stable_seeds'].iloc[0], h10['seeds'].iloc[0])})"
+    from .exp_elm_walk import rates as walk_rates
+    try:
+        w = walk_rates()
+    except DataMissing as exc:
+        out[1]["ours"] += f" (fresh seeds: no data: {exc})"
+    else:
+        r = w.iloc[0]                                   # exp_elm_walk.CONDITIONS[0]: the paper's walk
+        out[1]["ours"] += f" (fresh seeds, elm-walk: {_frac(r['stable'], r['seeds'])})"
     for exp, result, col in (("minB", "minimal B at H = 12", "B"), ("minH", "minimal H at B = 0", "H"),
                              ("minT", "minimal training time at H = 250, B = 0 (s per stage)", "train_s_per_stage")):
         r = t.loc[[exp]].iloc[0]

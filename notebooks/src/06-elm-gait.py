@@ -18,7 +18,7 @@ REGENERATE = False
 
 # %%
 from locolab import (elm_figures, exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_knee, exp_elm_ridge,
-                     exp_elm_stop, figures, paper, runner, tables)
+                     exp_elm_stop, exp_elm_walk, figures, paper, runner, tables)
 if REGENERATE:
     runner.regenerate("elm")
     runner.regenerate("elm-stop", workers=2)
@@ -27,6 +27,7 @@ if REGENERATE:
     runner.regenerate("elm-ridge", workers=2)
     runner.regenerate("elm-cutlen", workers=2)
     runner.regenerate("elm-knee", workers=2)
+    runner.regenerate("elm-walk", workers=2)
 summary = exp_elm.load_summary()
 
 # %% [markdown]
@@ -97,6 +98,43 @@ for r in summary[(summary["experiment"] == "trot") & ~summary["stable"]].itertup
 # %%
 # NBVAL_CHECK_OUTPUT
 print(elm_figures.heldout_rates(summary).to_string(index=False))
+
+# %% [markdown]
+# ### And the walk? 50 fresh seeds, and the trot on the same ones
+# **The walk is stable on every one of 50 fresh seeds; on the same seeds, with a controller of the same
+# size, the trot is not (42 of 50).** Above, the walk was stable in all of its 5 seeds. The experiment
+# `elm-walk` asks whether that holds or whether 5 seeds were too few. It was fixed before it was run: the
+# paper's walk controller (H = 50, B = 12, N = 651) and training (30 s stages) on seeds 1600-1649, used for
+# nothing else. It also runs the walk with the trot's 10 s stages. After the first result (all stable) we
+# added the trot on the same seeds, to tell the gait from the controller's size: once with the walk's
+# controller (B = 12, the same N = 651) and once with the paper's trot controller (B = 5), both with 10 s
+# stages. A seed draws the same W_hidden, w_bias, noise and period jitter in every condition.
+# `only_this` and `only_paper_walk` count the seeds stable in this condition only and in the paper's walk
+# only.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+tables.save(exp_elm_walk.elm_walk_table(), "elm-walk")
+print(exp_elm_walk.rates().to_string(index=False))
+
+# %% [markdown]
+# * **The walk holds.** It is stable on 50 of 50 seeds with the paper's 30 s stages (95 % interval
+#   0.93-1.00) and on 49 with 10 s stages (one seed does not come back after the cut).
+# * **The trot does not, with either controller.** It is stable on 42 of 50 with the walk's controller and on
+#   43 with its own. Against the walk on the same seeds the difference is significant: p = 0.008 and 0.016
+#   (McNemar). So the trot's failures belong to the trot on this body, not to the controller's size, the
+#   seeds' hidden layers or the stage length.
+#
+# Why is the trot harder? One obvious reading is that in the trot the diagonal legs move together, so
+# the encoders would tell the controller less. That is not what they show. In training phase 1 the
+# diagonal legs read nearly the same (r = 0.94 to 0.99, below), yet the 8 encoders' variance spreads over
+# as many directions as in the walk (5 principal components for 99 %, against 4). The two gaits'
+# teachers also differ in their own way: our walk moves faster over the ground than our trot (0.35
+# against 0.21 m/s). We leave the cause open.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(elm_figures.encoder_spread().to_string(index=False))
 
 # %% [markdown]
 # ### Is the failure rate a matter of training details the paper leaves open?
@@ -777,7 +815,9 @@ render.show_clip(clip)
 #   closest we come, still short of every seed (`elm-cutlen`, fixed before it was run). Nor does a
 #   softer knee, tested the same way on 50 fresh seeds (`elm-knee`): springs half as stiff are level with
 #   the MJCF's at the 1 s cut (42 against 43), and reach 46 of 50 with the short cut. The walk
-#   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed.
+#   (H = 50, B = 12, 30 s stages) is stable in all 5 seeds and moves at about the teacher's speed, and on
+#   50 fresh seeds too (`elm-walk`), where the trot on the same seeds is stable on 42 of 50 with the same
+#   N = 651. On this body the trot, not the controller, is what fails.
 #   Speeds are ground speeds in any direction: the walks turn (already under the open-loop teacher; in
 #   walk seed 0 the heading goes from -51° at the start of the run to -125° at its end), so the distance
 #   along +x alone would understate them (an earlier version of this notebook measured +x only and
