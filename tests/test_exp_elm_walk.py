@@ -1,4 +1,4 @@
-"""Experiment elm-walk: the paper's walk controller on fresh seeds (30 s and 10 s stages), the trot on the same seeds."""
+"""Experiment elm-walk: the paper's walk on fresh seeds (30 s and 10 s stages), the trot on the same seeds."""
 import pytest
 
 from locolab import errors, exp_elm, exp_elm_walk as ew, paper

@@ -32,9 +32,11 @@ def test_rows_are_the_tables_numbers():
     test = exp_rl_aim.load_test(chosen_only=False)
     best = int(test.groupby(["controller", "aim_m"])["below_paper"].sum().max())
     chosen = int(test[test["chosen"]].groupby("controller")["below_paper"].sum().max())
-    assert f"at most {chosen} of 4; at the test's own best aim: {best} of 4" in _row(t, "... the 36 policies of rl-aim")["ours"]
+    aim_row = _row(t, "... the 36 policies of rl-aim")["ours"]
+    assert f"at most {chosen} of 4; at the test's own best aim: {best} of 4" in aim_row
     e = exp_elm.elm_table().set_index("experiment")
-    assert _row(t, "trot")["ours"].startswith(f"{e.loc[['trot'], 'stable_seeds'].iloc[0]}/{e.loc[['trot'], 'seeds'].iloc[0]}")
+    trot = e.loc[["trot"]].iloc[0]
+    assert _row(t, "trot")["ours"].startswith(f"{trot['stable_seeds']}/{trot['seeds']}")
     from locolab import exp_elm_walk
     w = exp_elm_walk.rates().iloc[0]
     assert _row(t, "walk")["ours"].endswith(f"(fresh seeds, elm-walk: {w['stable']}/{w['seeds']})")

@@ -106,7 +106,8 @@ def by_seed(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     """One row per seed: its outcome on every body and cut (columns k<spring x 100>-cut<ms>ms), and on how
     many of them it is stable."""
     s = load_summary() if summary is None else summary
-    s = s.assign(cond=[f"k{round(k * 100)}-cut{round(c * 1000)}ms" for k, c in zip(s["knee_spring_nm_rad"], s["cut_s"])])
+    s = s.assign(cond=[f"k{round(k * 100)}-cut{round(c * 1000)}ms"
+                       for k, c in zip(s["knee_spring_nm_rad"], s["cut_s"])])
     t = s.pivot(index="seed", columns="cond", values="kind")
     t = t[[f"k{round(k * 100)}-cut{round(c * 1000)}ms" for c in CUTS_S for k in KNEE_SPRINGS_NM_RAD
            if f"k{round(k * 100)}-cut{round(c * 1000)}ms" in t.columns]]

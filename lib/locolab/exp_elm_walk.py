@@ -29,10 +29,11 @@ TROT_STAGE_S = 10.0
 # (gait, B, stage length s): the paper's walk, the walk with the trot's stages, the trot with the walk's
 # controller, the paper's trot controller; H = 50 throughout
 CONDITIONS = (("walk", B, PAPER_STAGE_S), ("walk", B, TROT_STAGE_S), ("trot", B, TROT_STAGE_S),
-              ("trot", 5, TROT_STAGE_S))
+              ("trot", paper.ELM["trot_B"], TROT_STAGE_S))
 FRESH_SEEDS = range(1600, 1650)
 COMPACT_EVERY = 288              # the logs keep every 288th controller step (one per 4 gait periods; the data budget)
-SUMMARY_COLS = ["id", "condition", "gait", "B", "N", "train_s", "seed", "kind", "stable", "rec_upright", "teacher_speed_m_s", *exp_elm_cut.EVALS]
+SUMMARY_COLS = ["id", "condition", "gait", "B", "N", "train_s", "seed", "kind", "stable", "rec_upright",
+                "teacher_speed_m_s", *exp_elm_cut.EVALS]
 
 
 def condition(gait: str, b: int, train_s: float) -> str:
@@ -74,8 +75,8 @@ def finalize(summaries, out) -> list:
 registry.experiment(Experiment(
     NAME, "ELM walk (H = 50, B = 12) on 50 fresh seeds: 30 s and 10 s stages; the trot on the same seeds, B = 12 and 5",
     tasks, run, finalize,
-    config={"H": H, "conditions_gait_B_stage_s": [list(c) for c in CONDITIONS], "seeds": f"{FRESH_SEEDS[0]}-{FRESH_SEEDS[-1]}",
-            "cut_s": exp_elm.CUT_S, "freq_hz": exp_elm.FREQ_HZ},
+    config={"H": H, "conditions_gait_B_stage_s": [list(c) for c in CONDITIONS],
+            "seeds": f"{FRESH_SEEDS[0]}-{FRESH_SEEDS[-1]}", "cut_s": exp_elm.CUT_S, "freq_hz": exp_elm.FREQ_HZ},
     notebook="06-elm-gait"))
 
 
