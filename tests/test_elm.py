@@ -639,3 +639,14 @@ def test_encoder_spread_reads_the_training_encoders():
     ev = np.linalg.eigvalsh(np.corrcoef(x.to_numpy(float).T))[::-1]     # the standardised encoders' spectrum
     assert t.loc["trot", "components_99pct"] == int(np.searchsorted(np.cumsum(ev) / ev.sum(), 0.99) + 1)
     assert t.loc["trot", "first_share"] == pytest.approx(ev[0] / ev.sum(), abs=1e-3)
+
+
+def test_teacher_support_counts_the_feet_on_the_floor():
+    from locolab.elm_figures import teacher_support
+    from locolab.quadruped import Gait
+    stand = Gait("stand", 1.7, (0.0, 0.0, 0.0, 0.0), hip_amp_rad=0.0, knee_lift_rad=0.0)
+    t = teacher_support(("trot", stand), seconds=4.0, settle_s=2.0).set_index("gait")
+    feet = [f"feet_{k}" for k in range(5)]
+    assert t[feet].sum(axis=1).to_numpy() == pytest.approx([1.0, 1.0], abs=2e-3)
+    assert t.loc["stand", "feet_4"] == 1.0 and t.loc["stand", "roll_sd_deg"] < 0.1    # standing still
+    assert t.loc["trot", "feet_4"] < 0.1 and t.loc["trot", "roll_sd_deg"] > 0.5       # two legs swing at a time

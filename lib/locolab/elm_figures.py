@@ -440,6 +440,36 @@ def encoder_spread(task_ids=("trot-H50-B5-T10-s0", "walk-H50-B12-T30-s0"), share
     return pd.DataFrame(rows)
 
 
+def teacher_support(gaits=("trot", "walk"), seconds: float = 10.0, settle_s: float = 3.0,
+                    period_s: float = 0.0082) -> pd.DataFrame:
+    """Each teacher gait (a name of quadruped.GAITS or a quadruped.Gait) run open loop on the MJCF body
+    (simulated here, controller period period_s): after settle_s, the fraction of controller steps with 0 to
+    4 feet touching the floor, and the trunk's roll and pitch SD (deg)."""
+    from .quadruped import GAITS, LEGS, Quadruped
+    rows = []
+    for g in gaits:
+        q, gait = Quadruped(), (GAITS[g] if isinstance(g, str) else g)
+        m, d = q.model, q.data
+        feet = {m.geom(f"{leg}_foot").id for leg in LEGS}
+        floor = {i for i in range(m.ngeom) if m.geom_bodyid[i] == 0}
+        counts, angles = [], []
+        for _ in range(int(round(seconds / period_s))):
+            q.command(gait.targets(q.time))
+            q.advance(period_s)
+            if q.time < settle_s:
+                continue
+            on = {a for c in d.contact[:d.ncon] for a, b in ((c.geom1, c.geom2), (c.geom2, c.geom1))
+                  if a in feet and b in floor}
+            counts.append(len(on))
+            r = d.xmat[1].reshape(3, 3)
+            angles.append((np.arctan2(r[2, 1], r[2, 2]), -np.arcsin(r[2, 0])))
+        share = np.bincount(counts, minlength=5) / len(counts)
+        sd = np.degrees(np.asarray(angles)).std(axis=0)
+        rows.append({"gait": gait.name, **{f"feet_{k}": round(float(share[k]), 3) for k in range(5)},
+                     "roll_sd_deg": round(float(sd[0]), 2), "pitch_sd_deg": round(float(sd[1]), 2)})
+    return pd.DataFrame(rows)
+
+
 def paired_rates(runs: pd.DataFrame, by: str, values, base, row=None, names=("only_this", "only_paper"),
                  digits: int = 4) -> pd.DataFrame:
     """Per value of column `by` (in the order of `values`): row(value)'s own columns, stable_counts, and

@@ -125,16 +125,21 @@ print(exp_elm_walk.rates().to_string(index=False))
 #   (McNemar). So the trot's failures belong to the trot on this body, not to the controller's size, the
 #   seeds' hidden layers or the stage length.
 #
-# Why is the trot harder? One obvious reading is that in the trot the diagonal legs move together, so
-# the encoders would tell the controller less. That is not what they show. In training phase 1 the
-# diagonal legs read nearly the same (r = 0.94 to 0.99, below), yet the 8 encoders' variance spreads over
-# as many directions as in the walk (5 principal components for 99 %, against 4). The two gaits'
-# teachers also differ in their own way: our walk moves faster over the ground than our trot (0.35
-# against 0.21 m/s). We leave the cause open.
+# Why is the trot harder? Two obvious readings are not what the robot shows:
+# * **Redundant encoders?** In the trot the diagonal legs move together, so the encoders might tell the
+#   controller less. In training phase 1 they do read nearly the same (r = 0.94 to 0.99, first table below).
+#   Yet the 8 encoders' variance spreads over as many directions as in the walk (5 principal components
+#   for 99 %, against 4).
+# * **Fewer feet on the ground?** A walk can keep three feet down where a trot has two. Ours does not:
+#   run open loop, both teachers stand on two feet about 60-70 % of the time, and the walk's trunk rolls
+#   more, not less (second table).
+#
+# Our walk also moves faster over the ground than our trot (0.35 against 0.21 m/s). We leave the cause open.
 
 # %%
 # NBVAL_CHECK_OUTPUT
 print(elm_figures.encoder_spread().to_string(index=False))
+print(elm_figures.teacher_support().to_string(index=False))
 
 # %% [markdown]
 # ### Is the failure rate a matter of training details the paper leaves open?
