@@ -27,7 +27,11 @@ def test_rows_are_the_tables_numbers():
     assert f"refined {t2['refined_successes'].sum()}/{t2['refined_trials'].sum()}" in _row(t, "Table II")["ours"]
     rw = rl_analysis.rewards_table().sort_values("mean", ascending=False)
     assert _row(t, "Table 2")["ours"] == ", ".join(f"{a} {m:.1f}" for a, m in zip(rw["algorithm"], rw["mean"]))
-    n = int(rl_analysis.under_paper(["ppo-s0"])["of_4"].iloc[0])
+    from locolab.snake_tracking import TEST_TRAJECTORIES
+    n = 0
+    for traj in TEST_TRAJECTORIES:                 # from the rollouts themselves, not rl_analysis.under_paper
+        df = rl_analysis.load_eval("ppo-s0", traj)
+        n += rl_analysis.below_paper(traj, *rl_analysis.max_errors(df), rl_analysis.ending(df) == "end")
     assert _row(t, "PPO's maximum")["ours"].endswith(f"under both on {n} of 4")
     test = exp_rl_aim.load_test(chosen_only=False)
     best = int(test.groupby(["controller", "aim_m"])["below_paper"].sum().max())

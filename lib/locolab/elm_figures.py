@@ -472,13 +472,15 @@ def teacher_support(gaits=("trot", "walk"), seconds: float = 10.0, settle_s: flo
 
 def paired_rates(runs: pd.DataFrame, by: str, values, base, row=None, names=("only_this", "only_paper"),
                  digits: int = 4) -> pd.DataFrame:
-    """Per value of column `by` (in the order of `values`): row(value)'s own columns, stable_counts, and
-    against the runs at `base` on the same seeds, the seeds stable at this value only and at the base only
-    (columns `names`), with McNemar's exact two-sided p on those (rounded to `digits`)."""
+    """Per value of column `by` that has runs (in the order of `values`): row(value)'s own columns,
+    stable_counts, and against the runs at `base` on the same seeds, the seeds stable at this value only and
+    at the base only (columns `names`), with McNemar's exact two-sided p on those (rounded to `digits`)."""
     base_stable = runs[runs[by] == base].set_index("seed")["stable"]
     rows = []
     for v in values:
         g = runs[runs[by] == v]
+        if g.empty:
+            continue
         r = g.set_index("seed")["stable"]
         b = base_stable.reindex(r.index)
         only_this, only_paper = int((r & (b == False)).sum()), int((~r & (b == True)).sum())   # noqa: E712

@@ -175,8 +175,7 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
         at = CUTS[cut]
         return {"cut": cut, "cut_at_s": "-" if at is None else f"{at:g}",
                 "teacher_share": "-" if at is None else f"{teacher_share_at(at):.1f}"}
-    present = [c for c in CUTS if (s["cut"] == c).any()]
-    return paired_rates(s, "cut", present, "none", row, names=("only_cut", "only_none"), digits=3)
+    return paired_rates(s, "cut", CUTS, "none", row, names=("only_cut", "only_none"), digits=3)
 
 
 def reported(summary: pd.DataFrame | None = None, elm_summary: pd.DataFrame | None = None) -> pd.DataFrame:

@@ -94,8 +94,7 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
         if g.empty:
             continue
         speed = g.groupby("knee_spring_nm_rad")["teacher_speed_m_s"].mean()
-        present = [k for k in KNEE_SPRINGS_NM_RAD if k in speed.index]
-        parts.append(paired_rates(g, "knee_spring_nm_rad", present, exp_elm_body.KNEE_SPRING_NM_RAD,
+        parts.append(paired_rates(g, "knee_spring_nm_rad", KNEE_SPRINGS_NM_RAD, exp_elm_body.KNEE_SPRING_NM_RAD,
                                   lambda k: {"cut_s": c, "knee_spring_nm_rad": k,
                                              "teacher_speed_m_s": round(float(speed[k]), 3)},
                                   names=("only_this", "only_mjcf")))

@@ -236,17 +236,11 @@ TABLE_COLS = ["part", "p0", "ridge", "seeds", "n", "stable_seeds", "paper_value"
 
 @registry.table(NAME, "ELM trot trained from P = p0 I (the paper: P = I): stable seeds per p0", experiment=NAME)
 def elm_ridge_table() -> pd.DataFrame:
-    r = rates()
-    t = pd.DataFrame({"part": "fresh", "p0": r["p0"], "ridge": r["ridge"],
-                      "seeds": f"{SEEDS[0]}-{SEEDS[-1]}", "n": r["seeds"], "stable_seeds": r["stable"],
-                      "paper_value": ["the paper's start, P = I" if p == f"{PAPER_P0:g}" else "not in the paper"
-                                      for p in r["p0"]]})
-    c = rates(part="confirm")
-    for row in c.itertuples():
-        t.loc[len(t)] = {"part": "confirm", "p0": row.p0, "ridge": row.ridge,
-                         "seeds": f"{CONFIRM_SEEDS[0]}-{CONFIRM_SEEDS[-1]}", "n": row.seeds,
-                         "stable_seeds": row.stable,
-                         "paper_value": "the paper's start, P = I" if row.p0 == f"{PAPER_P0:g}" else "not in the paper"}
+    t = pd.DataFrame([{"part": part, "p0": row.p0, "ridge": row.ridge, "seeds": f"{seeds[0]}-{seeds[-1]}",
+                       "n": row.seeds, "stable_seeds": row.stable,
+                       "paper_value": "the paper's start, P = I" if row.p0 == f"{PAPER_P0:g}" else "not in the paper"}
+                      for part, seeds in (("fresh", SEEDS), ("confirm", CONFIRM_SEEDS))
+                      for row in rates(part=part).itertuples()])
     rep = reported()
     for p0 in REPORTED_P0S:
         t.loc[len(t)] = {"part": "reported", "p0": f"{p0:g}", "ridge": f"{1 / p0:g}",

@@ -92,15 +92,14 @@ def rates(summary: pd.DataFrame | None = None) -> pd.DataFrame:
     walk only, with McNemar's exact two-sided p."""
     from .elm_figures import paired_rates
     s = load_summary() if summary is None else summary
-    present = [condition(*c) for c in CONDITIONS if (s["condition"] == condition(*c)).any()]
-
     def row(c):
         g = s[s["condition"] == c]
         ok = g[g["stable"]]
         return {"gait": g["gait"].iloc[0], "B": int(g["B"].iloc[0]), "N": int(g["N"].iloc[0]),
                 "train_s_per_stage": float(g["train_s"].iloc[0]),
                 "run_speed_m_s": round(float(ok["run_speed_m_s"].median()), 3) if len(ok) else float("nan")}
-    return paired_rates(s, "condition", present, PAPER_WALK, row, names=("only_this", "only_paper_walk"))
+    return paired_rates(s, "condition", [condition(*c) for c in CONDITIONS], PAPER_WALK, row,
+                        names=("only_this", "only_paper_walk"))
 
 
 TABLE_COLS = ["gait", "H", "B", "train_s_per_stage", "seeds", "stable_seeds", "paper_value"]

@@ -70,18 +70,14 @@ def _under_both(frame: pd.DataFrame, by: list) -> pd.DataFrame:
 
 def errors_rows() -> list[dict]:
     from . import exp_rl_aim
-    from .rl_analysis import below_paper, ending, load_eval, max_errors
+    from .rl_analysis import under_paper
     from .snake_tracking import TEST_TRAJECTORIES
     mx = paper.RL["max_errors_m"]
     pv = "; ".join(f"{t}: {x:.3f} / {y:.3f} m" for t, (x, y) in mx.items())
-    rows = []
-    under = 0
-    for traj in TEST_TRAJECTORIES:
-        df = load_eval("ppo-s0", traj)
-        under += below_paper(traj, *max_errors(df), ending(df) == "end")
-    rows.append({"paper": "RL tracking", "result": "PPO's maximum x / y errors on the 4 test paths",
-                 "paper_value": pv, "ours": f"PPO with the paper's settings (seed 0): under both on {under} of "
-                                            f"{len(TEST_TRAJECTORIES)}", "notebook": "05-rl-tracking"})
+    under = int(under_paper(["ppo-s0"])["of_4"].iloc[0])
+    rows = [{"paper": "RL tracking", "result": "PPO's maximum x / y errors on the 4 test paths",
+             "paper_value": pv, "ours": f"PPO with the paper's settings (seed 0): under both on {under} of "
+                                        f"{len(TEST_TRAJECTORIES)}", "notebook": "05-rl-tracking"}]
     for experiment, label in (("rl-aim", "facing +x"), ("rl-start", "facing along the first piece")):
         test = exp_rl_aim.load_test(chosen_only=False, experiment=experiment)
         chosen = int(_under_both(test[test["chosen"]], ["controller"])["below_paper"].max())
