@@ -394,6 +394,41 @@ def test_speed_obs_state_round_trip_is_exact():
     assert np.array_equal(np.array(ya), np.array(yb)) and np.abs(np.array(ya)[:, 23:]).max() > 0
 
 
+# -- phase_obs (beyond the paper) ---------------------------------------------------------------------------
+
+def test_phase_obs_adds_the_phase_of_the_next_command():
+    """phase_obs: the paper's 23 values untouched, then sin and cos of the phase that the next step's command
+    carries: with a zero action, that command is eq. 5 at the phase read from the state, to the bit's order."""
+    from gymnasium.utils.env_checker import check_env
+    env = st.SnakeTrackingEnv(trajectory=[(-22.5, 2.0)], phase_obs=True, omega=0.2)
+    check_env(env, skip_render_check=True)
+    paper = st.SnakeTrackingEnv(trajectory=[(-22.5, 2.0)], omega=0.2)
+    o, p = env.reset(seed=0)[0], paper.reset(seed=0)[0]
+    assert o.shape == (st.SPEED_OBS_DIM,) == env.observation_space.shape and tuple(o[23:]) == (0.0, 1.0)
+    acts = np.random.default_rng(2).uniform(-1, 1, (40, 17))
+    for k, a in enumerate(acts, start=1):
+        o, p = env.step(a)[0], paper.step(a)[0]
+        assert np.array_equal(o[:23], p)
+        np.testing.assert_allclose(o[23:], [math.sin(0.2 * k), math.cos(0.2 * k)], atol=1e-6)
+    phi = math.atan2(float(o[23]), float(o[24]))
+    params = env.params.copy()
+    env.step(np.zeros(17))
+    n = sp.N_JOINTS
+    want = params[:n] * np.sin(phi + np.cumsum(params[n:2 * n])) + params[2 * n]
+    np.testing.assert_allclose(env.data.ctrl[::-1], want, atol=1e-5)
+
+
+def test_phase_obs_follows_speed_obs_and_needs_eq5():
+    env = st.SnakeTrackingEnv(trajectory=[(0.0, 2.0)], speed_obs=True, phase_obs=True)
+    assert st.dims(8, True, True)[0] == 27 == env.observation_space.shape[0]
+    o = env.reset(seed=0)[0]
+    for _ in range(20):
+        o = env.step(np.ones(17))[0]
+    assert np.allclose(o[23:25], env.velocity(), atol=1e-6) and np.allclose(o[25:], env.phase(), atol=1e-6)
+    with pytest.raises(UsageError, match="phase_obs"):
+        st.SnakeTrackingEnv(phase_obs=True, drive="cpg")
+
+
 @pytest.mark.parametrize("n", [4, 12])
 def test_other_numbers_of_joints_pass_check_env_with_their_sizes(n):
     from gymnasium.utils.env_checker import check_env

@@ -53,6 +53,11 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   fewest variants above are under both maxima, their x maxima there mostly coming during the turn onto the
   path at the start, and each of them only ever started facing +x, so that its first turn was always through
   one of the seven training angles;
+- ppow2trail30e6p-s0..s3: ppow2trail30e6 with the wave's phase in its state (SnakeTrackingEnv(phase_obs=True):
+  sin and cos of k omega), since the paper's state holds the wave's parameters but not where in its period
+  the wave is: facing +x, -22.5 deg's x and y maxima come at the start, where the first undulation swings the
+  heading away from the path before the policy's offset gamma has turned it, and the policy cannot see that
+  swing coming; a fourth seed so that both workers stay busy;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -102,15 +107,18 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
                                 "speed_obs": True},
             # ppow2trail30e6 started at a random heading (SnakeTrackingEnv(start_turn_deg=45))
             "ppow2trail30e6h": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03,
-                                "start_turn_deg": 45.0}}
+                                "start_turn_deg": 45.0},
+            # ppow2trail30e6 reading the wave's phase too (SnakeTrackingEnv(phase_obs=True))
+            "ppow2trail30e6p": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03,
+                                "phase_obs": True}}
 # training steps of a VARIANTS prefix, where not the paper's 10^6 (the schedule's switch at the same fraction)
 STEPS = {"ppow2trail30e6x2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6); five seeds of the
 # longer runs, for a spread beside ppow2trail30e6's eight (ppow2trail30e6x2); a fourth, so that two workers
-# train two at a time (ppow2trail30e6v, ppow2trail30e6h)
+# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6p)
 MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7), "ppow2trail30e6x2": (3, 4),
-              "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,)}
+              "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,), "ppow2trail30e6p": (3,)}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
@@ -194,6 +202,8 @@ def controller(name: str, models_dir: Path | None = None):
     act = rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
     if "omega" in VARIANTS[name.split("-")[0]]:
         act.omega = omega_of(name)          # rl_analysis.rollout drives the robot with the wave it trained with
+    if _setting(name, "phase_obs", False):  # its 25 values hold the wave's phase, not the velocity
+        act.speed_obs, act.phase_obs = False, True
     return trailing(act, trail_of(name)) if trail_of(name) else act
 
 
@@ -205,7 +215,7 @@ class trailing:
         from .serpenoid import N_JOINTS
         from .snake_tracking import dims, trail_obs
         self.act, self.trail_m, self._trail_obs = act, float(trail_m), trail_obs
-        for k in ("n_joints", "speed_obs", "omega", "cpg_obs"):
+        for k in ("n_joints", "speed_obs", "phase_obs", "omega", "cpg_obs"):
             if hasattr(act, k):
                 setattr(self, k, getattr(act, k))
         self._act_dim = dims(getattr(self, "n_joints", N_JOINTS))[1]

@@ -21,6 +21,9 @@ With speed_obs (beyond the paper) two more, 25 in all: [..., v_x, v_y], the cent
 (m/s) over the last speed_window_steps(omega) control steps (one period of the serpenoid wave, so the
 undulation averages out: SPEED_WINDOW_STEPS for ours; fewer right after a reset, 0 at it), in the frame of
 the piece holding the reference point.
+With phase_obs (beyond the paper) two more after those: [..., sin(k omega), cos(k omega)], the phase of the
+serpenoid wave that the next step's command (eq. 5) will carry. The paper's state holds the wave's parameters
+but not where in its period the wave is, so the same state can come before a swing of the head to either side.
 Action (17): [d_alpha_1..8, d_beta_1..8, d_gamma] in [-1, 1], scaled by serpenoid.DELTA_MAX and added.
 Reward (eq. 6, C = 1e3, B = 1e6): -100 and the episode terminates when e_d >= 0.5 m or the reference
 is passed (e_x < 0 and e_y < 0); otherwise -((e_d C)^2 / B + 0.2 (e_theta C)^2 / B). The episode is
@@ -83,9 +86,10 @@ START_TURN_LIMIT_DEG = 90.0           # start_turn_deg: at most this far either 
 DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
 
 
-def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False) -> tuple[int, int]:
-    """(state size, action size) for a snake of n_joints joints: (2n + 7 (+ 2 with speed_obs), 2n + 1)."""
-    return 2 * n_joints + 7 + (2 if speed_obs else 0), 2 * n_joints + 1
+def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False, phase_obs: bool = False) -> tuple[int, int]:
+    """(state size, action size) for a snake of n_joints joints: (2n + 7 (+ 2 with speed_obs, + 2 with
+    phase_obs), 2n + 1)."""
+    return 2 * n_joints + 7 + (2 if speed_obs else 0) + (2 if phase_obs else 0), 2 * n_joints + 1
 
 
 OBS_DIM, ACT_DIM = dims()             # the paper's 23 and 17
@@ -293,7 +297,8 @@ class SnakeTrackingEnv(gym.Env):
     ordinary reward; e_d >= 0.5 m still ends it. friction_range=(lo, hi) (beyond the paper: domain
     randomisation): at every reset the ground friction along and across the segments is multiplied by
     two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's. speed_obs=True
-    (beyond the paper) adds the measured velocity to the state (module docstring). n_joints (beyond the
+    (beyond the paper) adds the measured velocity to the state (module docstring); phase_obs=True (beyond the
+    paper) the wave's phase, sin and cos of k omega (module docstring). n_joints (beyond the
     paper) builds the robot with that many joints (locolab.planar_snake; `xml_file` is then not read).
     obstacles (beyond the paper): ((x, y), ...) m, fixed vertical posts on the ground
     (planar_snake.with_posts; `xml_file` is then not read); None: the paper's open ground.
@@ -328,7 +333,7 @@ class SnakeTrackingEnv(gym.Env):
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
                  pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight",
-                 trail_m: float = 0.0, start: str = "x", start_turn_deg: float = 0.0):
+                 trail_m: float = 0.0, start: str = "x", start_turn_deg: float = 0.0, phase_obs: bool = False):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
@@ -354,8 +359,11 @@ class SnakeTrackingEnv(gym.Env):
         self.cpg_obs = bool(cpg_obs)
         self.end_on_pass = bool(end_on_pass)
         self.speed_obs = bool(speed_obs)
+        self.phase_obs = bool(phase_obs)
+        if self.phase_obs and drive != "eq5":
+            raise UsageError("SnakeTrackingEnv: phase_obs=True needs drive='eq5' (the phase of eq. 5's wave)")
         self.n_joints = n = planar_snake.check_n_joints(n_joints)
-        self.obs_dim, self.act_dim = dims(n, self.speed_obs)
+        self.obs_dim, self.act_dim = dims(n, self.speed_obs, self.phase_obs)
         self._low, self._high, self._delta, self._params0 = sp.vectors(n)
         if friction_range is not None:
             lo, hi = (check_friction_factor(n, f) for n, f in zip(("range low", "range high"), friction_range))
@@ -403,6 +411,9 @@ class SnakeTrackingEnv(gym.Env):
         if self.speed_obs:
             hi = np.concatenate([hi, [SPEED_LIMIT_M_S] * 2]).astype(np.float32)
             lo = np.concatenate([lo, [-SPEED_LIMIT_M_S] * 2]).astype(np.float32)
+        if self.phase_obs:
+            hi = np.concatenate([hi, [1.0, 1.0]]).astype(np.float32)
+            lo = np.concatenate([lo, [-1.0, -1.0]]).astype(np.float32)
         self.observation_space = gym.spaces.Box(lo, hi, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.act_dim,), dtype=np.float32)
         self._obs_lo, self._obs_hi = lo, hi
@@ -491,6 +502,11 @@ class SnakeTrackingEnv(gym.Env):
         c, si = self.path.cos[i], self.path.sin[i]
         return c * dx + si * dy, -si * dx + c * dy
 
+    def phase(self) -> tuple[float, float]:
+        """phase_obs's (sin, cos) of k omega: the phase of eq. 5's wave in the command of the next step."""
+        a = self.k * self.omega
+        return math.sin(a), math.cos(a)
+
     def wave_params(self) -> np.ndarray:
         """[alpha_1..n, beta_1..n, gamma] (rad) of the wave the joints receive: the parameters under eq. 5; the
         CPG's amplitudes, phase differences between neighbours (the first against the clock) and offset."""
@@ -504,8 +520,12 @@ class SnakeTrackingEnv(gym.Env):
         m = self.act_dim
         o[:m] = self.wave_params() if self.cpg_obs else self.params
         o[m:m + 6] = err[:6]
+        j = m + 6
         if self.speed_obs:
-            o[m + 6:] = self.velocity()
+            o[j:j + 2] = self.velocity()
+            j += 2
+        if self.phase_obs:
+            o[j:j + 2] = self.phase()
         o = np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
         return trail_obs(o, self.trail_m, m)
 
