@@ -13,15 +13,17 @@ def test_task_list():
     prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30",
                 "ppow2turns30", "ppow3turns30", "ppow2free30", "ppow2trail30", "ppow2trail30e6",
                 "ppow2trail10e6", "ppow2trail30e6x2", "ppow2trail30e6v",
-                "ppow2trail30e6h", "ppow2trail30e6p")
+                "ppow2trail30e6h", "ppow2trail30e6p", "ppow2trail30e6px2")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes
                                         for s in {"ppow2free30": (0, 1, 2, 3, 4, 5),
                                                   "ppow2trail30e6": tuple(range(8)),
                                                   "ppow2trail30e6x2": tuple(range(5)),
                                                   "ppow2trail30e6v": tuple(range(4)),
                                                   "ppow2trail30e6h": tuple(range(4)),
-                                                  "ppow2trail30e6p": tuple(range(4))}.get(p, (0, 1, 2))]
-    assert [t["steps"] for t in train] == [2_000_000 if t["id"].startswith("ppow2trail30e6x2-") else 1_000_000
+                                                  "ppow2trail30e6p": tuple(range(4)),
+                                                  "ppow2trail30e6px2": tuple(range(4))}.get(p, (0, 1, 2))]
+    assert [t["steps"] for t in train] == [2_000_000 if t["id"].split("-")[0] in ("ppow2trail30e6x2", "ppow2trail30e6px2")
+                                           else 1_000_000
                                            for t in train]
     assert all(t["hp"]["update"] == "numpy" for t in train)
     assert [t["hp"]["env_kwargs"] for t in train] == (
@@ -50,7 +52,7 @@ def test_task_list():
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
             "train_paths": "turns", "trail_m": 0.03, "start_turn_deg": 45.0}] * 4
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
-            "train_paths": "turns", "trail_m": 0.03, "phase_obs": True}] * 4)
+            "train_paths": "turns", "trail_m": 0.03, "phase_obs": True}] * 8)
     assert [rg.trail_of(t) for t in ("ppof-s0", "ppow2free30-s1", "ppow2trail30-s2", "ppow2trail30e6-s0",
                                          "ppow2trail10e6-s1")] == [0.0, 0.0, 0.03, 0.03, 0.01]
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [
@@ -249,5 +251,25 @@ def test_velocity_policy_reads_the_velocity_over_one_period_of_its_own_wave(monk
     assert got["max_err_y_m"] == pytest.approx(ref.max_err_y_m, abs=1e-6)
     own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)      # the same run ...
     monkeypatch.setattr(st, "speed_window_steps", lambda omega: st.SPEED_WINDOW_STEPS)   # ... our wave's window
+    other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)
+    assert np.abs(own[["x_m", "y_m"]].to_numpy() - other[["x_m", "y_m"]].to_numpy()).max() > 1e-3
+
+
+def test_phase_policy_reads_the_phase_of_its_own_wave():
+    """ppow2trail30e6p-s1 reads 25 values, the last two its wave's phase (not a velocity, which the shape alone
+    would suggest): its committed 0 deg evaluation is what a fresh rollout gives, and read as a velocity it
+    drives the robot elsewhere."""
+    import numpy as np
+    from locolab import exp_rl_friction
+    need(rg.paths.MODELS / rg.NAME / "ppow2trail30e6p-s1.zip")
+    c = rg.controller("ppow2trail30e6p-s1")
+    assert c.phase_obs and not c.speed_obs and c.omega == 0.2 and c.trail_m == 0.03
+    ref = rg.load().query("controller == 'ppow2trail30e6p-s1' and trajectory == '0'").iloc[0]
+    got = exp_rl_friction.first_and_whole(c, "0")
+    assert (got["steps"], got["cause"]) == (ref.steps, ref.cause)
+    assert got["max_err_x_m"] == pytest.approx(ref.max_err_x_m, abs=1e-6)
+    assert got["max_err_y_m"] == pytest.approx(ref.max_err_y_m, abs=1e-6)
+    own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)
+    c.speed_obs, c.phase_obs = True, False
     other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)
     assert np.abs(own[["x_m", "y_m"]].to_numpy() - other[["x_m", "y_m"]].to_numpy()).max() > 1e-3

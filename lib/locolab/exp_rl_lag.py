@@ -58,6 +58,8 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   the wave is: facing +x, -22.5 deg's x and y maxima come at the start, where the first undulation swings the
   heading away from the path before the policy's offset gamma has turned it, and the policy cannot see that
   swing coming; a fourth seed so that both workers stay busy;
+- ppow2trail30e6px2-s0..s3: ppow2trail30e6p trained for 2 x 10^6 steps, as ppow2trail30e6x2 is ppow2trail30e6:
+  decided before any ppow2trail30e6p run had finished, whatever they would show;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -110,15 +112,19 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
                                 "start_turn_deg": 45.0},
             # ppow2trail30e6 reading the wave's phase too (SnakeTrackingEnv(phase_obs=True))
             "ppow2trail30e6p": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns", "trail_m": 0.03,
-                                "phase_obs": True}}
+                                "phase_obs": True},
+            # ... and trained for STEPS["ppow2trail30e6px2"]
+            "ppow2trail30e6px2": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns",
+                                  "trail_m": 0.03, "phase_obs": True}}
 # training steps of a VARIANTS prefix, where not the paper's 10^6 (the schedule's switch at the same fraction)
-STEPS = {"ppow2trail30e6x2": 2_000_000}
+STEPS = {"ppow2trail30e6x2": 2_000_000, "ppow2trail30e6px2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6); five seeds of the
 # longer runs, for a spread beside ppow2trail30e6's eight (ppow2trail30e6x2); a fourth, so that two workers
-# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6p)
+# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6p, ppow2trail30e6px2)
 MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7), "ppow2trail30e6x2": (3, 4),
-              "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,), "ppow2trail30e6p": (3,)}
+              "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,), "ppow2trail30e6p": (3,),
+              "ppow2trail30e6px2": (3,)}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
