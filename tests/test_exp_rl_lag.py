@@ -256,15 +256,15 @@ def test_velocity_policy_reads_the_velocity_over_one_period_of_its_own_wave(monk
 
 
 def test_phase_policy_reads_the_phase_of_its_own_wave():
-    """ppow2trail30e6p-s1 reads 25 values, the last two its wave's phase (not a velocity, which the shape alone
+    """ppow2trail30e6p-s0 reads 25 values, the last two its wave's phase (not a velocity, which the shape alone
     would suggest): its committed 0 deg evaluation is what a fresh rollout gives, and read as a velocity it
     drives the robot elsewhere."""
     import numpy as np
     from locolab import exp_rl_friction
-    need(rg.paths.MODELS / rg.NAME / "ppow2trail30e6p-s1.zip")
-    c = rg.controller("ppow2trail30e6p-s1")
+    need(rg.paths.MODELS / rg.NAME / "ppow2trail30e6p-s0.zip")
+    c = rg.controller("ppow2trail30e6p-s0")
     assert c.phase_obs and not c.speed_obs and c.omega == 0.2 and c.trail_m == 0.03
-    ref = rg.load().query("controller == 'ppow2trail30e6p-s1' and trajectory == '0'").iloc[0]
+    ref = rg.load().query("controller == 'ppow2trail30e6p-s0' and trajectory == '0'").iloc[0]
     got = exp_rl_friction.first_and_whole(c, "0")
     assert (got["steps"], got["cause"]) == (ref.steps, ref.cause)
     assert got["max_err_x_m"] == pytest.approx(ref.max_err_x_m, abs=1e-6)
