@@ -97,11 +97,13 @@ def test_trained_slice_matches_committed_run(tmp_path, task):
     check_trained_slice(tmp_path, task, rg.train_hp(task.split("-")[0]), rg.DATA, seed=int(task.split("-s")[1]))
 
 
-def test_longer_runs_ran_their_steps_under_the_scaled_schedule():
-    """ppow2trail30e6x2: 2 x 10^6 steps, complete, its learning rate falling at 1.5 x 10^6 (the curve's run
-    record and the model's schedule), against 10^6 and 0.75 x 10^6 for ppow2trail30e6."""
+@pytest.mark.parametrize("short,long", [("ppow2trail30e6", "ppow2trail30e6x2"), ("ppow2trail30e6p", "ppow2trail30e6px2")])
+def test_longer_runs_ran_their_steps_under_the_scaled_schedule(short, long):
+    """ppow2trail30e6x2 (and the phase variant's px2): 2 x 10^6 steps, complete, the learning rate falling at
+    1.5 x 10^6 (the curve's run record and the model's schedule), against 10^6 and 0.75 x 10^6 for the
+    10^6-step runs."""
     from locolab import rl_training
-    for name, total in (("ppow2trail30e6x2-s0", 2_000_000), ("ppow2trail30e6-s0", 1_000_000)):
+    for name, total in ((f"{long}-s0", 2_000_000), (f"{short}-s0", 1_000_000)):
         run = logs.read_table(need(rg.DATA / f"{name}-run.parquet"))
         assert logs.read_metadata(rg.DATA / f"{name}-run.parquet")["total_timesteps"] == total
         assert bool(run.complete.iloc[0]) and total <= int(run.steps.iloc[0]) < total + 2048
@@ -110,12 +112,14 @@ def test_longer_runs_ran_their_steps_under_the_scaled_schedule():
         assert step(0.75 * total - 1) == 3e-4 and step(0.75 * total) == 3e-5
 
 
-def test_longer_run_is_the_shorter_one_until_its_learning_rate_falls():
+@pytest.mark.parametrize("short,long", [("ppow2trail30e6", "ppow2trail30e6x2"), ("ppow2trail30e6p", "ppow2trail30e6px2")])
+def test_longer_run_is_the_shorter_one_until_its_learning_rate_falls(short, long):
     """Same seed and settings: ppow2trail30e6x2-s0 logs ppow2trail30e6-s0's rewards while both learn at 3e-4
-    (to 0.75 x 10^6 steps), and other rewards once the shorter run's rate has fallen."""
+    (to 0.75 x 10^6 steps), and other rewards once the shorter run's rate has fallen; the same for the phase
+    variant's pair."""
     import numpy as np
-    a = logs.read_table(need(rg.DATA / "ppow2trail30e6-s0-curve.parquet"))
-    b = logs.read_table(need(rg.DATA / "ppow2trail30e6x2-s0-curve.parquet"))
+    a = logs.read_table(need(rg.DATA / f"{short}-s0-curve.parquet"))
+    b = logs.read_table(need(rg.DATA / f"{long}-s0-curve.parquet"))
     n = int((a.step <= 750_000).sum())
     np.testing.assert_array_equal(a.ep_rew_mean[:n], b.ep_rew_mean[:n])
     assert not np.array_equal(a.ep_rew_mean[n + 10:], b.ep_rew_mean[n + 10:len(a)])
