@@ -36,7 +36,7 @@ def test_rows_are_the_tables_numbers():
     test = exp_rl_aim.load_test(chosen_only=False)
     best = int(test.groupby(["controller", "aim_m"])["below_paper"].sum().max())
     chosen = int(test[test["chosen"]].groupby("controller")["below_paper"].sum().max())
-    aim_row = _row(t, "... the 36 policies of rl-aim")["ours"]
+    aim_row = _row(t, f"... the {len(exp_rl_aim.TURN_POLICIES)} policies of rl-aim")["ours"]
     assert f"at most {chosen} of 4; at the test's own best aim: {best} of 4" in aim_row
     e = exp_elm.elm_table().set_index("experiment")
     trot = e.loc[["trot"]].iloc[0]
