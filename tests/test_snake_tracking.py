@@ -398,7 +398,7 @@ def test_speed_obs_state_round_trip_is_exact():
 
 def test_phase_obs_adds_the_phase_of_the_next_command():
     """phase_obs: the paper's 23 values untouched, then sin and cos of the phase that the next step's command
-    carries: with a zero action, that command is eq. 5 at the phase read from the state, to the bit's order."""
+    carries: with a zero action, that command is eq. 5 at the phase read from the state (to float32 rounding)."""
     from gymnasium.utils.env_checker import check_env
     env = st.SnakeTrackingEnv(trajectory=[(-22.5, 2.0)], phase_obs=True, omega=0.2)
     check_env(env, skip_render_check=True)

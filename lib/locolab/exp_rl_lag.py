@@ -256,8 +256,9 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass; aiming 3 cm "
-    "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps); 3 seeds each (6 without a pass, 5 trained "
-    "longer); beside the same settings without",
+    "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps, with the body's velocity or the wave's phase "
+    "in the state, from random headings); 3 seeds each (6 without a pass, 5 trained longer, 4 for the last four); "
+    "beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "steps": STEPS, "reference": list(REFERENCE), "trained": list(TRAINED),
             "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},

@@ -59,9 +59,8 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
-    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs and phase_obs, else
-    the paper's),
-    of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
+    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs and phase_obs, else the
+    paper's), of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
     (SnakeTrackingEnv(obstacles=...)); None: the open ground. slope: the ground's rise toward +x and +y, deg
     (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground. drive: SnakeTrackingEnv(drive=...), "eq5" the
     paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs.
@@ -71,7 +70,8 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     "x" facing +x as in training, "path" along the first piece."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
-                           phase_obs=getattr(act, "phase_obs", False), n_joints=n, obstacles=obstacles, drive=drive, cpg_obs=getattr(act, "cpg_obs", False),
+                           phase_obs=getattr(act, "phase_obs", False), n_joints=n, obstacles=obstacles, drive=drive,
+                           cpg_obs=getattr(act, "cpg_obs", False),
                            omega=getattr(act, "omega", sp.OMEGA_RAD_PER_STEP), start=start)
     env.set_friction(*friction)
     env.set_slope(*slope)

@@ -298,7 +298,7 @@ class SnakeTrackingEnv(gym.Env):
     randomisation): at every reset the ground friction along and across the segments is multiplied by
     two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's. speed_obs=True
     (beyond the paper) adds the measured velocity to the state (module docstring); phase_obs=True (beyond the
-    paper) the wave's phase, sin and cos of k omega (module docstring). n_joints (beyond the
+    paper) adds the wave's phase, sin and cos of k omega (module docstring). n_joints (beyond the
     paper) builds the robot with that many joints (locolab.planar_snake; `xml_file` is then not read).
     obstacles (beyond the paper): ((x, y), ...) m, fixed vertical posts on the ground
     (planar_snake.with_posts; `xml_file` is then not read); None: the paper's open ground.
