@@ -404,7 +404,7 @@ def test_phase_obs_adds_the_phase_of_the_next_command():
     check_env(env, skip_render_check=True)
     paper = st.SnakeTrackingEnv(trajectory=[(-22.5, 2.0)], omega=0.2)
     o, p = env.reset(seed=0)[0], paper.reset(seed=0)[0]
-    assert o.shape == (st.SPEED_OBS_DIM,) == env.observation_space.shape and tuple(o[23:]) == (0.0, 1.0)
+    assert o.shape == (st.dims(phase_obs=True)[0],) == env.observation_space.shape and tuple(o[23:]) == (0.0, 1.0)
     acts = np.random.default_rng(2).uniform(-1, 1, (40, 17))
     for k, a in enumerate(acts, start=1):
         o, p = env.step(a)[0], paper.step(a)[0]
