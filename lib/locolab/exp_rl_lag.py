@@ -53,11 +53,12 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   fewest variants above are under both maxima, their x maxima there mostly coming during the turn onto the
   path at the start, and each of them only ever started facing +x, so that its first turn was always through
   one of the seven training angles;
-- ppow2trail30e6p-s0..s3: ppow2trail30e6 with the wave's phase in its state (SnakeTrackingEnv(phase_obs=True):
+- ppow2trail30e6p-s0..s7: ppow2trail30e6 with the wave's phase in its state (SnakeTrackingEnv(phase_obs=True):
   sin and cos of k omega), since the paper's state holds the wave's parameters but not where in its period
   the wave is: facing +x, -22.5 deg's x and y maxima come at the start, where the first undulation swings the
   heading away from the path before the policy's offset gamma has turned it, and the policy cannot see that
-  swing coming; a fourth seed so that both workers stay busy;
+  swing coming; a fourth seed so that both workers stay busy; and seeds 4-7 (MORE_SEEDS), paired with
+  ppow2trail30e6-s4..s7, decided before seeds 0-3 were looked at in full: do -22.5 deg and 3 of 4 recur?
 - ppow2trail30e6px2-s0..s3: ppow2trail30e6p trained for 2 x 10^6 steps, as ppow2trail30e6x2 is ppow2trail30e6:
   decided before any ppow2trail30e6p run had finished, whatever they would show;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
@@ -121,9 +122,10 @@ STEPS = {"ppow2trail30e6x2": 2_000_000, "ppow2trail30e6px2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6); five seeds of the
 # longer runs, for a spread beside ppow2trail30e6's eight (ppow2trail30e6x2); a fourth, so that two workers
-# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6p, ppow2trail30e6px2)
+# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6px2); and for ppow2trail30e6p seeds 4-7
+# as well, paired with ppow2trail30e6-s4..s7
 MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7), "ppow2trail30e6x2": (3, 4),
-              "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,), "ppow2trail30e6p": (3,),
+              "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,), "ppow2trail30e6p": (3, 4, 5, 6, 7),
               "ppow2trail30e6px2": (3,)}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
