@@ -58,7 +58,8 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   the wave is: facing +x, -22.5 deg's x and y maxima come at the start, where the first undulation swings the
   heading away from the path before the policy's offset gamma has turned it, and the policy cannot see that
   swing coming; a fourth seed so that both workers stay busy; and seeds 4-7 (MORE_SEEDS), paired with
-  ppow2trail30e6-s4..s7, decided before seeds 0-3 were looked at in full: do -22.5 deg and 3 of 4 recur?
+  ppow2trail30e6-s4..s7, fixed after seeds 0-3 had been judged and before any of 4-7 was looked at: do
+  -22.5 deg and 3 of 4 recur?
 - ppow2trail30e6px2-s0..s3: ppow2trail30e6p trained for 2 x 10^6 steps, as ppow2trail30e6x2 is ppow2trail30e6:
   decided before any ppow2trail30e6p run had finished, whatever they would show;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the

@@ -911,7 +911,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 # look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
 # the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
 # paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
-# them a test trajectory): every one of the 44 policies of `rl-lag` trained on paths that turn with the
+# them a test trajectory): every one of the 48 policies of `rl-lag` trained on paths that turn with the
 # wave at ω = 0.2 (`rla.TURN_POLICIES`; not `ppow3turns30`) runs each of them at aims of 0–5 cm, under
 # eq. 6's rule. The paper's maxima belong to its four test paths, so the
 # bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
@@ -956,12 +956,12 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 
 # %% [markdown]
 # * **Set after training, the aim mostly does better than trained in.** At the aims chosen on the validation
-#   paths, 35 of the 176 test rollouts are under both of the paper's maxima under eq. 6's rule and 115 reach
-#   the end, against 29 and 116 at the aims the same policies trained with (`trained_aim_below_paper`); by
+#   paths, 42 of the 192 test rollouts are under both of the paper's maxima under eq. 6's rule and 130 reach
+#   the end, against 34 and 127 at the aims the same policies trained with (`trained_aim_below_paper`); by
 #   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (8 against 5), `ppow2trail30` (4 against
 #   3) and `ppow2trail30e6h`, trained from random headings (5 against 2), fewer for `ppow2turns30` (2 against
 #   4), for `ppow2trail30e6x2`, trained twice as long (5 against 8), and for `ppow2trail30e6px2` (1 against
-#   2), as many for `ppow2trail30e6p`, which reads its wave's phase (5 and 5), none either way for
+#   2), more for `ppow2trail30e6p`, which reads its wave's phase (12 against 10), none either way for
 #   `ppow2trail30e6v`, which reads its velocity (each of the last five has its own subsection below). Seven of the eight policies trained at 3 cm under eq. 6's rule for 10⁶ steps
 #   are told to aim closer, 0–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
 #   (0.058–0.064 m at its trained 3 cm), closer than `ppow2trail10e6`, trained at 1 cm, keeps to its own
@@ -979,13 +979,13 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 #   twice as long (below), at most 2 at their chosen aims and 3 at any aim, nor on the eight trained with the
 #   velocity in the state or from random headings, at most 2 at any aim. `ppow2trail30e6p-s0`, which reads
 #   its wave's phase, is under both on three paths at its chosen aim too (2 cm; over in x on the combined path,
-#   0.082 against 0.079 m).
+#   0.082 against 0.079 m), and so is `ppow2trail30e6p-s5` (3 cm; over in y on 0°, 0.061 against 0.040 m).
 # * **One aim meets the target, and the validation paths do not pick it.** Judged at every aim of the grid
 #   (the diagnosis above: tuning on the test), one policy is under both maxima on all four test paths:
 #   `ppow2trail30e6p-s0` at 1 cm (its subsection below), for which the validation paths chose 2 cm. Of the
 #   policies before it the most was 3 (`ppow2trail30e6-s2` at the 1 cm the validation paths chose, and
-#   `ppow2trail30e6x2-s2` at 1 cm, not chosen). Choosing each policy's aim on the test itself would bring 54
-#   rollouts of 176 under both, against the validation's 35.
+#   `ppow2trail30e6x2-s2` at 1 cm, not chosen). Choosing each policy's aim on the test itself would bring 62
+#   rollouts of 192 under both, against the validation's 42.
 
 # %% [markdown]
 # ### Which way the robot faces at the start
@@ -1044,11 +1044,11 @@ print(s2[["controller", "aim_m", "chosen", "trajectory", "cause", "max_err_x_m",
 #   where the test has it under both on two paths (over in x on −22.5°, 0.091 m, and on the combined path,
 #   0.080 m). The procedure of `rl-aim`, run whole from this start, meets the target with no policy.
 # * **From either start, the same count of good runs: few.** At the aims chosen on the validation paths,
-#   47 of the 176 test rollouts are under both maxima facing along the path, against 35 facing +x (32 of
-#   the 44 policies are given another aim); at the best aim per policy chosen on the test itself, 67
-#   against 54. Most of the gain is −22.5° (12 of 44 against 4 at the chosen aims); the combined path,
-#   which starts along +x, stays the hardest: 2 of 44 at the chosen aims facing +x and 1 facing along the
-#   path, and 8 of 264 at any aim from either start.
+#   52 of the 192 test rollouts are under both maxima facing along the path, against 42 facing +x (34 of
+#   the 48 policies are given another aim); at the best aim per policy chosen on the test itself, 75
+#   against 62. Most of the gain is −22.5° (14 of 48 against 7 at the chosen aims); the combined path,
+#   which starts along +x, stays the hardest: 3 of 48 at the chosen aims facing +x and 2 facing along the
+#   path, and 12 of 288 at any aim from either start.
 # * **What the paper's numbers may hold.** Its −22.5° maxima (0.076 / 0.056 m) leave room for a turn at the
 #   start; the paper does not say whether its robot made one. Read either way, our policies reach its
 #   maxima on all four paths only where the aim is picked on the test trajectories themselves.
@@ -1174,14 +1174,16 @@ for t in rls.family_report(h_runs, err_lag, "ppow2trail30e6h", aim, start):
 # kω: one and the same state can come before a swing of the head to either side, and a policy that reads it
 # cannot see the swing coming. `ppow2trail30e6p` is `ppow2trail30e6` with the state of
 # `SnakeTrackingEnv(phase_obs=True)`, 25 values: the last two are sin kω and cos kω, the phase that the next
-# step's command will carry (a test checks it against the command). Four seeds. Decided before any of them
-# had finished: the questions (is any seed under both maxima on all four test paths at the aim chosen on the
-# validation paths, facing +x; and, seed by seed against `ppow2trail30e6-s0..s3`, the counts and the −22.5°
-# maxima), and the 2 × 10⁶-step runs of the next subsection, whatever these would show. (The family
-# report's tables hold the `rl-aim` and `rl-start` counts, as for the variants above.)
+# step's command will carry (a test checks it against the command). Eight seeds. Decided before any of the
+# first four had finished: the questions (is any seed under both maxima on all four test paths at the aim
+# chosen on the validation paths, facing +x; and, seed by seed against `ppow2trail30e6`, the counts and the
+# −22.5° maxima), and the 2 × 10⁶-step runs of the next subsection, whatever these would show. Seeds 4–7,
+# paired with `ppow2trail30e6-s4..s7`, were fixed after seeds 0–3 had been judged, to see whether what they
+# showed recurs, and trained before any of them was looked at. (The family report's tables hold the `rl-aim`
+# and `rl-start` counts, as for the variants above.)
 
 # %%
-p_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6p-s{i}" for i in range(4)))
+p_runs = (*(f"ppow2trail30e6-s{i}" for i in range(8)), *(f"ppow2trail30e6p-s{i}" for i in range(8)))
 fig = ra.plot_run_curves(p_runs, data_dir=rlg.DATA, paper_median=False, by_family=True)
 figures.save(fig, "rl-lag-curves-phase");
 
@@ -1196,29 +1198,36 @@ figures.save(fig, "rl-lag-offsets-phase");
 
 # %%
 # NBVAL_CHECK_OUTPUT
-print(rlg.piece_errors(("ppow2trail30e6-s2", "ppow2trail30e6p-s0", "ppow2trail30e6p-s3")).round(3).to_string(index=False))
+print(rlg.piece_errors(("ppow2trail30e6-s2", "ppow2trail30e6p-s0", "ppow2trail30e6p-s3", "ppow2trail30e6p-s5"))
+      .round(3).to_string(index=False))
 
 # %% [markdown]
-# * **Two of the four seeds do not learn.** `-s1` and `-s2` stay on the plateau where the episodes end by a
-#   pass (−184 and −214 over their last 10⁵ steps), as two of the four velocity seeds did: with two more
-#   values in the state, half the seeds never leave it. The other two end at −41.0 and −46.3, in the range of
-#   `ppow2trail30e6`'s eight (−31.8 to −57.1).
-# * **The two that learn turn onto −22.5° inside both maxima.** At the aim they trained with, facing +x,
-#   −22.5° is under both for each: x 0.071 and 0.061 m against 0.076 m, where `ppow2trail30e6-s0..s3` reach
-#   0.084–0.123 m; of the 21 other policies trained at 3 cm under eq. 6's rule (`ppow2trail30e6`, `x2`,
-#   `v`, `h`), none is under both there. Over the first 40 steps their largest |e_y| is 0.021 and 0.011 m, against 0.039 m for
-#   `ppow2trail30e6-s2` (the figure: no early swing to the wrong side).
-# * **At the trained aim the best counts of any 3 cm policy after 10⁶ steps:** 3 of 4 for `-s0` (0°, ±22.5°)
-#   and 2 for `-s3`, 5 of 16 in all, where `ppow2trail30e6` has at most one per seed (2 of 16 for seeds 0–3).
-# * **The answer to the question asked: no.** At the aims chosen on the validation paths, facing +x, `-s0`
-#   is under both on three paths (aim 2 cm), over in x on the combined path by 3 mm (0.082 against
-#   0.079 m), and the family has 5 of 16 (`ppow2trail30e6-s0..s3`: 5 too). Aimed 1 cm behind, `-s0` is
-#   under both on all four paths (0.057 / 0.029, 0.074 / 0.046, 0.057 / 0.045 and 0.076 / 0.041 m), the
-#   first policy facing +x to be so at any aim; but the validation paths tie 1 and 2 cm (4 of 10 rollouts
-#   under both bars each; at 1 cm one ends by a pass) and the smaller mean excess takes 2 cm. Picked on the
-#   test, the aim would meet the target; chosen without it, it does not. What is left is the combined path:
-#   at the trained aim its x maximum falls on the last piece, after the corner from −22.5° back to 0° (the
-#   table above).
+# * **Two of the eight seeds do not learn.** `-s1` and `-s2` stay on the plateau where the episodes end by a
+#   pass (−184 and −214 over their last 10⁵ steps), as two of the four velocity seeds did; all four of seeds
+#   4–7 learn. The six that learn end at −36.2 to −59.5, about the range of `ppow2trail30e6`'s eight (−31.8
+#   to −57.1).
+# * **Four of the six that learn turn onto −22.5° inside both maxima** at the aim they trained with, facing
+#   +x: `-s0`, `-s3`, `-s4` and `-s5`, x 0.061–0.075 m and y 0.029–0.050 m against 0.076 / 0.056 m. Of the 21
+#   other policies trained at 3 cm under eq. 6's rule (`ppow2trail30e6`, `x2`, `v`, `h`), none is; their
+#   seed-mates `ppow2trail30e6-s0..s7` reach 0.084–0.123 m in x there, or end by a pass (`-s6`). `-s6` is over in x (0.127 m, 2.6 s
+#   in: the turn at the start) and `-s7` in y (0.062 m, late on the path). The early swing is smaller in the
+#   first two seeds only: over the first 40 steps their largest |e_y| is 0.021 and 0.011 m, against
+#   0.026–0.045 m for `-s4..s7` and 0.029–0.053 m for `ppow2trail30e6-s0..s7` (the figure: `-s0` and `-s3`
+#   with no early swing to the wrong side). So the phase helps the turn onto −22.5° in most seeds that learn,
+#   not in every one, and not always by the early swing it was added for.
+# * **At the trained aim** 10 of the 32 test rollouts are under both maxima (`-s0` 3, `-s3` 2, `-s4` 1, `-s5`
+#   3, `-s6` 1, `-s7` 0), against 5 of 32 for `ppow2trail30e6-s0..s7`.
+# * **The answer to the question asked: no, on eight seeds.** At the aims chosen on the validation paths,
+#   facing +x, two seeds are under both on three paths: `-s0` (2 cm; over in x on the combined path by 3 mm,
+#   0.082 against 0.079 m) and `-s5` (3 cm, its trained aim; over in y on 0°, 0.061 against 0.040 m); the
+#   family has 12 of 32 (`ppow2trail30e6-s0..s7`: 8). Aimed 1 cm behind, `-s0` is under both on all four
+#   paths (0.057 / 0.029, 0.074 / 0.046, 0.057 / 0.045 and 0.076 / 0.041 m), the first policy facing +x to be
+#   so at any aim; but the validation paths tie 1 and 2 cm (4 of 10 rollouts under both bars each; at 1 cm
+#   one ends by a pass) and the smaller mean excess takes 2 cm. Picked on the test, the aim would meet the
+#   target; chosen without it, it does not; and it does not recur on seeds 4–7, none of which is under both
+#   on more than three paths at any aim of the grid. What is left differs by seed: for `-s0` the combined
+#   path, whose x maximum falls on the last piece, after the corner from −22.5° back to 0° (the table above);
+#   for `-s5`, which is under both on the combined path, the y swing on 0°.
 
 # %% [markdown]
 # ### The phase, trained twice as long
@@ -1243,17 +1252,19 @@ for t in rls.family_report(px2_runs, err_lag, "ppow2trail30e6px2", aim, start):
 #   last 10⁵ steps). The other two end at −29.6 and −31.2, where the five `ppow2trail30e6x2` runs end
 #   (−29.1 to −31.8).
 # * **The turn onto −22.5° stays inside both maxima** at the trained aim (0.075 / 0.055 and 0.068 / 0.044 m
-#   against 0.076 / 0.056 m): every phase policy that learns, four of four, against none of the 21 trained
-#   at 3 cm under eq. 6's rule without it.
+#   against 0.076 / 0.056 m), as it was for the same two seeds after 10⁶ steps: six of the eight phase
+#   policies that learn, at either length, against none of the 21 trained at 3 cm under eq. 6's rule
+#   without it.
 # * **Elsewhere longer training makes them worse, in y.** They keep closer to the aim (mean e_x
 #   0.013–0.056 m per rollout, against 0.039–0.052 m for `ppow2trail30e6p-s0`) with wider swings across the
 #   path: y maxima of 0.057–0.067 m on 0°, +22.5° and the combined path, over the paper's 0.040, 0.052 and
 #   0.056 m. At the trained aim 2 of their 16 rollouts are under both maxima (−22.5° each), against 5 for
-#   `ppow2trail30e6p` and 8 of 20 for `ppow2trail30e6x2`; at the chosen aims 1 facing +x and none facing along
+#   `ppow2trail30e6p-s0..s3` and 8 of 20 for `ppow2trail30e6x2`; at the chosen aims 1 facing +x and none facing along
 #   the path; at any aim of the grid, one path per policy at most.
-# * So the phase in the state does what it was added for — the start of −22.5° — in every seed that learns,
-#   but half of the seeds never learn with it, and on the other paths the best phase policy is the one
-#   trained 10⁶ steps, three of four at its chosen aim. Four seeds per variant: a statement about these runs.
+# * So the phase in the state mostly does what it was added for — the turn onto −22.5° — in six of the eight
+#   runs that learn, but a quarter of its 10⁶-step seeds never learn with it, and on the other paths the best
+#   phase policies are those trained 10⁶ steps, three of four at their chosen aims. Eight seeds at 10⁶ steps
+#   and four at 2 × 10⁶: a statement about these runs.
 
 
 # %% [markdown]
@@ -1787,22 +1798,22 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   or 1 cm behind the point (`ppow2trail30`, `ppow2trail30e6`, `ppow2trail10e6`) does not meet it under the
 #   rule either: the start's surge and the corners still cross the point, or, trained under the rule, the
 #   margin comes back on top of the aim; none of those fourteen runs is under both maxima on more than one path.
-#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 35 of 176 test
-#   rollouts are under both (29 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
+#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 42 of 192 test
+#   rollouts are under both (34 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
 #   the four paths (over in y on −22.5°: 0.063 against 0.056 m, while it turns onto the path). Trained twice as long (`ppow2trail30e6x2`, five seeds),
 #   the 3 cm policies reach the end of every test path at their own aim and 8 of 20 rollouts are under both
 #   (5 of 32 after 10⁶ steps), but none on more than three paths at any aim. With the body's velocity in
 #   the state (`ppow2trail30e6v`) two of four seeds do not learn at all, and started at random headings in
 #   training (`ppow2trail30e6h`) the turn onto −22.5° is no tighter; neither brings a policy past two paths
-#   facing +x. With the wave's phase in the state (`ppow2trail30e6p`: the paper's state does not say where in
-#   its period eq. 5's wave is) every seed that learns turns onto −22.5° inside both maxima, and
-#   `ppow2trail30e6p-s0` is under both on three paths at its chosen aim and on all four aimed 1 cm behind, an
-#   aim the validation paths tie with the 2 cm they choose; but half of its seeds never learn, and trained
-#   twice as long (`ppow2trail30e6px2`) the learning seeds swing wider in y. The target is met only at an aim
-#   picked on the test.
+#   facing +x. With the wave's phase in the state (`ppow2trail30e6p`, eight seeds: the paper's state does not
+#   say where in its period eq. 5's wave is) four of the six seeds that learn turn onto −22.5° inside both
+#   maxima, and `ppow2trail30e6p-s0` and `-s5` are under both on three paths at their chosen aims, `-s0` on
+#   all four aimed 1 cm behind, an aim the validation paths tie with the 2 cm they choose; but two of its
+#   eight seeds never learn, and trained twice as long (`ppow2trail30e6px2`) the learning seeds swing wider
+#   in y. The target is met only at an aim picked on the test.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
 #   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
-#   procedure brings 47 of 176 test rollouts under both maxima (35 facing +x), and `ppow2trail30e6-s2` aimed
+#   procedure brings 52 of 192 test rollouts under both maxima (42 facing +x), and `ppow2trail30e6-s2` aimed
 #   1 cm behind is under both on all four paths — but the validation paths choose 2 cm for it, where it is
 #   under both on two. The target is reached only where the aim is picked on the test trajectories.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
