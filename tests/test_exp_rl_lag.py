@@ -13,7 +13,7 @@ def test_task_list():
     prefixes = ("ppolag10", "ppoex10", "ppoexy10", "ppoalong10", "ppoalong30", "ppow2", "ppow2along30",
                 "ppow2turns30", "ppow3turns30", "ppow2free30", "ppow2trail30", "ppow2trail30e6",
                 "ppow2trail10e6", "ppow2trail30e6x2", "ppow2trail30e6v",
-                "ppow2trail30e6h", "ppow2trail30e6p", "ppow2trail30e6px2")
+                "ppow2trail30e6h", "ppow2trail30e6p", "ppow2trail30e6px2", "ppow2trail30e6pc")
     assert [t["id"] for t in train] == [f"{p}-s{s}" for p in prefixes
                                         for s in {"ppow2free30": (0, 1, 2, 3, 4, 5),
                                                   "ppow2trail30e6": tuple(range(8)),
@@ -21,7 +21,8 @@ def test_task_list():
                                                   "ppow2trail30e6v": tuple(range(4)),
                                                   "ppow2trail30e6h": tuple(range(4)),
                                                   "ppow2trail30e6p": tuple(range(8)),
-                                                  "ppow2trail30e6px2": tuple(range(4))}.get(p, (0, 1, 2))]
+                                                  "ppow2trail30e6px2": tuple(range(4)),
+                                                  "ppow2trail30e6pc": tuple(range(4))}.get(p, (0, 1, 2))]
     assert [t["steps"] for t in train] == [2_000_000 if t["id"].split("-")[0] in ("ppow2trail30e6x2", "ppow2trail30e6px2")
                                            else 1_000_000
                                            for t in train]
@@ -52,7 +53,9 @@ def test_task_list():
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
             "train_paths": "turns", "trail_m": 0.03, "start_turn_deg": 45.0}] * 4
         + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
-            "train_paths": "turns", "trail_m": 0.03, "phase_obs": True}] * 12)
+            "train_paths": "turns", "trail_m": 0.03, "phase_obs": True}] * 12
+        + [{"lag_weight": 30.0, "lead_weight": 30.0, "cross_weight": 30.0, "pass_rule": "eq6", "omega": 0.2,
+            "train_paths": "turns", "trail_m": 0.03, "phase_obs": True, "corner_obs": True}] * 4)
     assert [rg.trail_of(t) for t in ("ppof-s0", "ppow2free30-s1", "ppow2trail30-s2", "ppow2trail30e6-s0",
                                          "ppow2trail10e6-s1")] == [0.0, 0.0, 0.03, 0.03, 0.01]
     assert [tuple(rg.weights_of(t).values()) for t in ("ppof-s0", "ppolag10-s2", "ppoex10-s1", "ppoexy10-s0")] == [

@@ -429,6 +429,37 @@ def test_phase_obs_follows_speed_obs_and_needs_eq5():
         st.SnakeTrackingEnv(phase_obs=True, drive="cpg")
 
 
+# -- corner_obs (beyond the paper) --------------------------------------------------------------------------
+
+def test_corner_obs_counts_down_to_each_corner_and_names_its_turn():
+    """corner_obs on the combined path: the paper's 23 values and the phase untouched, then the turn at the end
+    of the reference point's piece (+22.5, -45, +22.5 deg, then 0 on the last piece) and the point's distance to
+    that end, capped at CORNER_VIEW_M, falling by V_REF * dt per step until the point turns the corner."""
+    from gymnasium.utils.env_checker import check_env
+    spec = st.TEST_TRAJECTORIES["combined"]
+    env = st.SnakeTrackingEnv(trajectory=spec, phase_obs=True, corner_obs=True, omega=0.2)
+    check_env(env, skip_render_check=True)
+    phase = st.SnakeTrackingEnv(trajectory=spec, phase_obs=True, omega=0.2)
+    o, p = env.reset(seed=0)[0], phase.reset(seed=0)[0]
+    assert o.shape == (st.dims(phase_obs=True, corner_obs=True)[0],) == (27,) == env.observation_space.shape
+    assert np.array_equal(o[:25], p)
+    np.testing.assert_allclose(o[25:], [math.radians(22.5), st.CORNER_VIEW_M], atol=1e-6)
+    step = st.V_REF_M_S * env.dt
+    seen, prev = [], None
+    for _ in range(400):
+        o, p = env.step(np.full(17, 0.1))[0], phase.step(np.full(17, 0.1))[0]
+        assert np.array_equal(o[:25], p)
+        turn, d = float(o[25]), float(o[26])
+        if not seen or abs(turn - seen[-1]) > 1e-6:
+            seen.append(turn)
+        elif prev is not None and prev < st.CORNER_VIEW_M - step:
+            assert d == pytest.approx(max(prev - step, 0.0), abs=1e-5)
+        assert 0.0 <= d <= st.CORNER_VIEW_M
+        prev = d
+    np.testing.assert_allclose(seen, np.radians([22.5, -45.0, 22.5, 0.0]), atol=1e-6)
+    assert prev == pytest.approx(0.0, abs=1e-6)      # the point stops at the path's end
+
+
 @pytest.mark.parametrize("n", [4, 12])
 def test_other_numbers_of_joints_pass_check_env_with_their_sizes(n):
     from gymnasium.utils.env_checker import check_env

@@ -62,6 +62,11 @@ ppof's (the paper's settings, PPO's update in numpy, 10^6 steps, seeds 0-2):
   -22.5 deg and 3 of 4 recur?
 - ppow2trail30e6px2-s0..s3: ppow2trail30e6p trained for 2 x 10^6 steps, as ppow2trail30e6x2 is ppow2trail30e6:
   decided before any ppow2trail30e6p run had finished, whatever they would show;
+- ppow2trail30e6pc-s0..s3: ppow2trail30e6p with the next corner in its state too (SnakeTrackingEnv(
+  corner_obs=True): the turn at the end of the reference point's piece and the point's distance to it), since
+  facing +x the best phase policies' misses at their chosen aims are after corners (ppow2trail30e6p-s0: the
+  combined path's x maximum, on its last piece) and the paper's state, all in the current piece's frame, shows
+  a corner only once the point has turned it; decided, with its questions, before any of its runs had finished;
 The policies are judged as every other one, on the four test trajectories under eq. 6's own rule (the
 extra terms are a training reward only), and let go on past the reference point.
 Tasks: ppof-s0..s2 (experiment rl's, the reference; evaluated only) and the trained runs
@@ -117,17 +122,20 @@ VARIANTS = {"ppolag10": {"lag_weight": 10.0}, "ppoex10": {"lag_weight": 10.0, "l
                                 "phase_obs": True},
             # ... and trained for STEPS["ppow2trail30e6px2"]
             "ppow2trail30e6px2": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns",
-                                  "trail_m": 0.03, "phase_obs": True}}
+                                  "trail_m": 0.03, "phase_obs": True},
+            # ppow2trail30e6p reading the next corner too (SnakeTrackingEnv(corner_obs=True))
+            "ppow2trail30e6pc": {**_ALONG30, "pass_rule": "eq6", "omega": 0.2, "train_paths": "turns",
+                                 "trail_m": 0.03, "phase_obs": True, "corner_obs": True}}
 # training steps of a VARIANTS prefix, where not the paper's 10^6 (the schedule's switch at the same fraction)
 STEPS = {"ppow2trail30e6x2": 2_000_000, "ppow2trail30e6px2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6); five seeds of the
 # longer runs, for a spread beside ppow2trail30e6's eight (ppow2trail30e6x2); a fourth, so that two workers
-# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6px2); and for ppow2trail30e6p seeds 4-7
+# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6px2, ppow2trail30e6pc); and for ppow2trail30e6p seeds 4-7
 # as well, paired with ppow2trail30e6-s4..s7
 MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7), "ppow2trail30e6x2": (3, 4),
               "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,), "ppow2trail30e6p": (3, 4, 5, 6, 7),
-              "ppow2trail30e6px2": (3,)}
+              "ppow2trail30e6px2": (3,), "ppow2trail30e6pc": (3,)}
 TRAINED = tuple(f"{p}-s{s}" for p in VARIANTS for s in (*TRAIN_SEEDS, *MORE_SEEDS.get(p, ())))
 COLUMNS = ["controller", "lag_weight", "lead_weight", "cross_weight", "trajectory", "steps", "cause", "max_err_x_m",
            "max_err_y_m", "mean_e_d_m", "mean_e_x_m", "mean_e_y_m", "speed_m_s", "below_paper", "whole_steps",
@@ -213,6 +221,8 @@ def controller(name: str, models_dir: Path | None = None):
         act.omega = omega_of(name)          # rl_analysis.rollout drives the robot with the wave it trained with
     if _setting(name, "phase_obs", False):  # its 25 values hold the wave's phase, not the velocity
         act.speed_obs, act.phase_obs = False, True
+    if _setting(name, "corner_obs", False):  # ... and its 27 the next corner, not the velocity and the phase
+        act.speed_obs, act.corner_obs = False, True
     return trailing(act, trail_of(name)) if trail_of(name) else act
 
 
@@ -224,7 +234,7 @@ class trailing:
         from .serpenoid import N_JOINTS
         from .snake_tracking import dims, trail_obs
         self.act, self.trail_m, self._trail_obs = act, float(trail_m), trail_obs
-        for k in ("n_joints", "speed_obs", "phase_obs", "omega", "cpg_obs"):
+        for k in ("n_joints", "speed_obs", "phase_obs", "corner_obs", "omega", "cpg_obs"):
             if hasattr(act, k):
                 setattr(self, k, getattr(act, k))
         self._act_dim = dims(getattr(self, "n_joints", N_JOINTS))[1]

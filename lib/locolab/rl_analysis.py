@@ -59,7 +59,7 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
-    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs and phase_obs, else the
+    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, phase_obs and corner_obs, else the
     paper's), of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
     (SnakeTrackingEnv(obstacles=...)); None: the open ground. slope: the ground's rise toward +x and +y, deg
     (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground. drive: SnakeTrackingEnv(drive=...), "eq5" the
@@ -70,7 +70,8 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     "x" facing +x as in training, "path" along the first piece."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
-                           phase_obs=getattr(act, "phase_obs", False), n_joints=n, obstacles=obstacles, drive=drive,
+                           phase_obs=getattr(act, "phase_obs", False), corner_obs=getattr(act, "corner_obs", False),
+                           n_joints=n, obstacles=obstacles, drive=drive,
                            cpg_obs=getattr(act, "cpg_obs", False),
                            omega=getattr(act, "omega", sp.OMEGA_RAD_PER_STEP), start=start)
     env.set_friction(*friction)
@@ -104,14 +105,14 @@ class policy_controller:
     """act(obs) -> action of a trained policy (deterministic); n_joints: the robot it drives (from its
     action size); speed_obs: whether it reads the state of SnakeTrackingEnv(speed_obs=True) (25 values
     for 8 joints), which rollout then builds. A state of that size may instead hold the wave's phase
-    (SnakeTrackingEnv(phase_obs=True)): the shape cannot tell, so whoever loads such a policy sets
-    phase_obs = True and speed_obs = False (exp_rl_lag.controller, from the variant it trained as)."""
+    (SnakeTrackingEnv(phase_obs=True)), and a larger one the next corner too (corner_obs=True): the shape cannot
+    tell, so whoever loads such a policy sets its flags (exp_rl_lag.controller, from the variant it trained as)."""
 
     def __init__(self, model):
         self.model = model
         self.n_joints = n_joints_of(model.action_space.shape[0])
         self.speed_obs = tuple(model.observation_space.shape) == (dims(self.n_joints, True)[0],)
-        self.phase_obs = False
+        self.phase_obs = self.corner_obs = False
 
     def __call__(self, obs):
         return self.model.predict(obs, deterministic=True)[0]

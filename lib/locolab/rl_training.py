@@ -588,11 +588,12 @@ def load_model(path: Path, algo: str | None = None):
     shape = tuple(model.observation_space.shape)
     n = n_joints_of(model.action_space.shape[0]) if len(model.action_space.shape) == 1 else 0   # 2n + 1 actions
     known_n = N_JOINTS_RANGE[0] <= n <= N_JOINTS_RANGE[1]
-    if not known_n or shape not in {(dims(n, v, f)[0],) for v in (False, True) for f in (False, True)}:
-        want = (f"({dims(n)[0]},), ({dims(n, True)[0]},) or ({dims(n, True, True)[0]},) for its {n} joints"
+    if not known_n or shape not in {(dims(n, v, f, c)[0],) for v in (False, True) for f in (False, True)
+                                    for c in (False, True)}:
+        want = (f"({dims(n)[0]},) to ({dims(n, True, True, True)[0]},) for its {n} joints"
                 if known_n and n != 8
-                else f"({OBS_DIM},), ({SPEED_OBS_DIM},) with speed_obs or phase_obs, or ({dims(8, True, True)[0]},) "
-                     "with both")
+                else f"({OBS_DIM},), ({SPEED_OBS_DIM},) with one of speed_obs, phase_obs and corner_obs, "
+                     f"({dims(8, True, True)[0]},) with two or ({dims(8, True, True, True)[0]},) with all three")
         raise LogError(path, "observation_space", f"shape {shape}, but SnakeTracking-v0 observations have shape "
                                                   f"{want}")
     return model

@@ -24,6 +24,10 @@ the piece holding the reference point.
 With phase_obs (beyond the paper) two more after those: [..., sin(k omega), cos(k omega)], the phase of the
 serpenoid wave that the next step's command (eq. 5) will carry. The paper's state holds the wave's parameters
 but not where in its period the wave is, so the same state can come before a swing of the head to either side.
+With corner_obs (beyond the paper) two more after those: [..., d_psi, d_corner], the turn (rad, wrap of the next
+piece's angle less the current one's; 0 on the last piece) at the end of the piece holding the reference point,
+and the reference point's distance to that end along the path (m), capped at CORNER_VIEW_M. The paper's state
+is all in the frame of the current piece, so a corner is seen only once the reference point has turned it.
 Action (17): [d_alpha_1..8, d_beta_1..8, d_gamma] in [-1, 1], scaled by serpenoid.DELTA_MAX and added.
 Reward (eq. 6, C = 1e3, B = 1e6): -100 and the episode terminates when e_d >= 0.5 m or the reference
 is passed (e_x < 0 and e_y < 0); otherwise -((e_d C)^2 / B + 0.2 (e_theta C)^2 / B). The episode is
@@ -84,12 +88,15 @@ TURN_PIECES = (1, 2, 3)               # train_paths="turns": pieces per path, dr
 TRAIL_LIMIT_M = 0.2                   # trail_m: at most this far behind the reference
 START_TURN_LIMIT_DEG = 90.0           # start_turn_deg: at most this far either way
 DRIVES = ("eq5", "cpg")               # how the parameters make joint angles: eq. 5 directly, or a CPG (locolab.cpg)
+CORNER_VIEW_M = 0.5                   # corner_obs: the distance to the next corner is capped at this (m; 5 s ahead)
 
 
-def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False, phase_obs: bool = False) -> tuple[int, int]:
+def dims(n_joints: int = sp.N_JOINTS, speed_obs: bool = False, phase_obs: bool = False,
+         corner_obs: bool = False) -> tuple[int, int]:
     """(state size, action size) for a snake of n_joints joints: (2n + 7 (+ 2 with speed_obs, + 2 with
-    phase_obs), 2n + 1)."""
-    return 2 * n_joints + 7 + (2 if speed_obs else 0) + (2 if phase_obs else 0), 2 * n_joints + 1
+    phase_obs, + 2 with corner_obs), 2n + 1)."""
+    return (2 * n_joints + 7 + (2 if speed_obs else 0) + (2 if phase_obs else 0) + (2 if corner_obs else 0),
+            2 * n_joints + 1)
 
 
 OBS_DIM, ACT_DIM = dims()             # the paper's 23 and 17
@@ -298,7 +305,8 @@ class SnakeTrackingEnv(gym.Env):
     randomisation): at every reset the ground friction along and across the segments is multiplied by
     two factors drawn log-uniformly from [lo, hi] (set_friction); None keeps the MJCF's. speed_obs=True
     (beyond the paper) adds the measured velocity to the state (module docstring); phase_obs=True (beyond the
-    paper) adds the wave's phase, sin and cos of k omega (module docstring). n_joints (beyond the
+    paper) adds the wave's phase, sin and cos of k omega, and corner_obs=True (the same) the next corner's turn and
+    distance (module docstring). n_joints (beyond the
     paper) builds the robot with that many joints (locolab.planar_snake; `xml_file` is then not read).
     obstacles (beyond the paper): ((x, y), ...) m, fixed vertical posts on the ground
     (planar_snake.with_posts; `xml_file` is then not read); None: the paper's open ground.
@@ -333,7 +341,8 @@ class SnakeTrackingEnv(gym.Env):
                  slope_range: tuple[float, float] | None = None, drive: str = "eq5", cpg_obs: bool = False,
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
                  pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight",
-                 trail_m: float = 0.0, start: str = "x", start_turn_deg: float = 0.0, phase_obs: bool = False):
+                 trail_m: float = 0.0, start: str = "x", start_turn_deg: float = 0.0, phase_obs: bool = False,
+                 corner_obs: bool = False):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
@@ -362,8 +371,9 @@ class SnakeTrackingEnv(gym.Env):
         self.phase_obs = bool(phase_obs)
         if self.phase_obs and drive != "eq5":
             raise UsageError("SnakeTrackingEnv: phase_obs=True needs drive='eq5' (the phase of eq. 5's wave)")
+        self.corner_obs = bool(corner_obs)
         self.n_joints = n = planar_snake.check_n_joints(n_joints)
-        self.obs_dim, self.act_dim = dims(n, self.speed_obs, self.phase_obs)
+        self.obs_dim, self.act_dim = dims(n, self.speed_obs, self.phase_obs, self.corner_obs)
         self._low, self._high, self._delta, self._params0 = sp.vectors(n)
         if friction_range is not None:
             lo, hi = (check_friction_factor(n, f) for n, f in zip(("range low", "range high"), friction_range))
@@ -414,6 +424,9 @@ class SnakeTrackingEnv(gym.Env):
         if self.phase_obs:
             hi = np.concatenate([hi, [1.0, 1.0]]).astype(np.float32)
             lo = np.concatenate([lo, [-1.0, -1.0]]).astype(np.float32)
+        if self.corner_obs:
+            hi = np.concatenate([hi, [math.pi, CORNER_VIEW_M]]).astype(np.float32)
+            lo = np.concatenate([lo, [-math.pi, 0.0]]).astype(np.float32)
         self.observation_space = gym.spaces.Box(lo, hi, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.act_dim,), dtype=np.float32)
         self._obs_lo, self._obs_hi = lo, hi
@@ -507,6 +520,15 @@ class SnakeTrackingEnv(gym.Env):
         a = self.k * self.omega
         return math.sin(a), math.cos(a)
 
+    def corner(self) -> tuple[float, float]:
+        """corner_obs's (d_psi, d_corner): the turn (rad) at the end of the piece holding the reference point (0 on
+        the last piece) and the reference point's distance to that end (m, at most CORNER_VIEW_M)."""
+        s = self.s_ref()
+        i = self.path.piece(s)
+        a = self.path.angle
+        turn = wrap(a[i + 1] - a[i]) if i + 1 < len(a) else 0.0
+        return turn, min(self.path.start_s[i] + self.path.length[i] - s, CORNER_VIEW_M)
+
     def wave_params(self) -> np.ndarray:
         """[alpha_1..n, beta_1..n, gamma] (rad) of the wave the joints receive: the parameters under eq. 5; the
         CPG's amplitudes, phase differences between neighbours (the first against the clock) and offset."""
@@ -526,6 +548,9 @@ class SnakeTrackingEnv(gym.Env):
             j += 2
         if self.phase_obs:
             o[j:j + 2] = self.phase()
+            j += 2
+        if self.corner_obs:
+            o[j:j + 2] = self.corner()
         o = np.minimum(np.maximum(o, self._obs_lo, out=o), self._obs_hi, out=o)   # = np.clip, faster
         return trail_obs(o, self.trail_m, m)
 
