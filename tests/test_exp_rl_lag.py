@@ -93,6 +93,26 @@ def test_reference_rows_are_the_error_tables():
     assert len(e) == len(df) and e.paper_max_err_x_m.notna().all()
 
 
+def test_corner_policy_reads_the_next_corner():
+    """ppow2trail30e6pc-s0 reads 27 values, the phase and then the next corner (not the velocity and the phase,
+    which the shape alone would suggest): its committed combined-path evaluation is what a fresh rollout gives,
+    and without the corner (the velocity in its place) it drives the robot elsewhere."""
+    import numpy as np
+    from locolab import exp_rl_friction
+    need(rg.paths.MODELS / rg.NAME / "ppow2trail30e6pc-s0.zip")
+    c = rg.controller("ppow2trail30e6pc-s0")
+    assert c.phase_obs and c.corner_obs and not c.speed_obs and c.omega == 0.2 and c.trail_m == 0.03
+    ref = rg.load().query("controller == 'ppow2trail30e6pc-s0' and trajectory == 'combined'").iloc[0]
+    got = exp_rl_friction.first_and_whole(c, "combined")
+    assert (got["steps"], got["cause"]) == (ref.steps, ref.cause)
+    assert got["max_err_x_m"] == pytest.approx(ref.max_err_x_m, abs=1e-6)
+    assert got["max_err_y_m"] == pytest.approx(ref.max_err_y_m, abs=1e-6)
+    own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["combined"], max_steps=120)
+    c.speed_obs, c.corner_obs = True, False
+    other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["combined"], max_steps=120)
+    assert np.abs(own[["x_m", "y_m"]].to_numpy() - other[["x_m", "y_m"]].to_numpy()).max() > 1e-3
+
+
 @pytest.mark.parametrize("task", list(rg.TRAINED))
 def test_trained_slice_matches_committed_run(tmp_path, task):
     """The first 4096 steps of a committed run with the lag charged, regenerated: the same logged values."""

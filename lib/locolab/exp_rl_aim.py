@@ -38,7 +38,8 @@ BAR_X_M = float(np.mean([v[0] for v in _MAXIMA.values()]))   # 0.087 m
 BAR_Y_M = float(np.mean([v[1] for v in _MAXIMA.values()]))   # 0.051 m
 TURN_POLICIES = tuple(f"{p}-s{s}" for p in ("ppow2turns30", "ppow2free30", "ppow2trail30", "ppow2trail30e6",
                                             "ppow2trail10e6", "ppow2trail30e6x2", "ppow2trail30e6v",
-                                            "ppow2trail30e6h", "ppow2trail30e6p", "ppow2trail30e6px2")
+                                            "ppow2trail30e6h", "ppow2trail30e6p", "ppow2trail30e6px2",
+                                            "ppow2trail30e6pc")
                       for s in (*exp_rl_lag.TRAIN_SEEDS, *exp_rl_lag.MORE_SEEDS.get(p, ())))
 VALIDATION_COLUMNS = ["controller", "aim_m", "path", "spec", "steps", "cause", "max_err_x_m", "max_err_y_m",
                       "worst_over_bar", "under_bars"]
