@@ -110,7 +110,8 @@ def test_corner_policy_reads_the_next_corner():
     own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["combined"], max_steps=120)
     c.speed_obs, c.corner_obs = True, False
     other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["combined"], max_steps=120)
-    assert np.abs(own[["x_m", "y_m"]].to_numpy() - other[["x_m", "y_m"]].to_numpy()).max() > 1e-3
+    n = min(len(own), len(other))                                   # either may end early, by a pass
+    assert np.abs(own[["x_m", "y_m"]].to_numpy()[:n] - other[["x_m", "y_m"]].to_numpy()[:n]).max() > 1e-3
 
 
 @pytest.mark.parametrize("task", list(rg.TRAINED))

@@ -911,7 +911,7 @@ figures.save(fig, "rl-lag-offsets-trail");
 # look-ahead distance is set. Trying aims on the four test trajectories and keeping the best would tune on
 # the test, so experiment `rl-aim` (`locolab.exp_rl_aim`) chooses each policy's aim on 10 *validation*
 # paths, drawn as training draws its paths (5 straight, 5 that turn; seed `rla.VALIDATION_SEED`, none of
-# them a test trajectory): every one of the 48 policies of `rl-lag` trained on paths that turn with the
+# them a test trajectory): every one of the 52 policies of `rl-lag` trained on paths that turn with the
 # wave at ω = 0.2 (`rla.TURN_POLICIES`; not `ppow3turns30`) runs each of them at aims of 0–5 cm, under
 # eq. 6's rule. The paper's maxima belong to its four test paths, so the
 # bars on the validation paths are their means (`rla.BAR_X_M`, `rla.BAR_Y_M`); `rla.choose_aim` takes the
@@ -956,13 +956,14 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 
 # %% [markdown]
 # * **Set after training, the aim mostly does better than trained in.** At the aims chosen on the validation
-#   paths, 42 of the 192 test rollouts are under both of the paper's maxima under eq. 6's rule and 130 reach
-#   the end, against 34 and 127 at the aims the same policies trained with (`trained_aim_below_paper`); by
+#   paths, 42 of the 208 test rollouts are under both of the paper's maxima under eq. 6's rule and 135 reach
+#   the end, against 34 and 132 at the aims the same policies trained with (`trained_aim_below_paper`); by
 #   family, more for `ppow2free30` (5 against 0), `ppow2trail30e6` (8 against 5), `ppow2trail30` (4 against
 #   3) and `ppow2trail30e6h`, trained from random headings (5 against 2), fewer for `ppow2turns30` (2 against
 #   4), for `ppow2trail30e6x2`, trained twice as long (5 against 8), and for `ppow2trail30e6px2` (1 against
 #   2), more for `ppow2trail30e6p`, which reads its wave's phase (12 against 10), none either way for
-#   `ppow2trail30e6v`, which reads its velocity (each of the last five has its own subsection below). Seven of the eight policies trained at 3 cm under eq. 6's rule for 10⁶ steps
+#   `ppow2trail30e6v`, which reads its velocity, and for `ppow2trail30e6pc`, which reads the next corner too
+#   (each of the last six has its own subsection below). Seven of the eight policies trained at 3 cm under eq. 6's rule for 10⁶ steps
 #   are told to aim closer, 0–2 cm behind: `ppow2trail30e6-s2` at 1 cm keeps a mean e_x of 0.039–0.043 m
 #   (0.058–0.064 m at its trained 3 cm), closer than `ppow2trail10e6`, trained at 1 cm, keeps to its own
 #   point. A policy trained under the rule learns a margin behind the point it is shown, and moving that
@@ -984,8 +985,8 @@ print(every.pivot_table(index="controller", columns="aim_m", values="below_paper
 #   (the diagnosis above: tuning on the test), one policy is under both maxima on all four test paths:
 #   `ppow2trail30e6p-s0` at 1 cm (its subsection below), for which the validation paths chose 2 cm. Of the
 #   policies before it the most was 3 (`ppow2trail30e6-s2` at the 1 cm the validation paths chose, and
-#   `ppow2trail30e6x2-s2` at 1 cm, not chosen). Choosing each policy's aim on the test itself would bring 62
-#   rollouts of 192 under both, against the validation's 42.
+#   `ppow2trail30e6x2-s2` at 1 cm, not chosen). Choosing each policy's aim on the test itself would bring 63
+#   rollouts of 208 under both, against the validation's 42.
 
 # %% [markdown]
 # ### Which way the robot faces at the start
@@ -1044,11 +1045,11 @@ print(s2[["controller", "aim_m", "chosen", "trajectory", "cause", "max_err_x_m",
 #   where the test has it under both on two paths (over in x on −22.5°, 0.091 m, and on the combined path,
 #   0.080 m). The procedure of `rl-aim`, run whole from this start, meets the target with no policy.
 # * **From either start, the same count of good runs: few.** At the aims chosen on the validation paths,
-#   52 of the 192 test rollouts are under both maxima facing along the path, against 42 facing +x (34 of
-#   the 48 policies are given another aim); at the best aim per policy chosen on the test itself, 75
-#   against 62. Most of the gain is −22.5° (14 of 48 against 7 at the chosen aims); the combined path,
-#   which starts along +x, stays the hardest: 3 of 48 at the chosen aims facing +x and 2 facing along the
-#   path, and 12 of 288 at any aim from either start.
+#   52 of the 208 test rollouts are under both maxima facing along the path, against 42 facing +x (36 of
+#   the 52 policies are given another aim); at the best aim per policy chosen on the test itself, 76
+#   against 63. Most of the gain is −22.5° (14 of 52 against 7 at the chosen aims); the combined path,
+#   which starts along +x, stays the hardest: 3 of 52 at the chosen aims facing +x and 2 facing along the
+#   path, and 12 of 312 at any aim from either start.
 # * **What the paper's numbers may hold.** Its −22.5° maxima (0.076 / 0.056 m) leave room for a turn at the
 #   start; the paper does not say whether its robot made one. Read either way, our policies reach its
 #   maxima on all four paths only where the aim is picked on the test trajectories themselves.
@@ -1266,6 +1267,51 @@ for t in rls.family_report(px2_runs, err_lag, "ppow2trail30e6px2", aim, start):
 #   phase policies are those trained 10⁶ steps, three of four at their chosen aims. Eight seeds at 10⁶ steps
 #   and four at 2 × 10⁶: a statement about these runs.
 
+
+# %% [markdown]
+# ### The next corner in the state
+# At their chosen aims the best phase policies miss after a corner: `ppow2trail30e6p-s0`'s x maximum on the
+# combined path falls on its last piece, after the turn from −22.5° back to 0°. The paper's state is all in the
+# frame of the piece that holds the reference point, so a policy sees a corner only once the point has turned
+# it, and then all at once: e_x, e_y and ϑ jump by the corner's angle. `ppow2trail30e6pc` is `ppow2trail30e6p`
+# with the state of `SnakeTrackingEnv(corner_obs=True)`, 27 values: the last two are the turn at the end of the
+# reference point's piece (rad; 0 on the last piece) and the point's distance to that end (m, capped at
+# `st.CORNER_VIEW_M` = 0.5 m, 5 s ahead; a test walks both through the combined path's three corners). Four
+# seeds, 10⁶ steps. Decided before any of them had finished: the questions (is any seed under both maxima on
+# all four test paths at the aim chosen on the validation paths, facing +x; and, seed by seed against
+# `ppow2trail30e6p-s0..s3`, the counts and the combined path's x maxima on its last two pieces), and no longer
+# runs or further seeds from what these would show.
+
+# %%
+pc_runs = (*(f"ppow2trail30e6p-s{i}" for i in range(4)), *(f"ppow2trail30e6pc-s{i}" for i in range(4)))
+fig = ra.plot_run_curves(pc_runs, data_dir=rlg.DATA, paper_median=False, by_family=True)
+figures.save(fig, "rl-lag-curves-corner");
+
+# %%
+# NBVAL_CHECK_OUTPUT
+for t in rls.family_report(pc_runs, err_lag, "ppow2trail30e6pc", aim, start):
+    print(t.round(3).to_string(index=False))
+print(rlg.piece_errors(("ppow2trail30e6p-s0", "ppow2trail30e6pc-s1", "ppow2trail30e6pc-s2"))
+      .round(3).to_string(index=False))
+
+# %% [markdown]
+# * **Two of the four seeds do not learn.** `-s0` and `-s3` stay on the plateau where the episodes end by a
+#   pass (−205 and −167 over their last 10⁵ steps); the other two end at −59.0 and −47.0, at the low end of
+#   `ppow2trail30e6p`'s learning seeds (−36.2 to −59.5). Two more values in the state again leave half the
+#   seeds on the plateau, as the velocity did and as the phase did for its first four.
+# * **The two that learn track worse.** At their trained aim neither is under both maxima on any test path
+#   (0 of 16, against 5 of 16 for `ppow2trail30e6p-s0..s3`). `-s1` reaches the end of all four paths a long
+#   way behind the point (mean e_x 0.050–0.068 m) and is over on each: in y on 0°, +22.5° and the combined
+#   path (0.053–0.098 m), in x on −22.5° and the combined path (0.098 and 0.105 m); `-s2` keeps closer (mean
+#   e_x −0.005 to 0.025 m) and ends three paths by a pass.
+# * **The corners are no better.** On the combined path `-s1`'s x maxima on its last two pieces are 0.072 and
+#   0.102 m (`ppow2trail30e6p-s0`: 0.091 and 0.100 m), and its y maximum on the −22.5° piece is 0.089 m
+#   against 0.031 m; `-s2` passes the point two steps into the −22.5° piece, just after the second corner,
+#   which its state had shown coming.
+# * **The answer to the question asked: no.** At the aims chosen on the validation paths no rollout of the 16
+#   is under both maxima facing +x, nor facing along the path; at any aim of the grid one (`-s1`, 0–2 cm,
+#   on one path). Shown the corner coming, these policies did not learn to use it in 10⁶ steps; four seeds,
+#   a statement about these runs, not about what a state with the corner could do.
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -1798,7 +1844,7 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   or 1 cm behind the point (`ppow2trail30`, `ppow2trail30e6`, `ppow2trail10e6`) does not meet it under the
 #   rule either: the start's surge and the corners still cross the point, or, trained under the rule, the
 #   margin comes back on top of the aim; none of those fourteen runs is under both maxima on more than one path.
-#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 42 of 192 test
+#   Setting the aim again after training, chosen on validation paths (`rl-aim`), does better: 42 of 208 test
 #   rollouts are under both (34 at the trained aims), and `ppow2trail30e6-s2` aimed 1 cm behind on three of
 #   the four paths (over in y on −22.5°: 0.063 against 0.056 m, while it turns onto the path). Trained twice as long (`ppow2trail30e6x2`, five seeds),
 #   the 3 cm policies reach the end of every test path at their own aim and 8 of 20 rollouts are under both
@@ -1810,10 +1856,12 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   maxima, and `ppow2trail30e6p-s0` and `-s5` are under both on three paths at their chosen aims, `-s0` on
 #   all four aimed 1 cm behind, an aim the validation paths tie with the 2 cm they choose; but two of its
 #   eight seeds never learn, and trained twice as long (`ppow2trail30e6px2`) the learning seeds swing wider
-#   in y. The target is met only at an aim picked on the test.
+#   in y. With the next corner in the state as well (`ppow2trail30e6pc`) two of four seeds never learn and
+#   the other two are under both on no test path at their trained aims. The target is met only at an aim
+#   picked on the test.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
 #   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
-#   procedure brings 52 of 192 test rollouts under both maxima (42 facing +x), and `ppow2trail30e6-s2` aimed
+#   procedure brings 52 of 208 test rollouts under both maxima (42 facing +x), and `ppow2trail30e6-s2` aimed
 #   1 cm behind is under both on all four paths — but the validation paths choose 2 cm for it, where it is
 #   under both on two. The target is reached only where the aim is picked on the test trajectories.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
