@@ -131,8 +131,8 @@ STEPS = {"ppow2trail30e6x2": 2_000_000, "ppow2trail30e6px2": 2_000_000}
 # seeds beyond TRAIN_SEEDS: how often the one run under every maximum recurs (ppow2free30); how often the one
 # run under three of four, aimed again after training (exp_rl_aim), recurs (ppow2trail30e6); five seeds of the
 # longer runs, for a spread beside ppow2trail30e6's eight (ppow2trail30e6x2); a fourth, so that two workers
-# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6px2, ppow2trail30e6pc); and for ppow2trail30e6p seeds 4-7
-# as well, paired with ppow2trail30e6-s4..s7
+# train two at a time (ppow2trail30e6v, ppow2trail30e6h, ppow2trail30e6px2, ppow2trail30e6pc); and for
+# ppow2trail30e6p seeds 4-7 as well, paired with ppow2trail30e6-s4..s7
 MORE_SEEDS = {"ppow2free30": (3, 4, 5), "ppow2trail30e6": (3, 4, 5, 6, 7), "ppow2trail30e6x2": (3, 4),
               "ppow2trail30e6v": (3,), "ppow2trail30e6h": (3,), "ppow2trail30e6p": (3, 4, 5, 6, 7),
               "ppow2trail30e6px2": (3,), "ppow2trail30e6pc": (3,)}

@@ -59,11 +59,11 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     the paper's numbering (1 = tail).
     end_on_pass=False: the rollout goes on past the reference point (a diagnosis, see whole_path_errors).
     friction: (along, across) factors on the ground friction (SnakeTrackingEnv.set_friction); (1, 1) is the
-    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, phase_obs and corner_obs, else the
-    paper's), of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on the ground
-    (SnakeTrackingEnv(obstacles=...)); None: the open ground. slope: the ground's rise toward +x and +y, deg
-    (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground. drive: SnakeTrackingEnv(drive=...), "eq5" the
-    paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs.
+    MJCF's, where the policies trained. The state is the one `act` reads (its speed_obs, phase_obs and
+    corner_obs, else the paper's), of the robot it drives (its n_joints, else the paper's 8). obstacles: posts on
+    the ground (SnakeTrackingEnv(obstacles=...)); None: the open ground. slope: the ground's rise toward +x and
+    +y, deg (SnakeTrackingEnv.set_slope); (0, 0) is the flat ground. drive: SnakeTrackingEnv(drive=...), "eq5"
+    the paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs.
     effort: eval_columns(effort=True), the commands held over the step that ends on the row (row 0: the
     reset's) and the servos' mechanical power sum |force x joint velocity| (W) at its end. The wave's frequency
     is act.omega where it has one (rad per control step), else the default. start: SnakeTrackingEnv(start=),
