@@ -93,25 +93,37 @@ def test_reference_rows_are_the_error_tables():
     assert len(e) == len(df) and e.paper_max_err_x_m.notna().all()
 
 
+def _reads_its_own_state(name: str, trajectory: str, max_steps: int, **misread):
+    """rl-lag policy `name` as exp_rl_lag.controller loads it: its committed evaluation on `trajectory` is what a
+    fresh rollout gives, and with its state's flags set as in `misread` it drives the robot elsewhere over the
+    first max_steps steps. Returns the controller, its flags as loaded."""
+    import numpy as np
+    from locolab import exp_rl_friction
+    need(rg.paths.MODELS / rg.NAME / f"{name}.zip")
+    c = rg.controller(name)
+    ref = rg.load().query(f"controller == '{name}' and trajectory == '{trajectory}'").iloc[0]
+    got = exp_rl_friction.first_and_whole(c, trajectory)
+    assert (got["steps"], got["cause"]) == (ref.steps, ref.cause)
+    assert got["max_err_x_m"] == pytest.approx(ref.max_err_x_m, abs=1e-6)
+    assert got["max_err_y_m"] == pytest.approx(ref.max_err_y_m, abs=1e-6)
+    own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES[trajectory], max_steps=max_steps)
+    loaded = {k: getattr(c, k) for k in misread}
+    for k, v in misread.items():
+        setattr(c, k, v)
+    other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES[trajectory], max_steps=max_steps)
+    for k, v in loaded.items():
+        setattr(c, k, v)
+    n = min(len(own), len(other))                                   # either may end early, by a pass
+    assert np.abs(own[["x_m", "y_m"]].to_numpy()[:n] - other[["x_m", "y_m"]].to_numpy()[:n]).max() > 1e-3
+    return c
+
+
 def test_corner_policy_reads_the_next_corner():
     """ppow2trail30e6pc-s0 reads 27 values, the phase and then the next corner (not the velocity and the phase,
     which the shape alone would suggest): its committed combined-path evaluation is what a fresh rollout gives,
     and without the corner (the velocity in its place) it drives the robot elsewhere."""
-    import numpy as np
-    from locolab import exp_rl_friction
-    need(rg.paths.MODELS / rg.NAME / "ppow2trail30e6pc-s0.zip")
-    c = rg.controller("ppow2trail30e6pc-s0")
+    c = _reads_its_own_state("ppow2trail30e6pc-s0", "combined", 120, speed_obs=True, corner_obs=False)
     assert c.phase_obs and c.corner_obs and not c.speed_obs and c.omega == 0.2 and c.trail_m == 0.03
-    ref = rg.load().query("controller == 'ppow2trail30e6pc-s0' and trajectory == 'combined'").iloc[0]
-    got = exp_rl_friction.first_and_whole(c, "combined")
-    assert (got["steps"], got["cause"]) == (ref.steps, ref.cause)
-    assert got["max_err_x_m"] == pytest.approx(ref.max_err_x_m, abs=1e-6)
-    assert got["max_err_y_m"] == pytest.approx(ref.max_err_y_m, abs=1e-6)
-    own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["combined"], max_steps=120)
-    c.speed_obs, c.corner_obs = True, False
-    other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["combined"], max_steps=120)
-    n = min(len(own), len(other))                                   # either may end early, by a pass
-    assert np.abs(own[["x_m", "y_m"]].to_numpy()[:n] - other[["x_m", "y_m"]].to_numpy()[:n]).max() > 1e-3
 
 
 @pytest.mark.parametrize("task", list(rg.TRAINED))
@@ -287,17 +299,5 @@ def test_phase_policy_reads_the_phase_of_its_own_wave():
     """ppow2trail30e6p-s0 reads 25 values, the last two its wave's phase (not a velocity, which the shape alone
     would suggest): its committed 0 deg evaluation is what a fresh rollout gives, and read as a velocity it
     drives the robot elsewhere."""
-    import numpy as np
-    from locolab import exp_rl_friction
-    need(rg.paths.MODELS / rg.NAME / "ppow2trail30e6p-s0.zip")
-    c = rg.controller("ppow2trail30e6p-s0")
+    c = _reads_its_own_state("ppow2trail30e6p-s0", "0", 60, speed_obs=True, phase_obs=False)
     assert c.phase_obs and not c.speed_obs and c.omega == 0.2 and c.trail_m == 0.03
-    ref = rg.load().query("controller == 'ppow2trail30e6p-s0' and trajectory == '0'").iloc[0]
-    got = exp_rl_friction.first_and_whole(c, "0")
-    assert (got["steps"], got["cause"]) == (ref.steps, ref.cause)
-    assert got["max_err_x_m"] == pytest.approx(ref.max_err_x_m, abs=1e-6)
-    assert got["max_err_y_m"] == pytest.approx(ref.max_err_y_m, abs=1e-6)
-    own = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)
-    c.speed_obs, c.phase_obs = True, False
-    other = rl_analysis.rollout(c, st.TEST_TRAJECTORIES["0"], max_steps=60)
-    assert np.abs(own[["x_m", "y_m"]].to_numpy() - other[["x_m", "y_m"]].to_numpy()).max() > 1e-3
