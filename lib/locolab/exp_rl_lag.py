@@ -219,10 +219,8 @@ def controller(name: str, models_dir: Path | None = None):
     act = rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
     if "omega" in VARIANTS[name.split("-")[0]]:
         act.omega = omega_of(name)          # rl_analysis.rollout drives the robot with the wave it trained with
-    if _setting(name, "phase_obs", False):  # its 25 values hold the wave's phase, not the velocity
-        act.speed_obs, act.phase_obs = False, True
-    if _setting(name, "corner_obs", False):  # ... and its 27 the next corner, not the velocity and the phase
-        act.speed_obs, act.corner_obs = False, True
+    for k in ("speed_obs", "phase_obs", "corner_obs"):   # the state it trained with: its shape alone cannot tell
+        setattr(act, k, bool(_setting(name, k, False)))   # a 25-value phase state from a velocity one
     return trailing(act, trail_of(name)) if trail_of(name) else act
 
 
@@ -269,9 +267,9 @@ registry.experiment(Experiment(
     NAME, "beyond the RL paper: PPO trained with the error along the path charged (the lag alone, both "
     "ways, the error across it too, and that under a pass rule for either side), with eq. 6 alone and a "
     "wave twice as fast, and on paths that turn (waves twice and three times as fast; without a pass; aiming 3 cm "
-    "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps, with the body's velocity or the wave's phase "
-    "in the state, from random headings); 3 seeds each (6 without a pass, 5 trained longer, 4 for the last four); "
-    "beside the same settings without",
+    "or 1 cm behind the point; the 3 cm aim trained for 2 x 10^6 steps, with the body's velocity, the wave's phase "
+    "or the phase and the next corner in the state, from random headings); 3 seeds each (6 without a pass, 5 trained "
+    "longer, 8 with the phase for 10^6 steps, 4 for the other later variants); beside the same settings without",
     tasks, run, finalize,
     config={"variants": VARIANTS, "steps": STEPS, "reference": list(REFERENCE), "trained": list(TRAINED),
             "more_seeds": {k: list(v) for k, v in MORE_SEEDS.items()}},
