@@ -122,12 +122,15 @@ def run(task: dict, out) -> dict:
     return run_policy(task["controller"], out)
 
 
-def run_policy(name: str, out, start: str = "x", quick_trajectory: str = "0") -> dict:
+def run_policy(name: str, out, start: str = "x", quick_trajectory: str = "0", act=None,
+               trained_trail_m: float | None = None, stem: str | None = None) -> dict:
     """Policy `name`'s task: validation at every aim, the choice, the test at every aim, the robot starting
-    as `start` (SnakeTrackingEnv(start=)) throughout; out.quick: the first two aims, one test trajectory."""
+    as `start` (SnakeTrackingEnv(start=)) throughout; out.quick: the first two aims, one test trajectory.
+    act: the controller (default policy(name)), trained_trail_m: the aim (m) it trained with (default
+    exp_rl_lag.trail_of(name)), stem: the files' name before -validation/-test (default name)."""
     from .exp_rl_friction import first_and_whole
     from .snake_tracking import TEST_TRAJECTORIES
-    act = policy(name)
+    act = policy(name) if act is None else act
     aims = AIMS_M[:2] if out.quick else AIMS_M
     val = validate(name, act, aims, start)
     aim = choose_aim(val)
@@ -135,11 +138,13 @@ def run_policy(name: str, out, start: str = "x", quick_trajectory: str = "0") ->
     test = pd.DataFrame([{"controller": name, "aim_m": float(x), "chosen": bool(x == aim), "trajectory": t,
                           **first_and_whole(aimed(act, x), t, metrics=exp_rl_lag.mean_offset, start=start)}
                          for x in aims for t in trajs])[TEST_COLUMNS]
-    meta = {"controller": name, "trained_trail_m": exp_rl_lag.trail_of(name), "aims_m": list(aims),
+    trained = exp_rl_lag.trail_of(name) if trained_trail_m is None else float(trained_trail_m)
+    meta = {"controller": name, "trained_trail_m": trained, "aims_m": list(aims),
             "validation_seed": VALIDATION_SEED, "bars_m": [BAR_X_M, BAR_Y_M], "chosen_aim_m": aim,
             "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions",
             **({"start": start} if start != "x" else {})}
-    files = [Path(out.data) / f"{name}-validation.parquet", Path(out.data) / f"{name}-test.parquet"]
+    stem = name if stem is None else stem
+    files = [Path(out.data) / f"{stem}-validation.parquet", Path(out.data) / f"{stem}-test.parquet"]
     logs.write_table(val, files[0], meta)
     logs.write_table(test, files[1], meta)
     return {"files": files, "aim_m": aim, "below_paper": int(test["below_paper"].sum())}

@@ -31,6 +31,7 @@ PLUGINS = (
     "locolab.exp_rl_lag",
     "locolab.exp_rl_aim",
     "locolab.exp_rl_start",
+    "locolab.exp_rl_ensemble",
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",
