@@ -126,6 +126,18 @@ def test_corner_policy_reads_the_next_corner():
     assert c.phase_obs and c.corner_obs and not c.speed_obs and c.omega == 0.2 and c.trail_m == 0.03
 
 
+def test_a_policy_loaded_without_its_layout_is_refused_not_misread():
+    """rl_analysis.controller alone does not know rl-lag's variants: a 25- or 27-value policy loaded through it
+    without a layout is refused, naming its file, instead of being read as experiment rl's velocity state."""
+    from locolab.errors import LogError
+    for name, shape in (("ppow2trail30e6p-s0", 25), ("ppow2trail30e6pc-s0", 27)):
+        path = need(rg.paths.MODELS / rg.NAME / f"{name}.zip")
+        with pytest.raises(LogError, match=f"{name}.zip: field 'observation_space': shape \\({shape},\\)"):
+            rl_analysis.controller(name, path.parent, algo="ppo")
+    flags = rl_analysis.controller("ppow2trail30e6-s0", path.parent, algo="ppo")     # the paper's 23: no doubt
+    assert not (flags.speed_obs or flags.phase_obs or flags.corner_obs)
+
+
 @pytest.mark.parametrize("task", list(rg.TRAINED))
 def test_trained_slice_matches_committed_run(tmp_path, task):
     """The first 4096 steps of a committed run with the lag charged, regenerated: the same logged values."""

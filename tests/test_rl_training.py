@@ -208,11 +208,20 @@ def test_speed_obs_model_loads_and_rolls_out_in_its_own_state(tmp_path):
     """A policy trained with speed_obs (25 values) loads, and rollout gives it the 25-value state."""
     from locolab import rl_analysis as ra
     _run(tmp_path, "ppo", "ppovr-x", total_timesteps=2048, hp_overrides=rt.VARIANTS["ppovr"][1])
+    path = tmp_path / "models" / "ppovr-x.zip"
     with pytest.warns(UserWarning, match="outside"):
-        act = ra.policy_controller(rt.load_model(tmp_path / "models" / "ppovr-x.zip"))
-    assert act.model.observation_space.shape == (25,) and act.speed_obs
+        model = rt.load_model(path)
+    assert rt.layout_of("ppovr-x") == {"speed_obs": True, "phase_obs": False, "corner_obs": False}
+    act = ra.policy_controller(model, rt.layout_of("ppovr-x"), source=path)
+    assert act.model.observation_space.shape == (25,) and act.speed_obs and not act.phase_obs
     df = ra.rollout(act, [(0.0, 1.0)], max_steps=20)
     assert len(df) == 21
+    # the size alone cannot say what the 25 values are: without a layout, or with one of another size, refused
+    for layout in (None, {"speed_obs": True, "corner_obs": True}):
+        with pytest.raises(LogError, match=f"ppovr-x.zip: field 'observation_space': shape \\(25,\\).*name the layout"):
+            ra.policy_controller(model, layout, source=path)
+    with pytest.raises(ValueError, match="unknown layout flags \\['velocity'\\]"):
+        ra.policy_controller(model, {"velocity": True})
 
 
 def test_missing_model_and_hyperparameters(tmp_path):

@@ -216,11 +216,11 @@ def controller(name: str, models_dir: Path | None = None):
     from . import rl_analysis
     if name.split("-")[0] not in VARIANTS:
         return rl_analysis.controller(name)
-    act = rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo")
+    layout = {k: bool(_setting(name, k, False)) for k in rl_analysis.STATE_FLAGS}   # the state it trained with
+    act = rl_analysis.controller(name, paths.MODELS / NAME if models_dir is None else models_dir, algo="ppo",
+                                 layout=layout)
     if "omega" in VARIANTS[name.split("-")[0]]:
         act.omega = omega_of(name)          # rl_analysis.rollout drives the robot with the wave it trained with
-    for k in ("speed_obs", "phase_obs", "corner_obs"):   # the state it trained with: its shape alone cannot tell
-        setattr(act, k, bool(_setting(name, k, False)))   # a 25-value phase state from a velocity one
     return trailing(act, trail_of(name)) if trail_of(name) else act
 
 

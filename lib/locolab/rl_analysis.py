@@ -101,18 +101,33 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     return pd.DataFrame(rows, columns=eval_columns(n, effort))
 
 
+STATE_FLAGS = ("speed_obs", "phase_obs", "corner_obs")    # what a state holds beyond the paper's (SnakeTrackingEnv)
+
+
 class policy_controller:
     """act(obs) -> action of a trained policy (deterministic); n_joints: the robot it drives (from its
-    action size); speed_obs: whether it reads the state of SnakeTrackingEnv(speed_obs=True) (25 values
-    for 8 joints), which rollout then builds. A state of that size may instead hold the wave's phase
-    (SnakeTrackingEnv(phase_obs=True)), and a larger one the next corner too (corner_obs=True): the shape cannot
-    tell, so whoever loads such a policy sets its flags (exp_rl_lag.controller, from the variant it trained as)."""
+    action size); layout: {flag: bool} for STATE_FLAGS, which values beyond the paper's its state holds
+    (missing flags: False), set as attributes for rollout to build that state. The state's size cannot tell
+    them apart (25 values for 8 joints: the body's velocity or the wave's phase), so a policy whose size is
+    not its layout's is refused, naming `source` (its file) and what it holds."""
 
-    def __init__(self, model):
+    def __init__(self, model, layout: dict | None = None, source=None):
+        layout = dict(layout or {})
+        if set(layout) - set(STATE_FLAGS):
+            raise ValueError(f"policy_controller: unknown layout flags {sorted(set(layout) - set(STATE_FLAGS))}; "
+                             f"known: {', '.join(STATE_FLAGS)}")
         self.model = model
         self.n_joints = n_joints_of(model.action_space.shape[0])
-        self.speed_obs = tuple(model.observation_space.shape) == (dims(self.n_joints, True)[0],)
-        self.phase_obs = self.corner_obs = False
+        for k in STATE_FLAGS:
+            setattr(self, k, bool(layout.get(k, False)))
+        want = dims(self.n_joints, *(getattr(self, k) for k in STATE_FLAGS))[0]
+        shape = tuple(model.observation_space.shape)
+        if shape != (want,):
+            held = ", ".join(k for k in STATE_FLAGS if getattr(self, k)) or "none of " + ", ".join(STATE_FLAGS)
+            raise LogError(source or "policy", "observation_space",
+                           f"shape {shape}, but a state for {self.n_joints} joints with {held} has {want} values; "
+                           "name the layout it trained with (policy_controller(layout=...), or load it through "
+                           "its experiment's controller(), e.g. exp_rl_lag.controller)")
 
     def __call__(self, obs):
         return self.model.predict(obs, deterministic=True)[0]
@@ -148,13 +163,16 @@ def reward_margin(controller: str = "ppo-s0", data_dir: Path = DATA) -> pd.DataF
     return out
 
 
-def controller(name: str, models_dir: Path = MODELS, algo: str | None = None):
+def controller(name: str, models_dir: Path = MODELS, algo: str | None = None, layout: dict | None = None):
     """act(obs) -> action: "los", or the trained policy models_dir/<name>.zip (algorithm `algo`, else from
-    the name)."""
+    the name; layout: policy_controller's, else that of experiment rl's variant of the name,
+    rl_training.layout_of)."""
     from . import los_guidance, rl_training
     if name == "los":
         return los_guidance.action
-    return policy_controller(rl_training.load_model(_need(Path(models_dir) / f"{name}.zip"), algo=algo))
+    path = _need(Path(models_dir) / f"{name}.zip")
+    return policy_controller(rl_training.load_model(path, algo=algo),
+                             rl_training.layout_of(name) if layout is None else layout, source=path)
 
 
 def controllers(models_dir: Path) -> dict:

@@ -115,6 +115,14 @@ def algo_of(name: str) -> str:
     return VARIANTS[prefix][0] if prefix in VARIANTS else prefix
 
 
+def layout_of(name: str) -> dict:
+    """{flag: bool} of rl_analysis.STATE_FLAGS: what the state of experiment rl's run `name` holds beyond the
+    paper's (its VARIANTS env_kwargs; all False for the paper's settings and names not in VARIANTS)."""
+    from .rl_analysis import STATE_FLAGS
+    kw = VARIANTS.get(name.split("-")[0], (None, {}))[1].get("env_kwargs", {})
+    return {k: bool(kw.get(k, False)) for k in STATE_FLAGS}
+
+
 def load_hparams(algo: str) -> dict:
     path = HYPERPARAMS / f"{algo}.yml"
     if not path.exists():
