@@ -157,3 +157,27 @@ def errors(root: Path | None = None) -> pd.DataFrame:
     out.insert(6, "paper_max_err_x_m", out["trajectory"].map(lambda t: mx[t][0]))
     out.insert(8, "paper_max_err_y_m", out["trajectory"].map(lambda t: mx[t][1]))
     return out
+
+
+def speed_table(ensemble: str, trajectory: str = "0", aim_m: float | None = None) -> pd.DataFrame:
+    """The ensemble and each of its members on one test trajectory at one aim (default: the aim they trained
+    with), simulated here: steps, how it ended, the mean speed of the centre of mass (straight-line distance
+    from start to end over the time, m/s), the mean |amplitude| alpha_1..n after the first 40 steps (rad), and
+    e_x at the end and at its largest (m)."""
+    from . import rl_analysis
+    from .snake_tracking import TEST_TRAJECTORIES
+    import torch
+    torch.set_num_threads(1)
+    ens = ensemble_policy(ensemble)
+    aim = exp_rl_lag.trail_of(members(ensemble)[0]) if aim_m is None else aim_m
+    rows = []
+    for name, act in ((ensemble, ens), *zip(members(ensemble), ens.acts)):
+        df = rl_analysis.rollout(exp_rl_aim.aimed(act, aim), TEST_TRAJECTORIES[trajectory])
+        n = getattr(act, "n_joints", 8)
+        rows.append({"controller": name, "aim_m": aim, "steps": int(df["k"].iloc[-1]),
+                     "cause": rl_analysis.ending(df),
+                     "speed_m_s": float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0],
+                                                 df["y_m"].iloc[-1] - df["y_m"].iloc[0]) / df["t_s"].iloc[-1]),
+                     "mean_abs_alpha_rad": float(df[[f"p{i}" for i in range(n)]].iloc[40:].abs().to_numpy().mean()),
+                     "end_e_x_m": float(df["e_x_m"].iloc[-1]), "max_e_x_m": float(df["e_x_m"].max())})
+    return pd.DataFrame(rows)
