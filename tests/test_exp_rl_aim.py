@@ -113,3 +113,18 @@ def test_quick_run_is_a_slice_of_the_committed_one(tmp_path):
     quick = ra.read(out.data / f"{task}-test.parquet", ra.TEST_COLUMNS)
     assert list(quick.trajectory) == ["0", "0"] and list(quick.aim_m) == list(ra.AIMS_M[:2])
     assert quick.chosen.sum() == 1 and quick[quick.chosen].aim_m.item() == ra.choose_aim(new)
+
+
+def test_choose_policy_takes_the_best_validation_pair_of_every_policy_and_aim():
+    need(ra.DATA / f"{ra.TURN_POLICIES[-1]}-test.parquet")
+    m = ra.validation_against_test()
+    assert len(m) == len(ra.TURN_POLICIES) * len(ra.AIMS_M)
+    every = ra.load_test(chosen_only=False)
+    r = m.iloc[7]
+    assert r.test_below_paper == every[(every.controller == r.controller) & (every.aim_m == r.aim_m)].below_paper.sum()
+    c = ra.choose_policy()
+    assert c.under_bars == m.under_bars.max()
+    tied = m[m.under_bars == c.under_bars]
+    assert c.worst_over_bar == tied.worst_over_bar.min()
+    # the same rule as choose_aim's: on that policy's own rows it takes the same aim
+    assert c.aim_m == ra.choose_aim(ra.load_validation().query(f"controller == '{c.controller}'"))

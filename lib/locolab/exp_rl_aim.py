@@ -231,6 +231,23 @@ def aim_table(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
     return out.merge(trained, left_on="controller", right_index=True, how="left", validate="one_to_one")
 
 
+def validation_against_test(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
+    """Per policy and aim (by_aim's rows): its validation rollouts under both bars beside its test trajectories
+    under both of the paper's maxima (column test_below_paper; choosing on it would be tuning on the test)."""
+    t = load_test(root, chosen_only=False, experiment=experiment).groupby(["controller", "aim_m"], sort=False)[
+        "below_paper"].sum().astype(int).rename("test_below_paper").reset_index()
+    return by_aim(root, experiment).merge(t, on=["controller", "aim_m"], validate="one_to_one")
+
+
+def choose_policy(root: Path | None = None, experiment: str = NAME) -> pd.Series:
+    """The policy and aim that choose_aim's rule takes over every policy at once (the most validation rollouts
+    under both bars, then the smallest mean worst_over_bar, then the smallest aim, then TURN_POLICIES order):
+    the seed chosen on the validation paths as well as the aim. A row of validation_against_test."""
+    m = validation_against_test(root, experiment)
+    m = m.sort_values(["under_bars", "worst_over_bar", "aim_m"], ascending=[False, True, True], kind="mergesort")
+    return m.iloc[0]
+
+
 def plot_by_aim(root: Path | None = None):
     """Validation rollouts under both bars (of 10) against the aim (cm behind the reference), one line per
     policy, one panel per training (by_aim); the chosen aims marked."""

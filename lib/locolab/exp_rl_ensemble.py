@@ -148,11 +148,12 @@ def ensemble_table(root: Path | None = None) -> pd.DataFrame:
 
 
 def errors(root: Path | None = None) -> pd.DataFrame:
-    """Each ensemble's test rollouts at its chosen aim, per start: maxima (m) beside the paper's."""
+    """Each ensemble's test rollouts at its chosen aim, per start: maxima (m) beside the paper's, and the mean
+    e_x (m; > 0: the robot behind the reference point)."""
     from . import paper
     test = load("test", root)
     out = test[test["chosen"]][["controller", "start", "aim_m", "trajectory", "cause", "max_err_x_m",
-                                "max_err_y_m", "below_paper"]].reset_index(drop=True)
+                                "max_err_y_m", "below_paper", "mean_e_x_m"]].reset_index(drop=True)
     mx = paper.RL["max_errors_m"]
     out.insert(6, "paper_max_err_x_m", out["trajectory"].map(lambda t: mx[t][0]))
     out.insert(8, "paper_max_err_y_m", out["trajectory"].map(lambda t: mx[t][1]))

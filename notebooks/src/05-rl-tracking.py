@@ -1314,6 +1314,84 @@ print(rlg.piece_errors(("ppow2trail30e6p-s0", "ppow2trail30e6pc-s1", "ppow2trail
 #   a statement about these runs, not about what a state with the corner could do.
 
 # %% [markdown]
+# ### The seeds together: one mean action
+# Seed to seed the same training misses on different paths: at their chosen aims `ppow2trail30e6`'s eight
+# seeds are each under both maxima on 0 to 3 test paths, and not always the same ones. Averaging the outputs
+# of independently trained models is the usual way to spend such a spread. Experiment `rl-ensemble`
+# (`locolab.exp_rl_ensemble`) drives the robot with the plain mean of the deterministic actions of one
+# training's seeds, every member reading the same state, and puts that controller through `rl-aim`'s whole
+# procedure (validation paths at every aim, the choice, the test), facing +x and facing along the path.
+# Decided before it ran, and committed with its code: the two ensembles, `ensw` (`ppow2trail30e6`, all eight
+# seeds) and `ensp` (`ppow2trail30e6p`, the six of eight whose mean training reward over their last 10⁵ steps
+# is above −100, read from the training curves alone); the question, whether either is under both maxima on
+# all four test paths at the aim chosen on the validation paths. An ensemble of PPO policies is not the
+# paper's PPO policy, so a yes would not have met the target as the paper sets it.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_ensemble as rle
+
+print(rle.ensemble_table().to_string(index=False))
+print(rle.errors().round(3).to_string(index=False))
+
+# %% [markdown]
+# Why, on the 0° path at the aim the members trained with (3 cm), simulated here: each member and the mean of
+# them all.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rle.speed_table("ensp").round(3).to_string(index=False))
+
+# %% [markdown]
+# * **The answer to the question asked: no, and by a wide margin.** Neither ensemble is under both maxima on
+#   any test path at its chosen aim, from either start (0 of 16), where at their own chosen aims their
+#   members are under both on 8 (facing +x) and 11 (along the path) of 32 (`ensw`'s eight) and on 12 and 11
+#   of 24 (`ensp`'s six); at any aim of the grid an ensemble is under both on one path at most. The
+#   validation paths already said so: at its chosen aims `ensw` is under both bars on 3 and 4 of 10
+#   validation paths, `ensp` on none.
+# * **The mean falls behind.** The ensembles reach the end of most paths but far behind the point: mean e_x
+#   0.069–0.131 m on the paths they finish, x maxima 0.12–0.23 m against the paper's 0.076–0.099 m. On 0° at
+#   3 cm every member of `ensp` holds the point's 0.10 m/s (`st.V_REF_M_S`; 0.100–0.102 m/s, `-s7` ending by
+#   a pass), their mean only 0.095 m/s, and the gap grows the whole way: e_x is 0.137 m at the end, against
+#   0.014–0.053 m for the five members that finish.
+# * **What this says about the policies.** Each member holds the pace with a wave of its own: their mean
+#   amplitudes after the start range over 0.50–0.74 rad, and the action is a *change* of the wave's
+#   parameters, which are in the state. The mean of their changes pulls the wave toward none of theirs, and
+#   (our reading, not tested further) off the states on which any of them learned how e_x answers to the
+#   wave, so that no member's hold on the pace works any more. Seeds that each track are not views of one tracking law but different laws, and
+#   averaging their actions does not average their tracking.
+
+# %% [markdown]
+# The other way to use many seeds is to keep one: choose the seed on the validation paths as well as the
+# aim, by `rla.choose_aim`'s rule over every policy and aim at once (`rla.choose_policy`). Beside it, how a
+# policy's validation rollouts under both bars at an aim go with its test paths under both maxima at that aim
+# (`rla.validation_against_test`: 52 policies × 6 aims; choosing on the second would be tuning on the test).
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from scipy.stats import spearmanr
+
+for exp in ("rl-aim", "rl-start"):
+    m = rla.validation_against_test(experiment=exp)
+    print(exp, "chosen:", rla.choose_policy(experiment=exp)[["controller", "aim_m", "under_bars",
+                                                              "test_below_paper"]].to_dict())
+    print(f"Spearman rho {spearmanr(m['under_bars'], m['test_below_paper']).statistic:.2f}")
+    print(pd.crosstab(m["under_bars"], m["test_below_paper"]).to_string())
+
+# %% [markdown]
+# * **Chosen on the validation paths, the seed is no better than the aim.** Over every policy and aim,
+#   the rule takes `ppow2trail30e6x2-s3` at 1 cm facing +x (8 of 10 validation rollouts under both bars)
+#   and `ppow2trail30e6x2-s2` at 2 cm facing along the path (10 of 10); each is under both maxima on two
+#   test paths.
+# * **The validation paths rank the policies, but not at the top.** Their count goes with the test's
+#   (Spearman ρ 0.62 facing +x, 0.72 along the path, over 312 pairs): of the pairs with no validation
+#   rollout under both bars, 149 of 179 and 118 of 131 are under both on no test path. The two pairs under both on all four test paths, though
+#   (`ppow2trail30e6p-s0` at 1 cm facing +x, `ppow2trail30e6-s2` at 1 cm facing along the path), have 4
+#   and 7 validation rollouts under both bars, where 25 and 27 other pairs have as many or more. Ten paths
+#   drawn as training draws them tell a policy that tracks from one that does not; they do not tell which
+#   of the ones that track will be under all four of the paper's maxima.
+
+# %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
 # The paper's closing section names "environments with variable friction coefficients" as future work,
 # and its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
@@ -1857,8 +1935,10 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   all four aimed 1 cm behind, an aim the validation paths tie with the 2 cm they choose; but two of its
 #   eight seeds never learn, and trained twice as long (`ppow2trail30e6px2`) the learning seeds swing wider
 #   in y. With the next corner in the state as well (`ppow2trail30e6pc`) two of four seeds never learn and
-#   the other two are under both on no test path at their trained aims. The target is met only at an aim
-#   picked on the test.
+#   the other two are under both on no test path at their trained aims. Nor do the seeds together help:
+#   the mean action of a training's learning seeds (`rl-ensemble`) falls behind the point and is under both
+#   on no test path, and choosing the seed as well as the aim on the validation paths takes a policy under
+#   both on two. The target is met only at an aim picked on the test.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
 #   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
 #   procedure brings 52 of 208 test rollouts under both maxima (42 facing +x), and `ppow2trail30e6-s2` aimed
