@@ -85,3 +85,19 @@ def test_quick_run_is_a_slice_of_the_committed_one(tmp_path):
     assert_close(new, old[old.aim_m.isin(ra.AIMS_M[:2])].reset_index(drop=True))
     quick = ra.read(out.data / f"{task}-test.parquet", ra.TEST_COLUMNS)
     assert list(quick.trajectory) == ["0", "0"] and quick.chosen.sum() == 1
+
+
+def test_speed_table_rolls_out_the_committed_test_rollouts():
+    """speed_table's rollouts (0 deg, the trained 3 cm) are the committed ones: the ensemble's of rl-ensemble, each
+    member's of rl-aim, both facing +x; its speed is the distance covered over the time."""
+    need(re_.DATA / "ensp-x-test.parquet")
+    s = re_.speed_table("ensp").set_index("controller")
+    assert list(s.index) == ["ensp", *re_.members("ensp")] and (s.aim_m == 0.03).all()
+    ens = re_.load("test").query("controller == 'ensp' and start == 'x' and aim_m == 0.03 and trajectory == '0'")
+    mine = ra.load_test(chosen_only=False).query("aim_m == 0.03 and trajectory == '0'").set_index("controller")
+    assert (s.loc["ensp", "steps"], s.loc["ensp", "cause"]) == (ens.steps.item(), ens.cause.item())
+    for m in re_.members("ensp"):
+        assert (s.loc[m, "steps"], s.loc[m, "cause"]) == (mine.loc[m, "steps"], mine.loc[m, "cause"])
+    assert s.loc["ensp", "max_e_x_m"] <= ens.max_err_x_m.item() + 1e-6
+    full = s[s.steps == s.steps.max()]
+    assert (full.speed_m_s * full.steps * st.SnakeTrackingEnv().dt > 1.5).all()   # ~2 m covered on the 2 m path

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import exp_rl_aim, exp_rl_lag, paths, registry
+from . import exp_rl_aim, exp_rl_lag, exp_rl_start, paths, registry
 from .registry import Experiment
 
 NAME = "rl-ensemble"
@@ -90,8 +90,9 @@ def run(task: dict, out) -> dict:
     trails = {exp_rl_lag.trail_of(m) for m in members(e)}
     if len(trails) != 1:
         raise ValueError(f"rl-ensemble {e}: members trained at different aims {sorted(trails)}")
-    return exp_rl_aim.run_policy(e, out, start, "0" if start == "x" else "-22.5", act=ensemble_policy(e),
-                                 trained_trail_m=trails.pop(), stem=task["id"])
+    quick = "0" if start == "x" else exp_rl_start.QUICK_TRAJECTORY       # as rl-aim's and rl-start's --quick
+    return exp_rl_aim.run_policy(e, out, start, quick, act=ensemble_policy(e), trained_trail_m=trails.pop(),
+                                 stem=task["id"])
 
 
 registry.experiment(Experiment(
