@@ -114,6 +114,33 @@ def quick_outputs(tmp_path, experiment: str, committed):
     return runner.outputs_for(experiment, True, tmp_path)
 
 
+def elm_summary(mod):
+    """ELM experiment module `mod`'s committed summary (mod.load_summary()), checked to hold one row per task."""
+    need(mod.DATA / "summary.parquet")
+    s = mod.load_summary()
+    assert sorted(s["id"]) == sorted(t["id"] for t in mod.tasks(False))
+    return s
+
+
+def elm_metas(mod) -> list:
+    """The metadata of every committed run of ELM experiment module `mod`, checked to be one per task."""
+    from locolab import exp_elm
+    need(mod.DATA / "summary.parquet")
+    metas = exp_elm.run_metadata(mod.DATA)
+    assert len(metas) == len(mod.tasks(False))
+    return metas
+
+
+def assert_phase_lengths(meta: dict, cut_s: float, train_s: float | None = None, run_s: float = 30.0) -> None:
+    """A run's logged phase ends (t_phases: norm end, train1 end, train2 end, run end, cut end, end) hold
+    training stages of train_s each (unchecked if None), a run of run_s and a power cut of cut_s (s)."""
+    import pytest
+    t = meta["t_phases"]
+    if train_s is not None:
+        assert t[1] - t[0] == pytest.approx(train_s) and t[2] - t[1] == pytest.approx(train_s)
+    assert t[3] - t[2] == pytest.approx(run_s) and t[4] - t[3] == pytest.approx(cut_s)
+
+
 def elm_seed_sets() -> dict:
     """Every ELM seed set by its use: tuning and explorations (never committed) and each experiment's own."""
     from locolab import (exp_elm, exp_elm_body, exp_elm_cut, exp_elm_cutlen, exp_elm_knee, exp_elm_ridge, exp_elm_stop,

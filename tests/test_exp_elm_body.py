@@ -4,7 +4,7 @@ import pytest
 
 from locolab import exp_elm, exp_elm_body as eb, exp_elm_stop, logs, quadruped
 from locolab.elm import EpisodeConfig, run_episode
-from _close import check_elm_run, need
+from _close import check_elm_run, elm_summary
 
 SHORT = dict(run_s=0.3, cut_s=0.1, recover_s=0.1, qpos_every=0)
 
@@ -79,9 +79,7 @@ def test_regenerated_task_matches_committed(tmp_path, task_id):
 
 
 def test_summary_rates_and_n50_are_the_runs():
-    need(eb.DATA / "summary.parquet")
-    s = eb.load_summary()
-    assert sorted(s["id"]) == sorted(t["id"] for t in eb.tasks(False))
+    s = elm_summary(eb)
     for body, (knee, hip) in eb.BODY_PARAMS.items():
         cfg = logs.read_metadata(eb.DATA / "runs" / f"{eb.task_id(body, 50, 5, 700)}.parquet")["config"]
         assert cfg.get("knee_spring", [eb.KNEE_REST_RAD, eb.KNEE_SPRING_NM_RAD])[1] == knee

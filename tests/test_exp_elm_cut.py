@@ -4,7 +4,7 @@ import pytest
 
 from locolab import errors, exp_elm, exp_elm_cut as ec
 from locolab.elm import PHASES, EpisodeConfig, run_episode
-from _close import check_elm_run, elm_seeds_used_elsewhere, need
+from _close import check_elm_run, elm_seeds_used_elsewhere, elm_summary, need
 
 SHORT = dict(H=12, B=0, seed=3, train1_s=1.0, train2_s=2.0, run_s=0.3, cut_s=0.5, recover_s=0.1, qpos_every=0)
 
@@ -82,9 +82,7 @@ def test_regenerated_task_matches_committed(tmp_path, task_id):
 
 
 def test_summary_rates_and_table_are_the_runs():
-    need(ec.DATA / "summary.parquet")
-    s = ec.load_summary()
-    assert sorted(s["id"]) == sorted(t["id"] for t in ec.tasks(False))
+    s = elm_summary(ec)
     r = ec.rates(s)
     assert list(r["cut"]) == list(ec.CUTS)
     fresh = ec.training_runs(s)

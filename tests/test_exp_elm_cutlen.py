@@ -2,7 +2,7 @@
 import pytest
 
 from locolab import errors, exp_elm, exp_elm_cut, exp_elm_cutlen as ecl
-from _close import check_elm_run, elm_seeds_used_elsewhere, need
+from _close import assert_phase_lengths, check_elm_run, elm_metas, elm_seeds_used_elsewhere, elm_summary
 
 
 def test_task_list():
@@ -21,14 +21,11 @@ def test_task_list():
 
 
 def test_each_run_cut_the_power_for_its_tasks_length():
-    need(ecl.DATA / "summary.parquet")
-    metas = exp_elm.run_metadata(ecl.DATA)
-    assert len(metas) == len(ecl.tasks(False))
+    metas = elm_metas(ecl)
     for m in metas:
         c = m["task"]["cut_s"]
         assert m["config"]["cut_s"] == c
-        t = m["t_phases"]                       # [norm end, train1 end, train2 end, run end, cut end, end]
-        assert t[4] - t[3] == pytest.approx(c) and t[3] - t[2] == pytest.approx(30.0)
+        assert_phase_lengths(m, c)
 
 
 @pytest.mark.parametrize("task_id", ["cut250ms-s301", "cut2000ms-s4", "short-p1000-s1401"])
@@ -37,9 +34,7 @@ def test_regenerated_task_matches_committed(tmp_path, task_id):
 
 
 def test_summary_table_and_classes_are_the_runs():
-    need(ecl.DATA / "summary.parquet")
-    s = ecl.load_summary()
-    assert sorted(s["id"]) == sorted(t["id"] for t in ecl.tasks(False))
+    s = elm_summary(ecl)
     c = ecl.combined(s)
     comb = s[s["part"] == "combined"]
     assert list(c["p0"]) == ["1", "1000"]

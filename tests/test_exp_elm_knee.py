@@ -2,7 +2,7 @@
 import pytest
 
 from locolab import errors, exp_elm, exp_elm_body, exp_elm_knee as ek
-from _close import check_elm_run, elm_seeds_used_elsewhere, need
+from _close import assert_phase_lengths, check_elm_run, elm_metas, elm_seeds_used_elsewhere, elm_summary
 
 
 def test_task_list():
@@ -20,17 +20,14 @@ def test_task_list():
 
 
 def test_each_run_has_its_tasks_knee_and_cut():
-    need(ek.DATA / "summary.parquet")
-    metas = exp_elm.run_metadata(ek.DATA)
-    assert len(metas) == len(ek.tasks(False))
+    metas = elm_metas(ek)
     for m in metas:
         k, c = m["task"]["knee_spring_nm_rad"], m["task"]["cut_s"]
         assert m["config"]["cut_s"] == c and m["config"].get("p0", 1.0) == 1.0      # p0 recorded only when not 1
         spring = m["config"].get("knee_spring")
         assert (spring is None) == (k == exp_elm_body.KNEE_SPRING_NM_RAD)
         assert spring is None or list(spring) == [exp_elm_body.KNEE_REST_RAD, k]
-        t = m["t_phases"]                       # [norm end, train1 end, train2 end, run end, cut end, end]
-        assert t[4] - t[3] == pytest.approx(c) and t[3] - t[2] == pytest.approx(30.0)
+        assert_phase_lengths(m, c)
 
 
 @pytest.mark.parametrize("task_id", ["k625-cut250ms-s1503", "k1250-cut1000ms-s1547"])
@@ -39,9 +36,7 @@ def test_regenerated_task_matches_committed(tmp_path, task_id):
 
 
 def test_rates_by_seed_and_table_are_the_runs():
-    need(ek.DATA / "summary.parquet")
-    s = ek.load_summary()
-    assert sorted(s["id"]) == sorted(t["id"] for t in ek.tasks(False))
+    s = elm_summary(ek)
     r = ek.rates(s)
     assert len(r) == len(ek.KNEE_SPRINGS_NM_RAD) * len(ek.CUTS_S)
     for row in r.itertuples():

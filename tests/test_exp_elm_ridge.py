@@ -4,7 +4,7 @@ import pytest
 
 from locolab import errors, paths, exp_elm, exp_elm_cut, exp_elm_ridge as er
 from locolab.elm import EpisodeConfig, run_episode
-from _close import check_elm_run, elm_seeds_used_elsewhere, need
+from _close import check_elm_run, elm_seeds_used_elsewhere, elm_summary, need
 
 SHORT = dict(H=12, B=0, seed=3, train1_s=1.0, train2_s=1.0, run_s=0.3, cut_s=0.2, recover_s=0.1, qpos_every=0)
 
@@ -65,9 +65,7 @@ def test_regenerated_task_matches_committed(tmp_path, task_id):
 
 
 def test_summary_rates_table_and_minimal_values_are_the_runs():
-    need(er.DATA / "summary.parquet")
-    s = er.load_summary()
-    assert sorted(s["id"]) == sorted(t["id"] for t in er.tasks(False))
+    s = elm_summary(er)
     r = er.rates(s)
     assert list(r["p0"]) == [f"{p:g}" for p in er.P0S]
     fresh = s[s["part"] == "fresh"]

@@ -4,7 +4,7 @@ import pytest
 
 from locolab import errors, exp_elm_stop as es
 from locolab.elm import EpisodeConfig, run_episode
-from _close import check_elm_run, need
+from _close import check_elm_run, elm_summary
 
 SHORT = dict(run_s=0.3, cut_s=0.1, recover_s=0.1, qpos_every=0)
 
@@ -55,9 +55,7 @@ def test_regenerated_task_matches_committed(tmp_path, task_id):
 
 
 def test_summary_and_rates_are_the_runs():
-    need(es.DATA / "summary.parquet")
-    s = es.load_summary()
-    assert sorted(s["id"]) == sorted(t["id"] for t in es.tasks(False))
+    s = elm_summary(es)
     fixed, rule = s[s["stop_mse"].isna()], s[s["stop_mse"].notna()]
     assert np.allclose(fixed["stage_s"], [float(r.split()[1]) for r in fixed["rule"]])
     assert (rule["stage_s"] > 0.59).all() and (rule["stage_s"] <= es.CAP_S + 1e-9).all()

@@ -2,7 +2,7 @@
 import pytest
 
 from locolab import errors, exp_elm, exp_elm_walk as ew, paper
-from _close import check_elm_run, elm_seeds_used_elsewhere, need
+from _close import assert_phase_lengths, check_elm_run, elm_metas, elm_seeds_used_elsewhere, elm_summary
 
 
 def test_task_list():
@@ -20,16 +20,12 @@ def test_task_list():
 
 
 def test_each_run_trained_its_stage_length():
-    need(ew.DATA / "summary.parquet")
-    metas = exp_elm.run_metadata(ew.DATA)
-    assert len(metas) == len(ew.tasks(False))
+    metas = elm_metas(ew)
     for m in metas:
         T = m["task"]["train_s"]
         assert (m["config"]["gait"], m["config"]["B"]) == (m["task"]["gait"], m["task"]["B"])
         assert m["config"]["train1_s"] == m["config"]["train2_s"] == T and m["N"] == (m["task"]["B"] + 1) * 50 + 1
-        t = m["t_phases"]                       # [norm end, train1 end, train2 end, run end, cut end, end]
-        assert t[1] - t[0] == pytest.approx(T) and t[2] - t[1] == pytest.approx(T)
-        assert t[3] - t[2] == pytest.approx(30.0) and t[4] - t[3] == pytest.approx(exp_elm.CUT_S)
+        assert_phase_lengths(m, exp_elm.CUT_S, train_s=T)
 
 
 @pytest.mark.parametrize("task_id", ["walk-B12-T30-s1611", "trot-B12-T10-s1648"])
@@ -38,9 +34,7 @@ def test_regenerated_task_matches_committed(tmp_path, task_id):
 
 
 def test_rates_and_table_are_the_runs():
-    need(ew.DATA / "summary.parquet")
-    s = ew.load_summary()
-    assert sorted(s["id"]) == sorted(t["id"] for t in ew.tasks(False))
+    s = elm_summary(ew)
     r = ew.rates(s)
     assert list(zip(r["gait"], r["B"], r["train_s_per_stage"])) == list(ew.CONDITIONS)
     base = s[s["condition"] == ew.PAPER_WALK]
