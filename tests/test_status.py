@@ -38,6 +38,15 @@ def test_rows_are_the_tables_numbers():
     chosen = int(test[test["chosen"]].groupby("controller")["below_paper"].sum().max())
     aim_row = _row(t, f"... the {len(exp_rl_aim.TURN_POLICIES)} policies of rl-aim")["ours"]
     assert f"at most {chosen} of 4; at the test's own best aim: {best} of 4" in aim_row
+    pick = exp_rl_aim.choose_policy()
+    n_pick = test.set_index(["controller", "aim_m"]).loc[(pick.controller, pick.aim_m), "below_paper"].sum()
+    assert _row(t, "... the one policy and aim")["ours"].startswith(
+        f"facing +x: {pick.controller} at {pick.aim_m * 100:.0f} cm, {n_pick} of 4")
+    from locolab import exp_rl_ensemble
+    ens = exp_rl_ensemble.ensemble_table()
+    assert _row(t, "... the mean action")["ours"].count(" of 4") == len(ens)
+    assert f"ensp ({len(exp_rl_ensemble.members('ensp'))} seeds) x: {ens.test_below_paper.iloc[2]} of 4" in \
+        _row(t, "... the mean action")["ours"]
     e = exp_elm.elm_table().set_index("experiment")
     trot = e.loc[["trot"]].iloc[0]
     assert _row(t, "trot")["ours"].startswith(f"{trot['stable_seeds']}/{trot['seeds']}")

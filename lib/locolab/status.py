@@ -92,6 +92,21 @@ def errors_rows() -> list[dict]:
                              + (f"{n_top} policy and aim pairs, e.g. " if n_top > 1 else "")
                              + f"{top['controller']} at {top['aim_m'] * 100:.0f} cm)",
                      "notebook": "05-rl-tracking"})
+    picks = [(label, exp_rl_aim.choose_policy(experiment=e))
+             for e, label in (("rl-aim", "facing +x"), ("rl-start", "along the path"))]
+    rows.append({"paper": "RL tracking", "result": f"... the one policy and aim that the validation paths choose "
+                 f"among all {len(exp_rl_aim.TURN_POLICIES)}",
+                 "paper_value": "the same",
+                 "ours": "; ".join(f"{label}: {c['controller']} at {c['aim_m'] * 100:.0f} cm, "
+                                   f"{int(c['test_below_paper'])} of 4" for label, c in picks),
+                 "notebook": "05-rl-tracking"})
+    from . import exp_rl_ensemble
+    ens = exp_rl_ensemble.ensemble_table()
+    rows.append({"paper": "RL tracking", "result": "... the mean action of one training's seeds that learned "
+                 "(rl-ensemble), aim chosen on the validation paths", "paper_value": "the same",
+                 "ours": "; ".join(f"{r.ensemble} ({r.n_members} seeds) {r.start}: {r.test_below_paper} of 4"
+                                   for r in ens.itertuples()),
+                 "notebook": "05-rl-tracking"})
     return rows
 
 
