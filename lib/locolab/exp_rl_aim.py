@@ -104,14 +104,20 @@ def validate(name: str, act=None, aims=AIMS_M, start: str = "x") -> pd.DataFrame
     return pd.DataFrame(rows, columns=VALIDATION_COLUMNS)
 
 
+def _ranked(g: pd.DataFrame) -> pd.DataFrame:
+    """Rows of (policy and) aim, each with its validation rollouts under both bars (under_bars) and their mean
+    worst_over_bar, best first: the most under both, then the smallest mean worst, then the smallest aim; a
+    stable sort, so ties beyond that keep their order."""
+    return g.sort_values(["under_bars", "worst_over_bar", "aim_m"], ascending=[False, True, True], kind="mergesort")
+
+
 def choose_aim(val: pd.DataFrame) -> float:
     """The aim (m) of a validation frame with the most rollouts under both bars, then the smallest mean
-    worst_over_bar, then the smallest aim."""
-    g = val.groupby("aim_m").agg(under=("under_bars", "sum"), worst=("worst_over_bar", "mean")).reset_index()
+    worst_over_bar, then the smallest aim (_ranked)."""
+    g = val.groupby("aim_m").agg(under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean"))
     if g.empty:
         raise ValueError("choose_aim: the validation frame has no rows")
-    g = g.sort_values(["under", "worst", "aim_m"], ascending=[False, True, True], kind="mergesort")
-    return float(g["aim_m"].iloc[0])
+    return float(_ranked(g.reset_index())["aim_m"].iloc[0])
 
 
 def tasks(quick: bool) -> list[dict]:
@@ -243,9 +249,7 @@ def choose_policy(root: Path | None = None, experiment: str = NAME) -> pd.Series
     """The policy and aim that choose_aim's rule takes over every policy at once (the most validation rollouts
     under both bars, then the smallest mean worst_over_bar, then the smallest aim, then TURN_POLICIES order):
     the seed chosen on the validation paths as well as the aim. A row of validation_against_test."""
-    m = validation_against_test(root, experiment)
-    m = m.sort_values(["under_bars", "worst_over_bar", "aim_m"], ascending=[False, True, True], kind="mergesort")
-    return m.iloc[0]
+    return _ranked(validation_against_test(root, experiment)).iloc[0]
 
 
 def plot_by_aim(root: Path | None = None):

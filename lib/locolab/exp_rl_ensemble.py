@@ -38,7 +38,6 @@ DATA = paths.DATA / NAME
 LEARNED_ABOVE = -100.0                 # mean training reward over the last 10^5 of 10^6 steps
 ENSEMBLES = {"ensw": "ppow2trail30e6", "ensp": "ppow2trail30e6p"}     # ensemble -> the run prefix of its members
 STARTS = {"x": "rl-aim", "path": "rl-start"}                        # start -> the experiment its members ran in
-STATE_FLAGS = ("n_joints", "speed_obs", "phase_obs", "corner_obs", "omega", "cpg_obs")
 
 
 def candidates(ensemble: str) -> list[str]:
@@ -58,13 +57,14 @@ def members(ensemble: str) -> list[str]:
 
 class mean_policy:
     """act(obs) -> the mean of `acts`' actions on obs; every act must read the same state and drive the same
-    robot (their STATE_FLAGS agree), which this one then reads and drives."""
+    robot (their rl_analysis.ROLLOUT_ATTRS agree), which this one then reads and drives."""
 
     def __init__(self, acts):
         acts = list(acts)
         if not acts:
             raise ValueError("mean_policy: no members")
-        flags = [{k: getattr(a, k) for k in STATE_FLAGS if hasattr(a, k)} for a in acts]
+        from .rl_analysis import ROLLOUT_ATTRS
+        flags = [{k: getattr(a, k) for k in ROLLOUT_ATTRS if hasattr(a, k)} for a in acts]
         if any(f != flags[0] for f in flags[1:]):
             raise ValueError(f"mean_policy: the members read different states or drive different robots: {flags}")
         self.acts = acts
@@ -127,15 +127,18 @@ def ensemble_table(root: Path | None = None) -> pd.DataFrame:
     from rl-aim (start x) or rl-start (path), the members under both on all four at their own chosen aims,
     the most any member is under both on, and the members' sum."""
     val, test = load("validation", root), load("test", root)
+    member_runs = {e: members(e) for e in ENSEMBLES}
+    counts = {s: exp_rl_aim.aim_table(root, experiment=x).set_index("controller")["test_below_paper"]
+              for s, x in STARTS.items()}
     rows = []
     for t in tasks(False):
         e, s = t["ensemble"], t["start"]
         v = val[(val["controller"] == e) & (val["start"] == s)]
         every = test[(test["controller"] == e) & (test["start"] == s)]
         aim = exp_rl_aim.choose_aim(v)
-        ms = members(e)
+        ms = member_runs[e]
         trail = exp_rl_lag.trail_of(ms[0])
-        mine = exp_rl_aim.aim_table(root, experiment=STARTS[s]).set_index("controller").loc[ms, "test_below_paper"]
+        mine = counts[s].loc[ms]
         per_aim = every.groupby("aim_m")["below_paper"].sum()
         rows.append({"ensemble": e, "start": s, "members": " ".join(m.split("-")[1] for m in ms),
                      "n_members": len(ms), "chosen_aim_m": aim,
@@ -175,11 +178,10 @@ def speed_table(ensemble: str, trajectory: str = "0", aim_m: float | None = None
     rows = []
     for name, act in ((ensemble, ens), *zip(members(ensemble), ens.acts)):
         df = rl_analysis.rollout(exp_rl_aim.aimed(act, aim), TEST_TRAJECTORIES[trajectory])
-        n = getattr(act, "n_joints", 8)
         rows.append({"controller": name, "aim_m": aim, "steps": int(df["k"].iloc[-1]),
                      "cause": rl_analysis.ending(df),
                      "speed_m_s": float(np.hypot(df["x_m"].iloc[-1] - df["x_m"].iloc[0],
                                                  df["y_m"].iloc[-1] - df["y_m"].iloc[0]) / df["t_s"].iloc[-1]),
-                     "mean_abs_alpha_rad": float(df[[f"p{i}" for i in range(n)]].iloc[40:].abs().to_numpy().mean()),
+                     "mean_abs_alpha_rad": float(df[[f"p{i}" for i in range(ens.n_joints)]].iloc[40:].abs().to_numpy().mean()),
                      "end_e_x_m": float(df["e_x_m"].iloc[-1]), "max_e_x_m": float(df["e_x_m"].max())})
     return pd.DataFrame(rows)

@@ -229,10 +229,11 @@ class trailing:
     snake_tracking.trail_obs, as in training; the rollout and every error keep the reference itself."""
 
     def __init__(self, act, trail_m: float):
+        from .rl_analysis import ROLLOUT_ATTRS
         from .serpenoid import N_JOINTS
         from .snake_tracking import dims, trail_obs
         self.act, self.trail_m, self._trail_obs = act, float(trail_m), trail_obs
-        for k in ("n_joints", "speed_obs", "phase_obs", "corner_obs", "omega", "cpg_obs"):
+        for k in ROLLOUT_ATTRS:
             if hasattr(act, k):
                 setattr(self, k, getattr(act, k))
         self._act_dim = dims(getattr(self, "n_joints", N_JOINTS))[1]

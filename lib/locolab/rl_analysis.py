@@ -102,6 +102,7 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
 
 
 STATE_FLAGS = ("speed_obs", "phase_obs", "corner_obs")    # what a state holds beyond the paper's (SnakeTrackingEnv)
+ROLLOUT_ATTRS = ("n_joints", *STATE_FLAGS, "omega", "cpg_obs")   # what rollout reads from a controller, if it has it
 
 
 class policy_controller:

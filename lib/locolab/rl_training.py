@@ -17,6 +17,7 @@ lib/locolab/hyperparams/<algo>.yml. What is written:
 from __future__ import annotations
 
 import io
+import itertools
 import os
 import pickle
 import random
@@ -596,8 +597,7 @@ def load_model(path: Path, algo: str | None = None):
     shape = tuple(model.observation_space.shape)
     n = n_joints_of(model.action_space.shape[0]) if len(model.action_space.shape) == 1 else 0   # 2n + 1 actions
     known_n = N_JOINTS_RANGE[0] <= n <= N_JOINTS_RANGE[1]
-    if not known_n or shape not in {(dims(n, v, f, c)[0],) for v in (False, True) for f in (False, True)
-                                    for c in (False, True)}:
+    if not known_n or shape not in {(dims(n, *flags)[0],) for flags in itertools.product((False, True), repeat=3)}:
         want = (f"({dims(n)[0]},) to ({dims(n, True, True, True)[0]},) for its {n} joints"
                 if known_n and n != 8
                 else f"({OBS_DIM},), ({SPEED_OBS_DIM},) with one of speed_obs, phase_obs and corner_obs, "
