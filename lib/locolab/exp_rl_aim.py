@@ -84,14 +84,15 @@ def worst_over_bar(max_err_x_m: float, max_err_y_m: float, reached_end: bool) ->
     return min(max(max_err_x_m / BAR_X_M, max_err_y_m / BAR_Y_M), WORST_CAP) if reached_end else WORST_CAP
 
 
-def validate(name: str, act=None, aims=AIMS_M, start: str = "x") -> pd.DataFrame:
-    """Policy `name` on every validation path at every aim: VALIDATION_COLUMNS, eq. 6's rule ends a rollout;
-    start: SnakeTrackingEnv(start=), the way the robot faces at the start."""
+def validate(name: str, act=None, aims=AIMS_M, start: str = "x", specs=None) -> pd.DataFrame:
+    """Policy `name` on every validation path (specs, default validation_paths()) at every aim:
+    VALIDATION_COLUMNS, eq. 6's rule ends a rollout; start: SnakeTrackingEnv(start=), the way the robot faces
+    at the start."""
     import torch
     from . import rl_analysis
     torch.set_num_threads(1)
     act = policy(name) if act is None else act
-    rows, specs = [], validation_paths()
+    rows, specs = [], validation_paths() if specs is None else specs
     for aim in aims:
         a = aimed(act, aim)
         for i, spec in enumerate(specs):

@@ -32,6 +32,7 @@ PLUGINS = (
     "locolab.exp_rl_aim",
     "locolab.exp_rl_start",
     "locolab.exp_rl_ensemble",
+    "locolab.exp_rl_unseen",
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",
