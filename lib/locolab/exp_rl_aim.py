@@ -84,19 +84,23 @@ def worst_over_bar(max_err_x_m: float, max_err_y_m: float, reached_end: bool) ->
     return min(max(max_err_x_m / BAR_X_M, max_err_y_m / BAR_Y_M), WORST_CAP) if reached_end else WORST_CAP
 
 
-def validate(name: str, act=None, aims=AIMS_M, start: str = "x", specs=None) -> pd.DataFrame:
+def as_is(act, spec):
+    """for_path's default: the same controller on every path."""
+    return act
+
+
+def validate(name: str, act=None, aims=AIMS_M, start: str = "x", specs=None, for_path=as_is) -> pd.DataFrame:
     """Policy `name` on every validation path (specs, default validation_paths()) at every aim:
     VALIDATION_COLUMNS, eq. 6's rule ends a rollout; start: SnakeTrackingEnv(start=), the way the robot faces
-    at the start."""
+    at the start; for_path(act, spec): the controller run on path spec (exp_rl_mirror.mirror_rule)."""
     import torch
     from . import rl_analysis
     torch.set_num_threads(1)
     act = policy(name) if act is None else act
     rows, specs = [], validation_paths() if specs is None else specs
     for aim in aims:
-        a = aimed(act, aim)
         for i, spec in enumerate(specs):
-            df = rl_analysis.rollout(a, spec, start=start)
+            df = rl_analysis.rollout(aimed(for_path(act, spec), aim), spec, start=start)
             cause = rl_analysis.ending(df)
             ex, ey = rl_analysis.max_errors(df)
             end = cause == "end"
@@ -130,20 +134,22 @@ def run(task: dict, out) -> dict:
 
 
 def run_policy(name: str, out, start: str = "x", quick_trajectory: str = "0", act=None,
-               trained_trail_m: float | None = None, stem: str | None = None) -> dict:
+               trained_trail_m: float | None = None, stem: str | None = None, for_path=as_is) -> dict:
     """Policy `name`'s task: validation at every aim, the choice, the test at every aim, the robot starting
     as `start` (SnakeTrackingEnv(start=)) throughout; out.quick: the first two aims, one test trajectory.
     act: the controller (default policy(name)), trained_trail_m: the aim (m) it trained with (default
-    exp_rl_lag.trail_of(name)), stem: the files' name before -validation/-test (default name)."""
+    exp_rl_lag.trail_of(name)), stem: the files' name before -validation/-test (default name); for_path(act,
+    spec): the controller run on each path, validation and test (default act itself)."""
     from .exp_rl_friction import first_and_whole
     from .snake_tracking import TEST_TRAJECTORIES
     act = policy(name) if act is None else act
     aims = AIMS_M[:2] if out.quick else AIMS_M
-    val = validate(name, act, aims, start)
+    val = validate(name, act, aims, start, for_path=for_path)
     aim = choose_aim(val)
     trajs = [quick_trajectory] if out.quick else list(TEST_TRAJECTORIES)
     test = pd.DataFrame([{"controller": name, "aim_m": float(x), "chosen": bool(x == aim), "trajectory": t,
-                          **first_and_whole(aimed(act, x), t, metrics=exp_rl_lag.mean_offset, start=start)}
+                          **first_and_whole(aimed(for_path(act, TEST_TRAJECTORIES[t]), x), t,
+                                            metrics=exp_rl_lag.mean_offset, start=start)}
                          for x in aims for t in trajs])[TEST_COLUMNS]
     trained = exp_rl_lag.trail_of(name) if trained_trail_m is None else float(trained_trail_m)
     meta = {"controller": name, "trained_trail_m": trained, "aims_m": list(aims),
@@ -250,7 +256,14 @@ def choose_policy(root: Path | None = None, experiment: str = NAME) -> pd.Series
     """The policy and aim that choose_aim's rule takes over every policy at once (the most validation rollouts
     under both bars, then the smallest mean worst_over_bar, then the smallest aim, then TURN_POLICIES order):
     the seed chosen on the validation paths as well as the aim. A row of validation_against_test."""
-    return _ranked(validation_against_test(root, experiment)).iloc[0]
+    return choose_policy_of(validation_against_test(root, experiment))
+
+
+def choose_policy_of(pairs: pd.DataFrame) -> pd.Series:
+    """choose_policy's row of a frame of (policy, aim) rows with columns under_bars, worst_over_bar, aim_m."""
+    if pairs.empty:
+        raise ValueError("choose_policy: no (policy, aim) rows")
+    return _ranked(pairs).iloc[0]
 
 
 def plot_by_aim(root: Path | None = None):

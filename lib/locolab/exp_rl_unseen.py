@@ -151,9 +151,9 @@ def unseen_table(root: Path | None = None) -> pd.DataFrame:
     rows = []
     for s in STARTS:
         p = pairs(s, root)
-        new = exp_rl_aim._ranked(p).iloc[0]
-        old = exp_rl_aim._ranked(p.drop(columns=["under_bars", "worst_over_bar"]).rename(
-            columns={"old_under_bars": "under_bars", "old_worst_over_bar": "worst_over_bar"})).iloc[0]
+        new = exp_rl_aim.choose_policy_of(p)
+        old = exp_rl_aim.choose_policy_of(p.drop(columns=["under_bars", "worst_over_bar"]).rename(
+            columns={"old_under_bars": "under_bars", "old_worst_over_bar": "worst_over_bar"}))
         each = per_policy(s, root)
         rows.append({"start": s, "chosen": new["controller"], "chosen_aim_m": float(new["aim_m"]),
                      "unseen_under_bars": int(new["under_bars"]), "paths": int(new["paths"]),
@@ -165,3 +165,49 @@ def unseen_table(root: Path | None = None) -> pd.DataFrame:
                      "rho_unseen": _spearman(p["under_bars"], p["test_below_paper"]),
                      "rho_old": _spearman(p["old_under_bars"], p["test_below_paper"])})
     return pd.DataFrame(rows)
+
+
+def off_grid_gap(start: str, root: Path | None = None) -> pd.DataFrame:
+    """Do the policies track as well off the training angles as on them? Per kind of path (straight, turns)
+    and group of (policy, aim) pairs (all 312; those with at least half of rl-aim's (or rl-start's) validation
+    paths under both bars), one start: the share of rollouts under both bars on rl-aim's validation paths (the
+    training angles) and on the unseen paths, and the share that reach the end on each."""
+    old = exp_rl_aim.load_validation(root, experiment=STARTS[start])
+    new = load(root)
+    new = new[new["start"] == start]
+    old["kind"] = np.where(old["path"] < exp_rl_aim.N_STRAIGHT, "straight", "turns")
+    new["kind"] = np.where(new["path"] < N_STRAIGHT, "straight", "turns")
+    count = old.groupby(["controller", "aim_m"])["under_bars"].sum()
+    good = set(count[count >= (exp_rl_aim.N_STRAIGHT + exp_rl_aim.N_TURNS) / 2].index)
+    rows = []
+    for group, keep in (("all pairs", None), ("pairs with >= half of the old paths under both", good)):
+        for kind in ("straight", "turns"):
+            o, n = old[old["kind"] == kind], new[new["kind"] == kind]
+            if keep is not None:
+                o = o[[k in keep for k in zip(o["controller"], o["aim_m"])]]
+                n = n[[k in keep for k in zip(n["controller"], n["aim_m"])]]
+            rows.append({"pairs": group, "n_pairs": len(o.groupby(["controller", "aim_m"])), "kind": kind,
+                         "training_angles_under_bars": float(o["under_bars"].mean()),
+                         "unseen_angles_under_bars": float(n["under_bars"].mean()),
+                         "training_angles_end": float((o["cause"] == "end").mean()),
+                         "unseen_angles_end": float((n["cause"] == "end").mean())})
+    return pd.DataFrame(rows)
+
+
+def first_turn(spec) -> str:
+    """'left' or 'right': the side of a path's first piece off 0 deg (+: left of +x), 'none' if all are 0."""
+    for a, _ in spec:
+        if a:
+            return "left" if a > 0 else "right"
+    return "none"
+
+
+def turn_side(root: Path | None = None) -> pd.DataFrame:
+    """Per start and side of the first turn (first_turn) of the unseen paths: the paths, and the share of the
+    312 pairs' rollouts on them under both bars and reaching the end, with the median x and y maxima (m)."""
+    v = load(root)
+    side = {exp_rl_aim.spec_text(p): first_turn(p) for p in unseen_paths()}
+    v["first_turn"] = v["spec"].map(side)
+    return v.groupby(["start", "first_turn"], sort=False).agg(
+        paths=("path", "nunique"), under_bars=("under_bars", "mean"), end=("cause", lambda c: float((c == "end").mean())),
+        median_max_err_x_m=("max_err_x_m", "median"), median_max_err_y_m=("max_err_y_m", "median")).reset_index()

@@ -33,6 +33,7 @@ PLUGINS = (
     "locolab.exp_rl_start",
     "locolab.exp_rl_ensemble",
     "locolab.exp_rl_unseen",
+    "locolab.exp_rl_mirror",
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",

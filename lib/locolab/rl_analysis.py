@@ -66,14 +66,16 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
     the paper's, "cpg" through locolab.cpg; the state is SnakeTrackingEnv(cpg_obs=True)'s where act.cpg_obs.
     effort: eval_columns(effort=True), the commands held over the step that ends on the row (row 0: the
     reset's) and the servos' mechanical power sum |force x joint velocity| (W) at its end. The wave's frequency
-    is act.omega where it has one (rad per control step), else the default. start: SnakeTrackingEnv(start=),
+    is act.omega where it has one (rad per control step), else the default, and its phase at the start
+    act.wave_phase_rad (SnakeTrackingEnv(wave_phase_rad=)), else 0. start: SnakeTrackingEnv(start=),
     "x" facing +x as in training, "path" along the first piece."""
     n = getattr(act, "n_joints", sp.N_JOINTS)
     env = SnakeTrackingEnv(trajectory=spec, end_on_pass=end_on_pass, speed_obs=getattr(act, "speed_obs", False),
                            phase_obs=getattr(act, "phase_obs", False), corner_obs=getattr(act, "corner_obs", False),
                            n_joints=n, obstacles=obstacles, drive=drive,
                            cpg_obs=getattr(act, "cpg_obs", False),
-                           omega=getattr(act, "omega", sp.OMEGA_RAD_PER_STEP), start=start)
+                           omega=getattr(act, "omega", sp.OMEGA_RAD_PER_STEP), start=start,
+                           wave_phase_rad=getattr(act, "wave_phase_rad", 0.0))
     env.set_friction(*friction)
     env.set_slope(*slope)
     obs, _ = env.reset(seed=0)
@@ -102,7 +104,7 @@ def rollout(act, spec, max_steps: int = EVAL_MAX_STEPS, end_on_pass: bool = True
 
 
 STATE_FLAGS = ("speed_obs", "phase_obs", "corner_obs")    # what a state holds beyond the paper's (SnakeTrackingEnv)
-ROLLOUT_ATTRS = ("n_joints", *STATE_FLAGS, "omega", "cpg_obs")   # what rollout reads from a controller, if it has it
+ROLLOUT_ATTRS = ("n_joints", *STATE_FLAGS, "omega", "cpg_obs", "wave_phase_rad")   # what rollout reads from a controller, if it has it
 
 
 class policy_controller:

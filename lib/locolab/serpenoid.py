@@ -48,13 +48,13 @@ def vectors(n_joints: int = N_JOINTS) -> tuple[np.ndarray, np.ndarray, np.ndarra
             per(D_ALPHA_MAX_RAD, D_BETA_MAX_RAD, D_GAMMA_MAX_RAD), per(ALPHA0_RAD, BETA0_RAD, GAMMA0_RAD))
 
 
-def joint_angles(params: np.ndarray, k: int, omega: float = OMEGA_RAD_PER_STEP) -> np.ndarray:
+def joint_angles(params: np.ndarray, k: int, omega: float = OMEGA_RAD_PER_STEP, phase0: float = 0.0) -> np.ndarray:
     """Eq. 5 for all n joints. params = [alpha_1..n, beta_1..n, gamma] (rad; n = 8 in the paper);
-    k: step index."""
+    k: step index; phase0 (rad, beyond the paper): the wave's phase at k = 0 (eq. 5's is 0)."""
     n = (len(params) - 1) // 2
     alpha = params[:n]
     phase = np.cumsum(params[n:2 * n])
-    return alpha * np.sin(k * omega + phase) + params[2 * n]
+    return alpha * np.sin(k * omega + phase0 + phase) + params[2 * n]
 
 
 def update(params: np.ndarray, action: np.ndarray, low: np.ndarray = LOW, high: np.ndarray = HIGH,

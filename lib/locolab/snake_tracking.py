@@ -49,6 +49,9 @@ which way its robot faced at the start of its +/-22.5 deg test trajectories.
 With start_turn_deg = t > 0 (beyond the paper, training only) the robot is also turned at every reset by a yaw
 drawn uniformly from [-t, t] deg (start_yaw): facing +x, it starts at any heading in that range instead of only
 along +x, so that the heading it has to turn through onto a path is not only one of the training angles.
+With wave_phase_rad = phi (beyond the paper, evaluation only) eq. 5's wave starts at phase phi instead of 0:
+theta_i[k] = alpha_i sin(k omega + phi + sum beta) + gamma. At phi = pi every joint's command is the mirror
+image (-theta_i) of the command of the parameters (alpha, beta, -gamma) at phi = 0 (exp_rl_mirror).
 """
 from __future__ import annotations
 
@@ -243,6 +246,12 @@ def check_start_turn(start_turn_deg) -> float:
                     f"expected an angle (deg) in [0, {START_TURN_LIMIT_DEG:g}]")
 
 
+def check_wave_phase(wave_phase_rad) -> float:
+    """wave_phase_rad (rad): a finite phase in [-2 pi, 2 pi], else a UsageError naming it."""
+    return _bounded(wave_phase_rad, -2 * math.pi, 2 * math.pi,
+                    f"SnakeTrackingEnv: wave_phase_rad={wave_phase_rad!r}: expected a phase (rad) in [-2 pi, 2 pi]")
+
+
 def check_trail(trail_m) -> float:
     """trail_m (m): a finite distance in [0, TRAIL_LIMIT_M], else a UsageError naming it."""
     return _bounded(trail_m, 0.0, TRAIL_LIMIT_M,
@@ -342,7 +351,7 @@ class SnakeTrackingEnv(gym.Env):
                  lag_weight: float = 0.0, lead_weight: float = 0.0, cross_weight: float = 0.0,
                  pass_rule: str = "eq6", omega: float = sp.OMEGA_RAD_PER_STEP, train_paths: str = "straight",
                  trail_m: float = 0.0, start: str = "x", start_turn_deg: float = 0.0, phase_obs: bool = False,
-                 corner_obs: bool = False):
+                 corner_obs: bool = False, wave_phase_rad: float = 0.0):
         if drive not in DRIVES:
             raise UsageError(f"SnakeTrackingEnv: drive={drive!r}; expected one of {', '.join(DRIVES)}")
         if pass_rule not in PASS_RULES:
@@ -372,6 +381,9 @@ class SnakeTrackingEnv(gym.Env):
         if self.phase_obs and drive != "eq5":
             raise UsageError("SnakeTrackingEnv: phase_obs=True needs drive='eq5' (the phase of eq. 5's wave)")
         self.corner_obs = bool(corner_obs)
+        self.wave_phase = check_wave_phase(wave_phase_rad)
+        if self.wave_phase and drive != "eq5":
+            raise UsageError("SnakeTrackingEnv: wave_phase_rad needs drive='eq5' (the phase of eq. 5's wave)")
         self.n_joints = n = planar_snake.check_n_joints(n_joints)
         self.obs_dim, self.act_dim = dims(n, self.speed_obs, self.phase_obs, self.corner_obs)
         self._low, self._high, self._delta, self._params0 = sp.vectors(n)
@@ -516,8 +528,9 @@ class SnakeTrackingEnv(gym.Env):
         return c * dx + si * dy, -si * dx + c * dy
 
     def phase(self) -> tuple[float, float]:
-        """phase_obs's (sin, cos) of k omega: the phase of eq. 5's wave in the command of the next step."""
-        a = self.k * self.omega
+        """phase_obs's (sin, cos) of k omega (+ wave_phase_rad): the phase of eq. 5's wave in the command of the
+        next step."""
+        a = self.k * self.omega + self.wave_phase
         return math.sin(a), math.cos(a)
 
     def corner(self) -> tuple[float, float]:
@@ -610,7 +623,7 @@ class SnakeTrackingEnv(gym.Env):
     def step(self, action):
         self.params = sp.update(self.params, action, self._low, self._high, self._delta)
         if self.cpg is None:
-            self._ctrl[:] = sp.joint_angles(self.params, self.k, self.omega)[::-1]   # ctrl[0]: joint behind the head (i=8)
+            self._ctrl[:] = sp.joint_angles(self.params, self.k, self.omega, self.wave_phase)[::-1]   # ctrl[0]: joint behind the head (i=8)
         else:
             self._ctrl[:] = self.cpg.angles(self.k)[::-1]       # the CPG's output now; it then moves toward params
             self.cpg.step(self.params)
