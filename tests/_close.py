@@ -114,6 +114,20 @@ def quick_outputs(tmp_path, experiment: str, committed):
     return runner.outputs_for(experiment, True, tmp_path)
 
 
+def quick_validation(tmp_path, experiment: str, data_dir, task: str):
+    """`regenerate --quick` of an experiment that writes rl-aim's validation files (quick_outputs): the quick
+    run's validation rollouts of `task`, checked to be at rl-aim's first two aims; the committed ones at those
+    aims; and the quick run's outputs."""
+    from pathlib import Path
+    from locolab import exp_rl_aim as ra
+    committed = need(Path(data_dir) / f"{task}-validation.parquet")
+    out = quick_outputs(tmp_path, experiment, committed)
+    new = ra.read(out.data / f"{task}-validation.parquet", ra.VALIDATION_COLUMNS)
+    old = ra.read(committed, ra.VALIDATION_COLUMNS)
+    assert sorted(new.aim_m.unique()) == list(ra.AIMS_M[:2])
+    return new, old[old.aim_m.isin(ra.AIMS_M[:2])].reset_index(drop=True), out
+
+
 def elm_summary(mod):
     """ELM experiment module `mod`'s committed summary (mod.load_summary()), checked to hold one row per task."""
     need(mod.DATA / "summary.parquet")

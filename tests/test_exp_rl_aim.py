@@ -6,7 +6,7 @@ import pytest
 
 from locolab import exp_rl_aim as ra, exp_rl_lag, paper, snake_tracking as st
 from locolab.errors import UsageError
-from _close import assert_close, check_regenerated_rollouts, need, quick_outputs
+from _close import assert_close, check_regenerated_rollouts, need, quick_validation
 
 
 def test_validation_paths_come_from_the_training_draws_not_the_test():
@@ -104,12 +104,8 @@ def test_quick_run_is_a_slice_of_the_committed_one(tmp_path):
     """--quick: the first policy at the first two aims, into the scratch folder; its validation rows are the
     committed ones at those aims, and the committed files are untouched."""
     task = ra.TURN_POLICIES[0]
-    committed = need(ra.DATA / f"{task}-validation.parquet")
-    out = quick_outputs(tmp_path, ra.NAME, committed)
-    new = ra.read(out.data / f"{task}-validation.parquet", ra.VALIDATION_COLUMNS)
-    old = ra.read(committed, ra.VALIDATION_COLUMNS)
-    assert sorted(new.aim_m.unique()) == list(ra.AIMS_M[:2])
-    assert_close(new, old[old.aim_m.isin(ra.AIMS_M[:2])])
+    new, old, out = quick_validation(tmp_path, ra.NAME, ra.DATA, task)
+    assert_close(new, old)
     quick = ra.read(out.data / f"{task}-test.parquet", ra.TEST_COLUMNS)
     assert list(quick.trajectory) == ["0", "0"] and list(quick.aim_m) == list(ra.AIMS_M[:2])
     assert quick.chosen.sum() == 1 and quick[quick.chosen].aim_m.item() == ra.choose_aim(new)

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from locolab import exp_rl_aim as ra, exp_rl_ensemble as re_, exp_rl_lag, snake_tracking as st
-from _close import assert_close, check_regenerated_rollouts, need, quick_outputs
+from _close import assert_close, check_regenerated_rollouts, need, quick_validation
 
 
 def test_members_are_the_seeds_whose_training_reward_says_they_learned():
@@ -77,12 +77,8 @@ def test_table_is_the_committed_choices_beside_the_members():
 def test_quick_run_is_a_slice_of_the_committed_one(tmp_path):
     """--quick: the first ensemble facing +x at the first two aims, one test trajectory, into the scratch folder."""
     task = re_.tasks(True)[0]["id"]
-    committed = need(re_.DATA / f"{task}-validation.parquet")
-    out = quick_outputs(tmp_path, re_.NAME, committed)
-    new = ra.read(out.data / f"{task}-validation.parquet", ra.VALIDATION_COLUMNS)
-    old = ra.read(committed, ra.VALIDATION_COLUMNS)
-    assert sorted(new.aim_m.unique()) == list(ra.AIMS_M[:2])
-    assert_close(new, old[old.aim_m.isin(ra.AIMS_M[:2])].reset_index(drop=True))
+    new, old, out = quick_validation(tmp_path, re_.NAME, re_.DATA, task)
+    assert_close(new, old)
     quick = ra.read(out.data / f"{task}-test.parquet", ra.TEST_COLUMNS)
     assert list(quick.trajectory) == ["0", "0"] and quick.chosen.sum() == 1
 

@@ -40,13 +40,25 @@ def test_rows_are_the_tables_numbers():
     assert f"at most {chosen} of 4; at the test's own best aim: {best} of 4" in aim_row
     pick = exp_rl_aim.choose_policy()
     n_pick = test.set_index(["controller", "aim_m"]).loc[(pick.controller, pick.aim_m), "below_paper"].sum()
-    assert _row(t, "... the one policy and aim")["ours"].startswith(
+    assert _row(t, "... the one policy and aim that")["ours"].startswith(
         f"facing +x: {pick.controller} at {pick.aim_m * 100:.0f} cm, {n_pick} of 4")
     from locolab import exp_rl_ensemble
     ens = exp_rl_ensemble.ensemble_table()
     assert _row(t, "... the mean action")["ours"].count(" of 4") == len(ens)
     assert f"ensp ({len(exp_rl_ensemble.members('ensp'))} seeds) x: {ens.test_below_paper.iloc[2]} of 4" in \
         _row(t, "... the mean action")["ours"]
+    from locolab import exp_rl_unseen
+    un = exp_rl_unseen.unseen_table().set_index("start")
+    assert _row(t, "... the one policy and aim chosen on validation paths at angles")["ours"] == (
+        f"facing +x: {un.loc['x', 'chosen']} at {un.loc['x', 'chosen_aim_m'] * 100:.0f} cm, "
+        f"{un.loc['x', 'test_below_paper']} of 4; along the path: {un.loc['path', 'chosen']} at "
+        f"{un.loc['path', 'chosen_aim_m'] * 100:.0f} cm, {un.loc['path', 'test_below_paper']} of 4")
+    from locolab import exp_rl_mirror
+    mi = exp_rl_mirror.mirror_table().set_index("start")
+    mrow = _row(t, "... each policy mirrored")["ours"]
+    assert mrow.startswith(f"facing +x: {mi.loc['x', 'policies_all_four']} of 52 policies on all 4; ")
+    assert mrow.endswith(f"the pair chosen among all, {mi.loc['path', 'chosen']} at "
+                         f"{mi.loc['path', 'chosen_aim_m'] * 100:.0f} cm, {mi.loc['path', 'chosen_test_below_paper']} of 4")
     e = exp_elm.elm_table().set_index("experiment")
     trot = e.loc[["trot"]].iloc[0]
     assert _row(t, "trot")["ours"].startswith(f"{trot['stable_seeds']}/{trot['seeds']}")

@@ -170,16 +170,25 @@ registry.experiment(Experiment(
     config=CONFIG, notebook="05-rl-tracking"))
 
 
-def _load(kind: str, columns: list, root: Path | None, experiment: str = NAME) -> pd.DataFrame:
+def load_runs(experiment: str, task_list: list[dict], kind: str, root: Path | None = None) -> pd.DataFrame:
+    """The `kind` files ("validation" or "test": data/<experiment>/<task id>-<kind>.parquet, this module's
+    columns) of an experiment's tasks, in their order; with a column start where the tasks have one. A missing
+    file is named with the command that writes it."""
     from .errors import DataMissing
     d = (paths.REPO if root is None else Path(root)) / "data" / experiment
+    columns = VALIDATION_COLUMNS if kind == "validation" else TEST_COLUMNS
     frames = []
-    for c in TURN_POLICIES:
-        p = d / f"{c}-{kind}.parquet"
+    for t in task_list:
+        p = d / f"{t['id']}-{kind}.parquet"
         if not p.exists():
-            raise DataMissing(f"{p}: missing; run `python -m locolab regenerate {experiment} --only {c}`")
-        frames.append(read(p, columns))
+            raise DataMissing(f"{p}: missing; run `python -m locolab regenerate {experiment} --only {t['id']}`")
+        df = read(p, columns)
+        frames.append(df.assign(start=t["start"]) if "start" in t else df)
     return pd.concat(frames, ignore_index=True)
+
+
+def _load(kind: str, root: Path | None, experiment: str = NAME) -> pd.DataFrame:
+    return load_runs(experiment, tasks(False), kind, root)
 
 
 def read(path: Path, columns: list) -> pd.DataFrame:
@@ -192,12 +201,12 @@ def read(path: Path, columns: list) -> pd.DataFrame:
 def load_validation(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
     """Every validation rollout, TURN_POLICIES order; experiment: rl-aim, or rl-start (its robot facing along
     the first piece)."""
-    return _load("validation", VALIDATION_COLUMNS, root, experiment)
+    return _load("validation", root, experiment)
 
 
 def load_test(root: Path | None = None, chosen_only: bool = True, experiment: str = NAME) -> pd.DataFrame:
     """Every test rollout at its policy's chosen aim (chosen_only=False: at every aim), TURN_POLICIES order."""
-    df = _load("test", TEST_COLUMNS, root, experiment)
+    df = _load("test", root, experiment)
     return df[df["chosen"]].reset_index(drop=True) if chosen_only else df
 
 

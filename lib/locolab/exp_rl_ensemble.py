@@ -105,16 +105,7 @@ registry.experiment(Experiment(
 
 def load(kind: str = "test", root: Path | None = None) -> pd.DataFrame:
     """Every ensemble's rollouts of `kind` ("validation" or "test", every aim), with a column start."""
-    from .errors import DataMissing
-    d = (paths.REPO if root is None else Path(root)) / "data" / NAME
-    cols = exp_rl_aim.VALIDATION_COLUMNS if kind == "validation" else exp_rl_aim.TEST_COLUMNS
-    frames = []
-    for t in tasks(False):
-        p = d / f"{t['id']}-{kind}.parquet"
-        if not p.exists():
-            raise DataMissing(f"{p}: missing; run `python -m locolab regenerate {NAME} --only {t['id']}`")
-        frames.append(exp_rl_aim.read(p, cols).assign(start=t["start"]))
-    return pd.concat(frames, ignore_index=True)
+    return exp_rl_aim.load_runs(NAME, tasks(False), kind, root)
 
 
 @registry.table(NAME, "Beyond the RL paper: the mean action of a training's seeds that learned; test trajectories "

@@ -1,9 +1,11 @@
 """Plugin: beyond the RL tracking paper -> experiment "rl-mirror", table "rl-mirror". Notebook 05.
 
 The robot, its ground and its start are mirror-symmetric about the x axis, and so are the training paths, yet
-facing +x rl-aim's policies track paths that first turn right far worse than paths that first turn left
-(exp_rl_unseen.turn_side: on the unseen paths, 1-5 % of rollouts under both bars against 18-35 % on the early
-policies; the -22.5 deg test path is where most chosen policies miss). Two things break the symmetry. Eq. 5's
+the -22.5 deg test path is where most chosen policies miss, and facing +x the first 13 policies of rl-unseen,
+looked at while it ran, tracked its straight paths that turn right far worse than those that turn left (0-5 %
+of rollouts under both bars against 3-35 %). [Written after rl-unseen had finished, the rule below unchanged:
+over all 52 policies that gap is small (exp_rl_unseen.turn_side: 10.3 % against 11.8 %).] Two things break
+the symmetry. Eq. 5's
 wave starts at phase 0 every time, so that its first swing takes the head the same way whichever way the path
 turns; and eq. 6's pass rule ends an episode on one side only (e_x < 0 and e_y < 0). Started half a period
 later (phase pi) the wave's every command is the mirror image of the command of the mirrored parameters
@@ -112,16 +114,7 @@ registry.experiment(Experiment(
 
 def load(kind: str = "test", root: Path | None = None) -> pd.DataFrame:
     """Every rollout of `kind` ("validation" or "test", every aim), with a column start."""
-    from .errors import DataMissing
-    d = (paths.REPO if root is None else Path(root)) / "data" / NAME
-    cols = exp_rl_aim.VALIDATION_COLUMNS if kind == "validation" else exp_rl_aim.TEST_COLUMNS
-    frames = []
-    for t in tasks(False):
-        p = d / f"{t['id']}-{kind}.parquet"
-        if not p.exists():
-            raise DataMissing(f"{p}: missing; run `python -m locolab regenerate {NAME} --only {t['id']}`")
-        frames.append(exp_rl_aim.read(p, cols).assign(start=t["start"]))
-    return pd.concat(frames, ignore_index=True)
+    return exp_rl_aim.load_runs(NAME, tasks(False), kind, root)
 
 
 def pairs(start: str, root: Path | None = None) -> pd.DataFrame:

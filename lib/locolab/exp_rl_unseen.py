@@ -99,15 +99,7 @@ registry.experiment(Experiment(
 
 def load(root: Path | None = None) -> pd.DataFrame:
     """Every unseen-path rollout, with a column start; TURN_POLICIES order, x before path."""
-    from .errors import DataMissing
-    d = (paths.REPO if root is None else Path(root)) / "data" / NAME
-    frames = []
-    for t in tasks(False):
-        p = d / f"{t['id']}-validation.parquet"
-        if not p.exists():
-            raise DataMissing(f"{p}: missing; run `python -m locolab regenerate {NAME} --only {t['id']}`")
-        frames.append(exp_rl_aim.read(p, exp_rl_aim.VALIDATION_COLUMNS).assign(start=t["start"]))
-    return pd.concat(frames, ignore_index=True)
+    return exp_rl_aim.load_runs(NAME, tasks(False), "validation", root)
 
 
 def pairs(start: str, root: Path | None = None) -> pd.DataFrame:
@@ -130,8 +122,8 @@ def per_policy(start: str, root: Path | None = None) -> pd.DataFrame:
     """Per policy, one start: the aim choose_aim's rule takes on the unseen paths, its count under both bars
     there, and its test trajectories under both maxima at that aim."""
     p = pairs(start, root)
-    return (p.groupby("controller", sort=False, group_keys=False).apply(lambda g: exp_rl_aim._ranked(g).iloc[:1])
-            .reset_index(drop=True))
+    first = exp_rl_aim._ranked(p).drop_duplicates("controller").set_index("controller")   # each one's best row
+    return first.loc[p["controller"].unique()].reset_index()
 
 
 def _spearman(a, b) -> float:

@@ -63,11 +63,6 @@ def rewards_row() -> dict:
             "notebook": "05-rl-tracking"}
 
 
-def _under_both(frame: pd.DataFrame, by: list) -> pd.DataFrame:
-    """Per group of test rollouts: how many are under both of the paper's maxima (reaching the end)."""
-    return frame.groupby(by, sort=False)["below_paper"].sum().astype(int).reset_index()
-
-
 def errors_rows() -> list[dict]:
     from . import exp_rl_aim
     from .rl_analysis import under_paper
@@ -78,22 +73,23 @@ def errors_rows() -> list[dict]:
     rows = [{"paper": "RL tracking", "result": "PPO's maximum x / y errors on the 4 test paths",
              "paper_value": pv, "ours": f"PPO with the paper's settings (seed 0): under both on {under} of "
                                         f"{len(TEST_TRAJECTORIES)}", "notebook": "05-rl-tracking"}]
-    for experiment, label in (("rl-aim", "facing +x"), ("rl-start", "facing along the first piece")):
-        test = exp_rl_aim.load_test(chosen_only=False, experiment=experiment)
-        chosen = int(_under_both(test[test["chosen"]], ["controller"])["below_paper"].max())
-        best = _under_both(test, ["controller", "aim_m"]).sort_values("below_paper", ascending=False, kind="mergesort")
+    picks = []
+    for experiment, label, short in (("rl-aim", "facing +x", "facing +x"),
+                                     ("rl-start", "facing along the first piece", "along the path")):
+        pairs = exp_rl_aim.validation_against_test(experiment=experiment)   # per policy and aim: one read of each file
+        chosen = int(pairs.loc[pairs["chosen"], "test_below_paper"].max())
+        best = pairs.sort_values("test_below_paper", ascending=False, kind="mergesort")
         top = best.iloc[0]
-        n_top = int((best["below_paper"] == top["below_paper"]).sum())
+        n_top = int((best["test_below_paper"] == top["test_below_paper"]).sum())
         rows.append({"paper": "RL tracking",
-                     "result": f"... the {test['controller'].nunique()} policies of {experiment}, robot {label}",
+                     "result": f"... the {pairs['controller'].nunique()} policies of {experiment}, robot {label}",
                      "paper_value": "the same",
                      "ours": f"at the aim chosen on validation paths: at most {chosen} of 4; at the test's own best "
-                             f"aim: {int(top['below_paper'])} of 4 ("
+                             f"aim: {int(top['test_below_paper'])} of 4 ("
                              + (f"{n_top} policy and aim pairs, e.g. " if n_top > 1 else "")
                              + f"{top['controller']} at {top['aim_m'] * 100:.0f} cm)",
                      "notebook": "05-rl-tracking"})
-    picks = [(label, exp_rl_aim.choose_policy(experiment=e))
-             for e, label in (("rl-aim", "facing +x"), ("rl-start", "along the path"))]
+        picks.append((short, exp_rl_aim.choose_policy_of(pairs)))
     rows.append({"paper": "RL tracking", "result": f"... the one policy and aim that the validation paths choose "
                  f"among all {len(exp_rl_aim.TURN_POLICIES)}",
                  "paper_value": "the same",
@@ -106,6 +102,29 @@ def errors_rows() -> list[dict]:
                  "(rl-ensemble), aim chosen on the validation paths", "paper_value": "the same",
                  "ours": "; ".join(f"{r.ensemble} ({r.n_members} seeds) {r.start}: {r.test_below_paper} of 4"
                                    for r in ens.itertuples()),
+                 "notebook": "05-rl-tracking"})
+    from . import exp_rl_unseen
+    try:
+        un = exp_rl_unseen.unseen_table()
+    except DataMissing as exc:
+        ours = f"no data: {exc}"
+    else:
+        ours = "; ".join(f"{'facing +x' if r.start == 'x' else 'along the path'}: {r.chosen} at "
+                         f"{r.chosen_aim_m * 100:.0f} cm, {r.test_below_paper} of 4" for r in un.itertuples())
+    rows.append({"paper": "RL tracking", "result": "... the one policy and aim chosen on validation paths at angles "
+                 "the training never saw (rl-unseen)", "paper_value": "the same", "ours": ours,
+                 "notebook": "05-rl-tracking"})
+    from . import exp_rl_mirror
+    try:
+        mi = exp_rl_mirror.mirror_table()
+    except DataMissing as exc:
+        ours = f"no data: {exc}"
+    else:
+        ours = "; ".join(f"{'facing +x' if r.start == 'x' else 'along the path'}: {r.policies_all_four} of "
+                         f"{len(exp_rl_aim.TURN_POLICIES)} policies on all 4; the pair chosen among all, {r.chosen} "
+                         f"at {r.chosen_aim_m * 100:.0f} cm, {r.chosen_test_below_paper} of 4" for r in mi.itertuples())
+    rows.append({"paper": "RL tracking", "result": "... each policy mirrored on paths that first turn right "
+                 "(rl-mirror), aim chosen on the validation paths", "paper_value": "the same", "ours": ours,
                  "notebook": "05-rl-tracking"})
     return rows
 

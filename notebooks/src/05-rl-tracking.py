@@ -39,6 +39,9 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     runner.regenerate("rl-lag", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-aim", command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-start", command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-ensemble", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-unseen", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    runner.regenerate("rl-mirror", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -1392,6 +1395,110 @@ for exp in ("rl-aim", "rl-start"):
 #   of the ones that track will be under all four of the paper's maxima.
 
 # %% [markdown]
+# ### Choosing on angles the training never saw
+# The ten validation paths are drawn as training draws its paths, every piece at one of the seven training
+# angles; the test has two unseen angles, ±22.5°, alone and inside the combined path, and that is where the
+# chosen policies miss: of the test paths that the 15 best-ranked (policy, aim) pairs miss, 22 of 30 (facing
+# +x) and 23 of 31 (along the path) are −22.5° or the combined one. Experiment `rl-unseen`
+# (`locolab.exp_rl_unseen`) runs the same 52 policies at the same six aims on 30 new validation paths at
+# angles drawn uniformly from [−45°, 45°] (never within 2.5° of a test angle; 15 straight, 15 of two or three
+# pieces), facing +x and along the path, and applies the same rule to them; the test rollouts are `rl-aim`'s
+# and `rl-start`'s, read only after the choice. Fixed, with its question, before any of its rollouts ran;
+# but designed after seeing where the test misses fall, so a better-informed choice than `rl-aim`'s, not a
+# blind one.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_unseen as rlu
+
+print(rlu.unseen_table().round(2).to_string(index=False))
+for s in rlu.STARTS:
+    print(s, rlu.off_grid_gap(s).round(3).to_string(index=False), sep="\n")
+print(rlu.turn_side().round(3).to_string(index=False))
+
+# %% [markdown]
+# * **The answer to the question asked: facing +x, yes; facing along the path, no.** Over all 52 policies
+#   and six aims, the rule takes `ppow2trail30e6p-s0` at 1 cm facing +x: 19 of the 30 unseen paths under
+#   both bars (13 of 15 straight, 6 of 15 that turn), the most of any pair. That pair is under both of the
+#   paper's maxima on all four test paths: 0°: 0.057 / 0.029 m (paper 0.093 / 0.040), +22.5°: 0.074 / 0.046
+#   (0.099 / 0.052), −22.5°: 0.057 / 0.045 (0.076 / 0.056), combined: 0.076 / 0.041 (0.079 / 0.056). Facing
+#   along the path the rule takes `ppow2trail30e6x2-s4` at 2 cm (24 of 30), under both on two test paths
+#   (it misses −22.5° by 1 cm in x, and the combined path).
+# * **How much that says.** It is the first choice made without reading the test that lands on a pair under
+#   all four maxima. Three things weaken it. It is the third way of choosing tried on these 52 policies (per
+#   policy on the training angles, over all policies on them, now on unseen angles), and its design came after
+#   seeing where the test's misses fall. The pair it takes was already known to be one of the two of 312 under
+#   all four (found above by choosing on the test). And it holds for one of the two readings of the start.
+#   What it does show is that the unseen paths rank the pairs better than the training-angle paths do:
+#   Spearman ρ is 0.72 against 0.62 facing +x, 0.75 against 0.72 along the path, and no pair with fewer
+#   than half the unseen paths under both bars is under all four maxima.
+# * **Per policy**, each at the aim the unseen paths choose for it, one policy is under all four maxima from
+#   each start. In all, 46 and 54 of the 208 test paths are under both maxima, against 42 and 52 at the aims
+#   the training-angle paths chose (where no policy is under all four).
+# * **Unseen angles are harder for the policies that track.** Over all 312 pairs the share of rollouts under
+#   both bars hardly moves between the training angles and the unseen ones (facing +x: straight 0.085 and
+#   0.121, turns 0.122 and 0.101). The pairs that track lose much of theirs: those with at least half of the
+#   training-angle paths under both (11 facing +x, 70 along the path) go from 0.56 to 0.41 on straight paths
+#   and from 0.67 to 0.31 on paths that turn facing +x, from 0.67 to 0.57 and from 0.60 to 0.36 along the
+#   path. Ten paths at the training angles overrate them, most of all on turns.
+# * **Right and left.** Over all pairs the side of the first turn matters little: facing +x 10.3 % of the
+#   rollouts that turn right first are under both bars against 11.8 % of those that turn left; along the path
+#   22.4 % against 16.9 %. (The first 13 policies, looked at while the run went on, had shown a strong
+#   asymmetry facing +x on the straight paths, 0–5 % turning right against 3–35 % turning left; `rl-mirror`
+#   below was built on that. Over all 52 policies it is not there.)
+
+# %% [markdown]
+# ### The mirror image of a left turn
+# The robot, its ground, its start and the training paths are all mirror-symmetric about the x axis; two
+# things in the method are not. Eq. 5's wave starts at phase 0 every time, so its first swing takes the head
+# the same way whichever way the path turns; and eq. 6's pass rule ends an episode on one side of the path
+# only (e_x < 0 and e_y < 0). Started half a period later (phase π, `SnakeTrackingEnv(wave_phase_rad=)`)
+# the wave commands, joint for joint, the mirror image of what the mirrored parameters (α, β, −γ) command.
+# So a policy can drive a right turn as the mirror image of a left one: `exp_rl_mirror.mirrored` gives it
+# the mirror image of the state (e_y, e_θ, θ, ϑ, γ and the extra values that have a side negated, the
+# phase moved by π), negates its Δγ back, and starts the wave at π. Experiment `rl-mirror` runs `rl-aim`'s
+# whole procedure (its 10 validation paths, the choice, the test) for the 52 policies with that rule: the
+# mirrored policy on a path whose first turn is to the right (−22.5° among the test paths), the policy as
+# it is on every other path (0°, +22.5° and the combined path, which turns left first, are `rl-aim`'s own
+# rollouts). The rule and its question (is a policy under both maxima on all four test paths at the aim
+# chosen on the validation paths?) were fixed before any of its validation or test rollouts ran, but, like
+# `rl-unseen`, after seeing that the misses fall on −22.5°. First, that the physics is mirror-symmetric, on a
+# −30° path, simulated here: the mirrored policy on it beside the policy on +30°.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_mirror as rlm
+
+c = rlm.symmetry_check("ppow2trail30e6p-s0", [(-30.0, 1.0)], 0.01)
+print(f"steps {c['steps']} and {c['mirror_steps']}; centre of mass the mirror image to 1e-9 m: "
+      f"{max(c['max_dx_m'], c['max_dy_m']) < 1e-9}; maxima (m) {tuple(round(x, 4) for x in c['max_err'])} "
+      f"and {tuple(round(x, 4) for x in c['mirror_max_err'])}")
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rlm.mirror_table().round(2).to_string(index=False))
+print(rlm.errors().round(3).to_string(index=False))
+
+# %% [markdown]
+# * **The answer to the question asked: one policy, facing +x; not the pair chosen over all of them.** Under
+#   the mirror rule, at the aim the validation paths choose for it, `ppow2trail30e6-s2` (1 cm, facing +x) is
+#   under both maxima on all four test paths. In `rl-aim` it was 3 of 4, missing −22.5° (0.073 / 0.063 m
+#   against the paper's 0.076 / 0.056); mirrored, its −22.5° is its +22.5°, 0.061 / 0.044 m. From the path
+#   start no policy is (at most 3 of 4). Over all 52 policies the rule takes `ppow2trail30e6x2-s4` at 3 cm
+#   facing +x (1 of 4) and `ppow2trail30e6x2-s2` at 2 cm along the path (2 of 4).
+# * **The mirror trades one path for its mirror image, and that is all.** Mirroring changes only the paths
+#   that turn right first, and on −22.5° it makes a policy's result its +22.5° one, which is as often worse
+#   as better: over the 312 pairs −22.5° goes from a miss to under both maxima 24 times and the other way 24
+#   times facing +x (32 and 34 times along the path). In all, at the chosen aims, 45 of 208 test paths are
+#   under both maxima facing +x (42 without the rule) and 51 along the path (52). Every policy under both on
+#   three paths misses the combined path, which turns left first and is driven as in `rl-aim`.
+# * **Reading.** The physics is mirror-symmetric to 1e-12 m, so a policy's left–right difference is its own:
+#   something it learned from a wave that always starts the same way, not a property of the robot. Over all
+#   policies the two sides are level (`rl-unseen` above), and so mirroring the right turns helps as many
+#   policies as it harms. The one policy that it brings to all four, `ppow2trail30e6-s2`, is the one whose
+#   single miss was −22.5°.
+
+# %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
 # The paper's closing section names "environments with variable friction coefficients" as future work,
 # and its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
@@ -1938,12 +2045,23 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   the other two are under both on no test path at their trained aims. Nor do the seeds together help:
 #   the mean action of a training's learning seeds (`rl-ensemble`) falls behind the point and is under both
 #   on no test path, and choosing the seed as well as the aim on the validation paths takes a policy under
-#   both on two. The target is met only at an aim picked on the test.
+#   both on two. Chosen instead on 30 validation paths at angles the training never saw (`rl-unseen`), the
+#   policy and aim over all 52 is `ppow2trail30e6p-s0` at 1 cm, under both maxima on all four test paths
+#   facing +x: the target, met by a PPO policy and aim chosen without reading the test, but with three
+#   qualifications. That choice was the third procedure tried, designed after seeing that the misses fall
+#   on −22.5° and the combined path; the pair it takes was already known to be one of the two of 312 under all
+#   four; and along the path the same rule takes a pair under both on two. And the policy is not PPO with the
+#   paper's settings (those are under both on none of the four): it is trained on paths that turn, with
+#   charges on the errors along and across the path, aiming 3 cm behind the point, with a wave twice as
+#   fast as ours and the wave's phase in its state. Mirroring the policies on paths that turn right first (`rl-mirror`,
+#   the same physics to 1e-12 m) brings `ppow2trail30e6-s2` to all four facing +x, but trades −22.5° for
+#   +22.5°, which helps as many policies as it harms.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
 #   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
 #   procedure brings 52 of 208 test rollouts under both maxima (42 facing +x), and `ppow2trail30e6-s2` aimed
 #   1 cm behind is under both on all four paths — but the validation paths choose 2 cm for it, where it is
-#   under both on two. The target is reached only where the aim is picked on the test trajectories.
+#   under both on two. Chosen on the unseen-angle paths (`rl-unseen`), the pair from this start is under
+#   both on two, and mirrored (`rl-mirror`) no policy is under all four.
 # - **PPO collects with two environments** (2 × 1024 steps = the paper's 2048-step rollouts), stepped at
 #   the same time in two threads (mj_step releases Python's GIL, so the two physics run on two cores;
 #   the numbers are those of stepping them one after the other, which a test checks); the update
