@@ -6,7 +6,7 @@ unseen angles (+/-22.5 deg, alone and in the combined trajectory), and that is w
 miss: of the test trajectories that the 15 best-ranked (policy, aim) pairs miss, most are -22.5 deg and the
 combined one (facing +x 22 of 30, facing along the path 23 of 31), and the pairs with 9 or 10 of 10 on the
 validation paths are under both maxima on 1 to 3 of the 4. A validation set that cannot see unseen angles
-cannot choose for them. This experiment was designed after seeing that, so it is a second, better-informed
+cannot choose for them. This experiment was designed after seeing that, so it is another, better-informed
 choice, not a blind one.
 
 Fixed before any of its rollouts was run:

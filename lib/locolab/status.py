@@ -63,6 +63,21 @@ def rewards_row() -> dict:
             "notebook": "05-rl-tracking"}
 
 
+def _side(start: str) -> str:
+    return "facing +x" if start == "x" else "along the path"
+
+
+def _rl_row(result: str, table, text) -> dict:
+    """A row beside the paper's PPO maxima ("the same"): text(table()), or "no data: ..." naming what to run
+    where the table's data is missing."""
+    try:
+        ours = text(table())
+    except DataMissing as exc:
+        ours = f"no data: {exc}"
+    return {"paper": "RL tracking", "result": result, "paper_value": "the same", "ours": ours,
+            "notebook": "05-rl-tracking"}
+
+
 def errors_rows() -> list[dict]:
     from . import exp_rl_aim
     from .rl_analysis import under_paper
@@ -96,36 +111,21 @@ def errors_rows() -> list[dict]:
                  "ours": "; ".join(f"{label}: {c['controller']} at {c['aim_m'] * 100:.0f} cm, "
                                    f"{int(c['test_below_paper'])} of 4" for label, c in picks),
                  "notebook": "05-rl-tracking"})
-    from . import exp_rl_ensemble
-    ens = exp_rl_ensemble.ensemble_table()
-    rows.append({"paper": "RL tracking", "result": "... the mean action of one training's seeds that learned "
-                 "(rl-ensemble), aim chosen on the validation paths", "paper_value": "the same",
-                 "ours": "; ".join(f"{r.ensemble} ({r.n_members} seeds) {r.start}: {r.test_below_paper} of 4"
-                                   for r in ens.itertuples()),
-                 "notebook": "05-rl-tracking"})
-    from . import exp_rl_unseen
-    try:
-        un = exp_rl_unseen.unseen_table()
-    except DataMissing as exc:
-        ours = f"no data: {exc}"
-    else:
-        ours = "; ".join(f"{'facing +x' if r.start == 'x' else 'along the path'}: {r.chosen} at "
-                         f"{r.chosen_aim_m * 100:.0f} cm, {r.test_below_paper} of 4" for r in un.itertuples())
-    rows.append({"paper": "RL tracking", "result": "... the one policy and aim chosen on validation paths at angles "
-                 "the training never saw (rl-unseen)", "paper_value": "the same", "ours": ours,
-                 "notebook": "05-rl-tracking"})
-    from . import exp_rl_mirror
-    try:
-        mi = exp_rl_mirror.mirror_table()
-    except DataMissing as exc:
-        ours = f"no data: {exc}"
-    else:
-        ours = "; ".join(f"{'facing +x' if r.start == 'x' else 'along the path'}: {r.policies_all_four} of "
-                         f"{len(exp_rl_aim.TURN_POLICIES)} policies on all 4; the pair chosen among all, {r.chosen} "
-                         f"at {r.chosen_aim_m * 100:.0f} cm, {r.chosen_test_below_paper} of 4" for r in mi.itertuples())
-    rows.append({"paper": "RL tracking", "result": "... each policy mirrored on paths that first turn right "
-                 "(rl-mirror), aim chosen on the validation paths", "paper_value": "the same", "ours": ours,
-                 "notebook": "05-rl-tracking"})
+    from . import exp_rl_ensemble, exp_rl_mirror, exp_rl_unseen
+    rows.append(_rl_row("... the mean action of one training's seeds that learned (rl-ensemble), aim chosen on the "
+                        "validation paths", exp_rl_ensemble.ensemble_table,
+                        lambda t: "; ".join(f"{r.ensemble} ({r.n_members} seeds) {r.start}: {r.test_below_paper} of 4"
+                                            for r in t.itertuples())))
+    rows.append(_rl_row("... the one policy and aim chosen on validation paths at angles the training never saw "
+                        "(rl-unseen)", exp_rl_unseen.unseen_table,
+                        lambda t: "; ".join(f"{_side(r.start)}: {r.chosen} at {r.chosen_aim_m * 100:.0f} cm, "
+                                            f"{r.test_below_paper} of 4" for r in t.itertuples())))
+    rows.append(_rl_row("... each policy mirrored on paths that first turn right (rl-mirror), aim chosen on the "
+                        "validation paths", exp_rl_mirror.mirror_table,
+                        lambda t: "; ".join(f"{_side(r.start)}: {r.policies_all_four} of {len(exp_rl_aim.TURN_POLICIES)} "
+                                            f"policies on all 4; the pair chosen among all, {r.chosen} at "
+                                            f"{r.chosen_aim_m * 100:.0f} cm, {r.chosen_test_below_paper} of 4"
+                                            for r in t.itertuples())))
     return rows
 
 
