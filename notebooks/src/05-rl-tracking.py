@@ -1459,8 +1459,8 @@ print(rlu.turn_side().round(3).to_string(index=False))
 # phase moved by π), negates its Δγ back, and starts the wave at π. Experiment `rl-mirror` runs `rl-aim`'s
 # whole procedure (its 10 validation paths, the choice, the test) for the 52 policies with that rule: the
 # mirrored policy on a path whose first turn is to the right (−22.5° among the test paths), the policy as
-# it is on every other path (0°, +22.5° and the combined path, which turns left first, are `rl-aim`'s own
-# rollouts). The rule and its question (is a policy under both maxima on all four test paths at the aim
+# it is on every other path (0°, +22.5° and the combined path, which turns left first, are `rl-aim`'s and
+# `rl-start`'s own rollouts). The rule and its question (is a policy under both maxima on all four test paths at the aim
 # chosen on the validation paths?) were fixed before any of its validation or test rollouts ran, but, like
 # `rl-unseen`, after seeing that the misses fall on −22.5°. First, that the physics is mirror-symmetric, on a
 # −30° path, simulated here: the mirrored policy on it beside the policy on +30°.
