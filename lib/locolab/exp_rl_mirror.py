@@ -16,7 +16,9 @@ eq. 6's own rule, so a mirrored rollout can be ended by a pass where its mirror 
 where it would.
 
 This was designed after seeing that the test's misses fall on -22.5 deg and, on rl-unseen's paths, on right
-turns: a second, better-informed procedure, not a blind one. Its rule is fixed by the geometry, not tuned:
+turns: a second, better-informed procedure, not a blind one. And before the rule was fixed its effect was
+estimated from rl-aim's committed test rollouts (each policy's +22.5 deg result under -22.5 deg's maxima),
+which showed ppow2trail30e6-s2 reaching all four at the aim rl-aim chose: a 4 of 4 for it here was foreseen. Its rule is fixed by the geometry, not tuned:
 Fixed before any of its validation or test rollouts was run (the symmetry was checked first on a -30 deg path):
 - the controller (mirror_rule): on a path whose first piece off 0 deg turns right (exp_rl_unseen.first_turn),
   the policy mirrored with the wave started at phase pi; on every other path (left, or 0 deg throughout) the

@@ -1462,8 +1462,11 @@ print(rlu.turn_side().round(3).to_string(index=False))
 # it is on every other path (0°, +22.5° and the combined path, which turns left first, are `rl-aim`'s and
 # `rl-start`'s own rollouts). The rule and its question (is a policy under both maxima on all four test paths at the aim
 # chosen on the validation paths?) were fixed before any of its validation or test rollouts ran, but, like
-# `rl-unseen`, after seeing that the misses fall on −22.5°. First, that the physics is mirror-symmetric, on a
-# −30° path, simulated here: the mirrored policy on it beside the policy on +30°.
+# `rl-unseen`, after seeing that the misses fall on −22.5°; and before fixing them we estimated the rule's
+# effect from `rl-aim`'s committed test rollouts, putting each policy's +22.5° result under −22.5°'s maxima,
+# which showed one policy (`ppow2trail30e6-s2`) reaching all four at the aim rl-aim had chosen. So its one
+# 4-of-4 below was foreseen from the test, and is no independent evidence. First, that the physics is
+# mirror-symmetric, on a −30° path, simulated here: the mirrored policy on it beside the policy on +30°.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -1496,7 +1499,7 @@ print(rlm.errors().round(3).to_string(index=False))
 #   something it learned from a wave that always starts the same way, not a property of the robot. Over all
 #   policies the two sides are level (`rl-unseen` above), and so mirroring the right turns helps as many
 #   policies as it harms. The one policy that it brings to all four, `ppow2trail30e6-s2`, is the one whose
-#   single miss was −22.5°.
+#   single miss was −22.5° (as the estimate from the test said it would be).
 
 # %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
@@ -2054,8 +2057,9 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   paper's settings (those are under both on none of the four): it is trained on paths that turn, with
 #   charges on the errors along and across the path, aiming 3 cm behind the point, with a wave twice as
 #   fast as ours and the wave's phase in its state. Mirroring the policies on paths that turn right first (`rl-mirror`,
-#   the same physics to 1e-12 m) brings `ppow2trail30e6-s2` to all four facing +x, but trades −22.5° for
-#   +22.5°, which helps as many policies as it harms.
+#   the same physics to 1e-12 m) brings `ppow2trail30e6-s2` to all four facing +x (foreseen from the test
+#   rollouts before the rule was fixed), but trades −22.5° for +22.5°, which helps as many policies as it
+#   harms.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
 #   paper does not say how its robot started. Turned along the path instead (`rl-start`), the same
 #   procedure brings 52 of 208 test rollouts under both maxima (42 facing +x), and `ppow2trail30e6-s2` aimed
