@@ -52,6 +52,15 @@ CONFIG = {"policies": list(TURN_POLICIES), "aims_m": list(AIMS_M), "validation_s
           "straight": N_STRAIGHT, "turns": N_TURNS, "worst_cap": WORST_CAP}     # the experiment's, and rl-start's
 
 
+STARTS = {"x": NAME, "path": "rl-start"}     # start -> the experiment whose rollouts start that way (rl-start's START)
+
+
+def policy_start_tasks(quick: bool) -> list[dict]:
+    """One task per policy of TURN_POLICIES and start of STARTS, id <controller>-<start>; quick: the first."""
+    t = [{"id": f"{c}-{s}", "controller": c, "start": s} for c in TURN_POLICIES for s in STARTS]
+    return t[:1] if quick else t
+
+
 def validation_paths() -> list[list[tuple[float, float]]]:
     """The validation paths [(angle_deg, length_m), ...]: N_STRAIGHT straight, then N_TURNS that turn, drawn
     from VALIDATION_SEED as training draws its paths (never the test trajectories)."""

@@ -37,7 +37,7 @@ NAME = "rl-ensemble"
 DATA = paths.DATA / NAME
 LEARNED_ABOVE = -100.0                 # mean training reward over the last 10^5 of 10^6 steps
 ENSEMBLES = {"ensw": "ppow2trail30e6", "ensp": "ppow2trail30e6p"}     # ensemble -> the run prefix of its members
-STARTS = {"x": "rl-aim", "path": "rl-start"}                        # start -> the experiment its members ran in
+STARTS = exp_rl_aim.STARTS                                         # start -> the experiment its members ran in
 
 
 def candidates(ensemble: str) -> list[str]:
@@ -63,13 +63,12 @@ class mean_policy:
         acts = list(acts)
         if not acts:
             raise ValueError("mean_policy: no members")
-        from .rl_analysis import ROLLOUT_ATTRS
-        flags = [{k: getattr(a, k) for k in ROLLOUT_ATTRS if hasattr(a, k)} for a in acts]
+        from .rl_analysis import rollout_attrs
+        flags = [rollout_attrs(a) for a in acts]
         if any(f != flags[0] for f in flags[1:]):
             raise ValueError(f"mean_policy: the members read different states or drive different robots: {flags}")
         self.acts = acts
-        for k, v in flags[0].items():
-            setattr(self, k, v)
+        vars(self).update(flags[0])
 
     def __call__(self, obs):
         return np.mean([np.asarray(a(obs), dtype=np.float64) for a in self.acts], axis=0)

@@ -229,13 +229,11 @@ class trailing:
     snake_tracking.trail_obs, as in training; the rollout and every error keep the reference itself."""
 
     def __init__(self, act, trail_m: float):
-        from .rl_analysis import ROLLOUT_ATTRS
+        from .rl_analysis import rollout_attrs
         from .serpenoid import N_JOINTS
         from .snake_tracking import dims, trail_obs
         self.act, self.trail_m, self._trail_obs = act, float(trail_m), trail_obs
-        for k in ROLLOUT_ATTRS:
-            if hasattr(act, k):
-                setattr(self, k, getattr(act, k))
+        vars(self).update(rollout_attrs(act))
         self._act_dim = dims(getattr(self, "n_joints", N_JOINTS))[1]
 
     def __call__(self, obs):

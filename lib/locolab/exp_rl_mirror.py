@@ -42,7 +42,8 @@ import numpy as np
 import pandas as pd
 
 from . import exp_rl_aim, paths, registry
-from .exp_rl_unseen import STARTS, first_turn
+from .exp_rl_aim import STARTS
+from .exp_rl_unseen import first_turn
 from .registry import Experiment
 
 NAME = "rl-mirror"
@@ -56,12 +57,10 @@ class mirrored:
     d_gamma is negated back, and the wave starts at phase pi (wave_phase_rad) more than act's."""
 
     def __init__(self, act):
-        from .rl_analysis import ROLLOUT_ATTRS
+        from .rl_analysis import rollout_attrs
         from .serpenoid import N_JOINTS
         self.act = act
-        for k in ROLLOUT_ATTRS:
-            if hasattr(act, k):
-                setattr(self, k, getattr(act, k))
+        vars(self).update(rollout_attrs(act))
         if getattr(act, "cpg_obs", False):
             raise ValueError("mirrored: a CPG-driven policy has no eq. 5 phase to move")
         self.wave_phase_rad = math.remainder(getattr(act, "wave_phase_rad", 0.0) + math.pi, 2 * math.pi)
@@ -96,9 +95,7 @@ def mirror_spec(spec) -> list[tuple[float, float]]:
     return [(-a, l) for a, l in spec]
 
 
-def tasks(quick: bool) -> list[dict]:
-    t = [{"id": f"{c}-{s}", "controller": c, "start": s} for c in exp_rl_aim.TURN_POLICIES for s in STARTS]
-    return t[:1] if quick else t
+tasks = exp_rl_aim.policy_start_tasks
 
 
 def run(task: dict, out) -> dict:
@@ -119,11 +116,12 @@ def load(kind: str = "test", root: Path | None = None) -> pd.DataFrame:
     return exp_rl_aim.load_runs(NAME, tasks(False), kind, root)
 
 
-def pairs(start: str, root: Path | None = None) -> pd.DataFrame:
+def pairs(start: str, root: Path | None = None, rollouts: tuple | None = None) -> pd.DataFrame:
     """Per policy and aim, one start: validation rollouts under both bars and their mean worst_over_bar, the
     aim choose_aim takes (chosen), and test trajectories under both maxima (test_below_paper), under the
-    mirror rule; beside them the test count without it (rl-aim's or rl-start's, plain_test_below_paper)."""
-    v, t = load("validation", root), load("test", root)
+    mirror rule; beside them the test count without it (rl-aim's or rl-start's, plain_test_below_paper).
+    rollouts: (load("validation", root), load("test", root)), if already read."""
+    v, t = (load("validation", root), load("test", root)) if rollouts is None else rollouts
     v, t = v[v["start"] == start], t[t["start"] == start]
     g = v.groupby(["controller", "aim_m"], sort=False).agg(
         under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean")).reset_index()
@@ -144,9 +142,9 @@ def mirror_table(root: Path | None = None) -> pd.DataFrame:
     all four test trajectories, the most any is under both on and the sum (of 4 x 52), beside the same
     without the rule (rl-aim or rl-start); the (policy, aim) pair the rule takes over all policies
     (exp_rl_aim.choose_policy_of) and its test count; and the most at any aim (choosing on the test)."""
-    rows = []
+    rows, rollouts = [], (load("validation", root), load("test", root))
     for s, x in STARTS.items():
-        p = pairs(s, root)
+        p = pairs(s, root, rollouts)
         at = p[p["chosen"]]
         plain = exp_rl_aim.aim_table(root, experiment=x)["test_below_paper"]
         pick = exp_rl_aim.choose_policy_of(p)

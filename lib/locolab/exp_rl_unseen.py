@@ -42,7 +42,7 @@ ANGLE_LIMIT_DEG = 45.0                 # angles drawn from [-45, 45] deg, the tr
 EXCLUDE_DEG = 2.5                      # ... but not within this of a test angle
 TEST_ANGLES_DEG = (22.5, -22.5)
 PIECES = (2, 3)                        # pieces of a turning path
-STARTS = {"x": "rl-aim", "path": "rl-start"}     # start -> the experiment that holds the test rollouts
+STARTS = exp_rl_aim.STARTS                       # start -> the experiment that holds the test rollouts
 CONFIG = {"policies": list(exp_rl_aim.TURN_POLICIES), "aims_m": list(exp_rl_aim.AIMS_M), "seed": UNSEEN_SEED,
           "straight": N_STRAIGHT, "turns": N_TURNS, "angle_limit_deg": ANGLE_LIMIT_DEG,
           "exclude_deg": EXCLUDE_DEG, "pieces": list(PIECES), "starts": STARTS}
@@ -73,9 +73,7 @@ def unseen_paths() -> list[list[tuple[float, float]]]:
     return out
 
 
-def tasks(quick: bool) -> list[dict]:
-    t = [{"id": f"{c}-{s}", "controller": c, "start": s} for c in exp_rl_aim.TURN_POLICIES for s in STARTS]
-    return t[:1] if quick else t
+tasks = exp_rl_aim.policy_start_tasks
 
 
 def run(task: dict, out) -> dict:
@@ -102,11 +100,12 @@ def load(root: Path | None = None) -> pd.DataFrame:
     return exp_rl_aim.load_runs(NAME, tasks(False), "validation", root)
 
 
-def pairs(start: str, root: Path | None = None) -> pd.DataFrame:
+def pairs(start: str, root: Path | None = None, rollouts: pd.DataFrame | None = None) -> pd.DataFrame:
     """Per policy and aim, one start: rollouts under both bars on the unseen paths (under_bars) and their mean
     worst_over_bar, beside rl-aim's (or rl-start's) 10 validation paths (old_under_bars, old_worst_over_bar)
-    and the test trajectories under both of the paper's maxima (test_below_paper)."""
-    v = load(root)
+    and the test trajectories under both of the paper's maxima (test_below_paper). rollouts: load(root), if
+    already read."""
+    v = load(root) if rollouts is None else rollouts
     v = v[v["start"] == start]
     g = v.groupby(["controller", "aim_m"], sort=False).agg(
         under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean"),
@@ -121,8 +120,12 @@ def pairs(start: str, root: Path | None = None) -> pd.DataFrame:
 def per_policy(start: str, root: Path | None = None) -> pd.DataFrame:
     """Per policy, one start: the aim choose_aim's rule takes on the unseen paths, its count under both bars
     there, and its test trajectories under both maxima at that aim."""
-    p = pairs(start, root)
-    first = exp_rl_aim._ranked(p).drop_duplicates("controller").set_index("controller")   # each one's best row
+    return best_of_each(pairs(start, root))
+
+
+def best_of_each(p: pd.DataFrame) -> pd.DataFrame:
+    """Per policy of a pairs() frame, in its order: its row the rule ranks first."""
+    first = exp_rl_aim._ranked(p).drop_duplicates("controller").set_index("controller")
     return first.loc[p["controller"].unique()].reset_index()
 
 
@@ -140,13 +143,13 @@ def unseen_table(root: Path | None = None) -> pd.DataFrame:
     its test count; each policy at its own unseen-chosen aim: how many are under both maxima on all four test
     trajectories and the sum of their counts; and Spearman's rho over the 312 pairs between each validation
     count and the test count."""
-    rows = []
+    rows, rollouts = [], load(root)
     for s in STARTS:
-        p = pairs(s, root)
+        p = pairs(s, root, rollouts)
         new = exp_rl_aim.choose_policy_of(p)
         old = exp_rl_aim.choose_policy_of(p.drop(columns=["under_bars", "worst_over_bar"]).rename(
             columns={"old_under_bars": "under_bars", "old_worst_over_bar": "worst_over_bar"}))
-        each = per_policy(s, root)
+        each = best_of_each(p)
         rows.append({"start": s, "chosen": new["controller"], "chosen_aim_m": float(new["aim_m"]),
                      "unseen_under_bars": int(new["under_bars"]), "paths": int(new["paths"]),
                      "test_below_paper": int(new["test_below_paper"]),

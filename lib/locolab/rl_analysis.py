@@ -107,6 +107,12 @@ STATE_FLAGS = ("speed_obs", "phase_obs", "corner_obs")    # what a state holds b
 ROLLOUT_ATTRS = ("n_joints", *STATE_FLAGS, "omega", "cpg_obs", "wave_phase_rad")   # what rollout reads from a controller, if it has it
 
 
+def rollout_attrs(act) -> dict:
+    """The ROLLOUT_ATTRS that controller `act` has, by name: what a wrapper around it copies so that rollout
+    builds the state it reads and the robot it drives."""
+    return {k: getattr(act, k) for k in ROLLOUT_ATTRS if hasattr(act, k)}
+
+
 class policy_controller:
     """act(obs) -> action of a trained policy (deterministic); n_joints: the robot it drives (from its
     action size); layout: {flag: bool} for STATE_FLAGS, which values beyond the paper's its state holds

@@ -89,8 +89,8 @@ def errors_rows() -> list[dict]:
              "paper_value": pv, "ours": f"PPO with the paper's settings (seed 0): under both on {under} of "
                                         f"{len(TEST_TRAJECTORIES)}", "notebook": "05-rl-tracking"}]
     picks = []
-    for experiment, label, short in (("rl-aim", "facing +x", "facing +x"),
-                                     ("rl-start", "facing along the first piece", "along the path")):
+    for start, experiment in exp_rl_aim.STARTS.items():
+        label = "facing +x" if start == "x" else "facing along the first piece"
         pairs = exp_rl_aim.validation_against_test(experiment=experiment)   # per policy and aim: one read of each file
         chosen = int(pairs.loc[pairs["chosen"], "test_below_paper"].max())
         best = pairs.sort_values("test_below_paper", ascending=False, kind="mergesort")
@@ -104,7 +104,7 @@ def errors_rows() -> list[dict]:
                              + (f"{n_top} policy and aim pairs, e.g. " if n_top > 1 else "")
                              + f"{top['controller']} at {top['aim_m'] * 100:.0f} cm)",
                      "notebook": "05-rl-tracking"})
-        picks.append((short, exp_rl_aim.choose_policy_of(pairs)))
+        picks.append((_side(start), exp_rl_aim.choose_policy_of(pairs)))
     rows.append({"paper": "RL tracking", "result": f"... the one policy and aim that the validation paths choose "
                  f"among all {len(exp_rl_aim.TURN_POLICIES)}",
                  "paper_value": "the same",
