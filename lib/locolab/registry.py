@@ -34,6 +34,7 @@ PLUGINS = (
     "locolab.exp_rl_ensemble",
     "locolab.exp_rl_unseen",
     "locolab.exp_rl_mirror",
+    "locolab.exp_rl_confirm",
     "locolab.exp_elm",
     "locolab.exp_elm_stop",
     "locolab.exp_elm_body",

@@ -1,0 +1,165 @@
+"""Plugin: beyond the RL tracking paper -> experiment "rl-confirm", table "rl-confirm". Notebook 05.
+
+rl-unseen's rule, choosing the (policy, aim) pair on 30 validation paths at angles the training never saw, took
+ppow2trail30e6p-s0 at 1 cm facing +x, and that pair is under both of the paper's maxima on all four test
+trajectories. But that pass is qualified: the procedure was the third one tried, designed after seeing where
+the test misses fall, and the pair's 4 of 4 was already in rl-aim's committed test rollouts. This experiment
+asks the same question of policies nobody has seen: fresh seeds of the same training, judged by the same rule.
+
+Fixed and committed before any of its runs was trained:
+- the policies: FRESH_SEEDS of ppow2trail30e6p (exp_rl_lag.VARIANTS: 10^6 steps, paths that turn, eq. 6's pass
+  rule, a wave twice as fast, aiming 3 cm behind, the wave's phase in the state; the numpy update), seeds that
+  no run of that training has used; trained as rl-lag trains it (exp_rl_lag.train_hp), into models/rl-confirm;
+- the procedure: rl-unseen's whole, unchanged: each policy at every aim of exp_rl_aim.AIMS_M on
+  exp_rl_unseen.unseen_paths(), facing +x and along the first piece (exp_rl_aim.STARTS); the test trajectories
+  at every aim, as rl-aim runs them (exp_rl_friction.first_and_whole, eq. 6's rule ends a rollout);
+- the question (primary: facing +x, where rl-unseen's pass was): is the pair that the rule
+  (exp_rl_aim.choose_policy_of) takes over the fresh seeds under both maxima on all four test trajectories?
+  Beside it, per start: the same pair along the path; how many fresh seeds are under all four at their own
+  unseen-chosen aim, and the sum of their counts; and the same over the 8 committed seeds of that training
+  (rl-unseen's rollouts, for comparison: not blind).
+Whatever the answer, it is reported; no seed is added or dropped after the first result is seen.
+Tasks: one per fresh seed (training), then one per seed and start (evaluation: it reads the committed model,
+models/rl-confirm/<seed id>.zip, and is refused until that exists); data/rl-confirm/<id>-curve, -episodes, -run
+(training, as rl-lag's) and <id>-<start>-validation and -test (rl-aim's columns).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from . import exp_rl_aim, exp_rl_lag, exp_rl_unseen, logs, paths, registry
+from .registry import Experiment
+
+NAME = "rl-confirm"
+DATA = paths.DATA / NAME
+MODELS = paths.MODELS / NAME
+PREFIX = "ppow2trail30e6p"                    # the training rl-unseen's rule chose facing +x
+FRESH_SEEDS = (8, 9, 10, 11, 12, 13)          # rl-lag trained this prefix with seeds 0-7
+POLICIES = tuple(f"{PREFIX}-s{s}" for s in FRESH_SEEDS)
+COMMITTED = tuple(c for c in exp_rl_aim.TURN_POLICIES if c.split("-")[0] == PREFIX)   # rl-lag's seeds 0-7
+STARTS = exp_rl_aim.STARTS
+CONFIG = {"prefix": PREFIX, "seeds": list(FRESH_SEEDS), "aims_m": list(exp_rl_aim.AIMS_M),
+          "unseen_seed": exp_rl_unseen.UNSEEN_SEED, "starts": list(STARTS), "steps": exp_rl_lag.steps_of(PREFIX)}
+
+
+def _train_task(seed: int, steps: int) -> dict:
+    return {"id": f"{PREFIX}-s{seed}", "algo": "ppo", "seed": seed, "hp": exp_rl_lag.train_hp(PREFIX),
+            "steps": steps}
+
+
+def eval_tasks() -> list[dict]:
+    """One evaluation task per fresh seed and start, id <policy>-<start>."""
+    return [{"id": f"{c}-{s}", "controller": c, "start": s} for c in POLICIES for s in STARTS]
+
+
+def tasks(quick: bool) -> list[dict]:
+    """The trainings, then the evaluations; quick: the first evaluation (on the committed model)."""
+    if quick:
+        return eval_tasks()[:1]
+    return [_train_task(s, exp_rl_lag.steps_of(PREFIX)) for s in FRESH_SEEDS] + eval_tasks()
+
+
+def policy(name: str, models_dir: Path | None = None):
+    """act(obs) of fresh seed `name` (models/rl-confirm) as trained, without the aim it trained with."""
+    from .errors import DataMissing
+    d = MODELS if models_dir is None else Path(models_dir)
+    if not (d / f"{name}.zip").exists():
+        raise DataMissing(f"{d / (name + '.zip')}: missing; train it first: "
+                          f"`python -m locolab regenerate {NAME} --only {name}`")
+    c = exp_rl_lag.controller(name, d)
+    return c.act if isinstance(c, exp_rl_lag.trailing) else c
+
+
+def run(task: dict, out) -> dict:
+    """A training (rl-lag's), or one fresh seed and start: every unseen path and test trajectory at every aim;
+    out.quick: the first two aims, two paths and one test trajectory."""
+    if "algo" in task:
+        from . import rl_training
+        return rl_training.train_ppo_task(task, out)
+    from .exp_rl_friction import first_and_whole
+    from .snake_tracking import TEST_TRAJECTORIES
+    name, start = task["controller"], task["start"]
+    act = policy(name)
+    aims = exp_rl_aim.AIMS_M[:2] if out.quick else exp_rl_aim.AIMS_M
+    specs = exp_rl_unseen.unseen_paths()
+    val = exp_rl_aim.validate(name, act, aims, start, specs=specs[:2] if out.quick else specs)
+    aim = exp_rl_aim.choose_aim(val)
+    trajs = ["0"] if out.quick else list(TEST_TRAJECTORIES)
+    test = pd.DataFrame([{"controller": name, "aim_m": float(x), "chosen": bool(x == aim), "trajectory": t,
+                          **first_and_whole(exp_rl_aim.aimed(act, x), t, metrics=exp_rl_lag.mean_offset,
+                                            start=start)}
+                         for x in aims for t in trajs])[exp_rl_aim.TEST_COLUMNS]
+    meta = {"controller": name, "start": start, "trained_trail_m": exp_rl_lag.trail_of(name), "aims_m": list(aims),
+            "seed": exp_rl_unseen.UNSEEN_SEED, "bars_m": [exp_rl_aim.BAR_X_M, exp_rl_aim.BAR_Y_M],
+            "chosen_aim_m": aim, "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions"}
+    files = [Path(out.data) / f"{task['id']}-validation.parquet", Path(out.data) / f"{task['id']}-test.parquet"]
+    logs.write_table(val, files[0], meta)
+    logs.write_table(test, files[1], meta)
+    return {"files": files, "aim_m": aim, "below_paper": int(test["below_paper"].sum())}
+
+
+registry.experiment(Experiment(
+    NAME, "beyond the RL paper: fresh seeds of the training rl-unseen chose, trained and judged by rl-unseen's "
+    "rule fixed in advance (validation paths at unseen angles; the test after the choice)",
+    tasks, run, None, config=CONFIG, notebook="05-rl-tracking"))
+
+
+def pairs(start: str, root: Path | None = None) -> pd.DataFrame:
+    """Per fresh seed and aim, one start: its unseen-path rollouts under both bars (under_bars), their mean
+    worst_over_bar, and its test trajectories under both of the paper's maxima (test_below_paper)."""
+    tl = [t for t in eval_tasks() if t["start"] == start]
+    v = exp_rl_aim.load_runs(NAME, tl, "validation", root)
+    t = exp_rl_aim.load_runs(NAME, tl, "test", root)
+    g = v.groupby(["controller", "aim_m"], sort=False).agg(
+        under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean"),
+        paths=("path", "count")).reset_index()
+    g["under_bars"] = g["under_bars"].astype(int)
+    b = t.groupby(["controller", "aim_m"], sort=False)["below_paper"].sum().astype(int).rename(
+        "test_below_paper").reset_index()
+    return g.merge(b, on=["controller", "aim_m"], validate="one_to_one")
+
+
+def committed_pairs(start: str, root: Path | None = None) -> pd.DataFrame:
+    """rl-unseen's pairs of the committed seeds of the same training (COMMITTED), one start."""
+    p = exp_rl_unseen.pairs(start, root)
+    return p[p["controller"].isin(COMMITTED)].drop(columns=["old_under_bars", "old_worst_over_bar"]).reset_index(drop=True)
+
+
+def _summary(p: pd.DataFrame) -> dict:
+    ch, each = exp_rl_aim.choose_policy_of(p), exp_rl_unseen.best_of_each(p)
+    return {"chosen": ch["controller"], "chosen_aim_m": float(ch["aim_m"]), "unseen_under_bars": int(ch["under_bars"]),
+            "test_below_paper": int(ch["test_below_paper"]), "seeds": int(p["controller"].nunique()),
+            "seeds_all_four": int((each["test_below_paper"] == 4).sum()),
+            "seeds_sum": int(each["test_below_paper"].sum())}
+
+
+@registry.table(NAME, "Beyond the RL paper: fresh seeds of ppow2trail30e6p judged by rl-unseen's rule fixed in "
+                "advance, beside its committed seeds", experiment=NAME)
+def confirm_table(root: Path | None = None) -> pd.DataFrame:
+    """One row per start and set of seeds (fresh: this experiment's; committed: rl-lag's 8, from rl-unseen): the
+    pair the rule takes over them, its unseen paths under both bars (of 30) and test trajectories under both
+    maxima (of 4); the seeds under all four at their own unseen-chosen aim, and the sum of their counts."""
+    rows = []
+    for s in STARTS:
+        for seeds, p in (("fresh", pairs(s, root)), ("committed", committed_pairs(s, root))):
+            rows.append({"start": s, "seeds_set": seeds, **_summary(p)})
+    return pd.DataFrame(rows)
+
+
+def per_seed(root: Path | None = None) -> pd.DataFrame:
+    """Per start and fresh seed: the aim its unseen paths choose, its count there, and its test maxima (m) and
+    trajectories under both at that aim."""
+    out = []
+    for s in STARTS:
+        tl = [t for t in eval_tasks() if t["start"] == s]
+        t = exp_rl_aim.load_runs(NAME, tl, "test", root)
+        each = exp_rl_unseen.best_of_each(pairs(s, root))
+        for r in each.itertuples():
+            x = t[(t["controller"] == r.controller) & (t["aim_m"] == r.aim_m)]
+            out.append({"start": s, "controller": r.controller, "aim_m": r.aim_m, "unseen_under_bars": r.under_bars,
+                        "test_below_paper": r.test_below_paper,
+                        **{f"max_err_{k}_m_{tr}": float(v) for tr, row in zip(x["trajectory"], x.itertuples())
+                           for k, v in (("x", row.max_err_x_m), ("y", row.max_err_y_m))}})
+    return pd.DataFrame(out)
