@@ -59,6 +59,11 @@ def test_rows_are_the_tables_numbers():
     assert mrow.startswith(f"facing +x: {mi.loc['x', 'policies_all_four']} of 52 policies on all 4; ")
     assert mrow.endswith(f"the pair chosen among all, {mi.loc['path', 'chosen']} at "
                          f"{mi.loc['path', 'chosen_aim_m'] * 100:.0f} cm, {mi.loc['path', 'chosen_test_below_paper']} of 4")
+    from locolab import exp_rl_confirm
+    co = exp_rl_confirm.confirm_table().set_index(["start", "seeds_set"]).loc["x", "fresh"]
+    assert _row(t, "... fresh seeds of that policy's training")["ours"].startswith(
+        f"facing +x: {co['chosen']} at {co['chosen_aim_m'] * 100:.0f} cm, {co['test_below_paper']} of 4 "
+        f"({co['seeds_all_four']} of 6 seeds on all 4); along the path: ")
     e = exp_elm.elm_table().set_index("experiment")
     trot = e.loc[["trot"]].iloc[0]
     assert _row(t, "trot")["ours"].startswith(f"{trot['stable_seeds']}/{trot['seeds']}")

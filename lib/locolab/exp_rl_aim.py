@@ -143,17 +143,19 @@ def run(task: dict, out) -> dict:
 
 
 def run_policy(name: str, out, start: str = "x", quick_trajectory: str = "0", act=None,
-               trained_trail_m: float | None = None, stem: str | None = None, for_path=as_is) -> dict:
+               trained_trail_m: float | None = None, stem: str | None = None, for_path=as_is,
+               specs=None, validation_seed: int = VALIDATION_SEED) -> dict:
     """Policy `name`'s task: validation at every aim, the choice, the test at every aim, the robot starting
     as `start` (SnakeTrackingEnv(start=)) throughout; out.quick: the first two aims, one test trajectory.
     act: the controller (default policy(name)), trained_trail_m: the aim (m) it trained with (default
     exp_rl_lag.trail_of(name)), stem: the files' name before -validation/-test (default name); for_path(act,
-    spec): the controller run on each path, validation and test (default act itself)."""
+    spec): the controller run on each path, validation and test (default act itself); specs: the validation
+    paths (default validation_paths()), drawn from validation_seed (recorded in the files)."""
     from .exp_rl_friction import first_and_whole
     from .snake_tracking import TEST_TRAJECTORIES
     act = policy(name) if act is None else act
     aims = AIMS_M[:2] if out.quick else AIMS_M
-    val = validate(name, act, aims, start, for_path=for_path)
+    val = validate(name, act, aims, start, specs=specs, for_path=for_path)
     aim = choose_aim(val)
     trajs = [quick_trajectory] if out.quick else list(TEST_TRAJECTORIES)
     test = pd.DataFrame([{"controller": name, "aim_m": float(x), "chosen": bool(x == aim), "trajectory": t,
@@ -162,7 +164,7 @@ def run_policy(name: str, out, start: str = "x", quick_trajectory: str = "0", ac
                          for x in aims for t in trajs])[TEST_COLUMNS]
     trained = exp_rl_lag.trail_of(name) if trained_trail_m is None else float(trained_trail_m)
     meta = {"controller": name, "trained_trail_m": trained, "aims_m": list(aims),
-            "validation_seed": VALIDATION_SEED, "bars_m": [BAR_X_M, BAR_Y_M], "chosen_aim_m": aim,
+            "validation_seed": validation_seed, "bars_m": [BAR_X_M, BAR_Y_M], "chosen_aim_m": aim,
             "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions",
             **({"start": start} if start != "x" else {})}
     stem = name if stem is None else stem

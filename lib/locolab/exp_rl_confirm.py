@@ -29,7 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import exp_rl_aim, exp_rl_lag, exp_rl_unseen, logs, paths, registry
+from . import exp_rl_aim, exp_rl_lag, exp_rl_unseen, paths, registry
 from .registry import Experiment
 
 NAME = "rl-confirm"
@@ -78,26 +78,10 @@ def run(task: dict, out) -> dict:
     if "algo" in task:
         from . import rl_training
         return rl_training.train_ppo_task(task, out)
-    from .exp_rl_friction import first_and_whole
-    from .snake_tracking import TEST_TRAJECTORIES
-    name, start = task["controller"], task["start"]
-    act = policy(name)
-    aims = exp_rl_aim.AIMS_M[:2] if out.quick else exp_rl_aim.AIMS_M
     specs = exp_rl_unseen.unseen_paths()
-    val = exp_rl_aim.validate(name, act, aims, start, specs=specs[:2] if out.quick else specs)
-    aim = exp_rl_aim.choose_aim(val)
-    trajs = ["0"] if out.quick else list(TEST_TRAJECTORIES)
-    test = pd.DataFrame([{"controller": name, "aim_m": float(x), "chosen": bool(x == aim), "trajectory": t,
-                          **first_and_whole(exp_rl_aim.aimed(act, x), t, metrics=exp_rl_lag.mean_offset,
-                                            start=start)}
-                         for x in aims for t in trajs])[exp_rl_aim.TEST_COLUMNS]
-    meta = {"controller": name, "start": start, "trained_trail_m": exp_rl_lag.trail_of(name), "aims_m": list(aims),
-            "seed": exp_rl_unseen.UNSEEN_SEED, "bars_m": [exp_rl_aim.BAR_X_M, exp_rl_aim.BAR_Y_M],
-            "chosen_aim_m": aim, "rule": "eq. 6 ends a rollout (passed / lost); deterministic actions"}
-    files = [Path(out.data) / f"{task['id']}-validation.parquet", Path(out.data) / f"{task['id']}-test.parquet"]
-    logs.write_table(val, files[0], meta)
-    logs.write_table(test, files[1], meta)
-    return {"files": files, "aim_m": aim, "below_paper": int(test["below_paper"].sum())}
+    return exp_rl_aim.run_policy(task["controller"], out, task["start"], act=policy(task["controller"]),
+                                 stem=task["id"], specs=specs[:2] if out.quick else specs,
+                                 validation_seed=exp_rl_unseen.UNSEEN_SEED)
 
 
 registry.experiment(Experiment(
@@ -149,8 +133,12 @@ def confirm_table(root: Path | None = None) -> pd.DataFrame:
 
 
 def per_seed(root: Path | None = None) -> pd.DataFrame:
-    """Per start and fresh seed: the aim its unseen paths choose, its count there, and its test maxima (m) and
-    trajectories under both at that aim."""
+    """Per start and fresh seed: whether it learned (rl-ensemble's rule: mean training reward over its last 10^5
+    steps above exp_rl_ensemble.LEARNED_ABOVE), the aim its unseen paths choose, its count there, and its test
+    maxima (m) and trajectories under both at that aim."""
+    from .exp_rl_ensemble import LEARNED_ABOVE
+    d = (paths.REPO if root is None else Path(root)) / "data" / NAME
+    reward = exp_rl_lag.reward_at(POLICIES, steps=(1_000_000,), data_dir=d).set_index("controller")["reward_at_1e6"]
     out = []
     for s in STARTS:
         tl = [t for t in eval_tasks() if t["start"] == s]
@@ -158,8 +146,33 @@ def per_seed(root: Path | None = None) -> pd.DataFrame:
         each = exp_rl_unseen.best_of_each(pairs(s, root))
         for r in each.itertuples():
             x = t[(t["controller"] == r.controller) & (t["aim_m"] == r.aim_m)]
-            out.append({"start": s, "controller": r.controller, "aim_m": r.aim_m, "unseen_under_bars": r.under_bars,
+            out.append({"start": s, "controller": r.controller, "reward_at_1e6": float(reward[r.controller]),
+                        "learned": bool(reward[r.controller] > LEARNED_ABOVE), "aim_m": r.aim_m,
+                        "unseen_under_bars": r.under_bars,
                         "test_below_paper": r.test_below_paper,
                         **{f"max_err_{k}_m_{tr}": float(v) for tr, row in zip(x["trajectory"], x.itertuples())
                            for k, v in (("x", row.max_err_x_m), ("y", row.max_err_y_m))}})
     return pd.DataFrame(out)
+
+
+def plot_seeds(root: Path | None = None):
+    """Per start, each seed of the training at its own unseen-chosen aim: unseen paths under both bars (of 30)
+    against test trajectories under both maxima (of 4), the committed seeds beside the fresh ones."""
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(STARTS), figsize=(8, 3.2), sharey=True)
+    for ax, s in zip(axes, STARTS):
+        for label, p, style in (("committed (seeds 0-7)", committed_pairs(s, root), dict(marker="o", color="0.5")),
+                                ("fresh (seeds 8-13)", pairs(s, root), dict(marker="s", color="tab:red"))):
+            b = exp_rl_unseen.best_of_each(p)
+            ax.plot(b["under_bars"], b["test_below_paper"], ls="none", mfc="none", ms=8, label=label, **style)
+            for r in b.itertuples():
+                ax.annotate(r.controller.split("-")[1], (r.under_bars, r.test_below_paper), fontsize=6,
+                            xytext=(3, 3), textcoords="offset points")
+        ax.set_title(f"start: {'facing +x' if s == 'x' else 'along the path'}", fontsize=9)
+        ax.set_xlabel("unseen paths under both bars (of 30)")
+        ax.set_yticks(range(5))
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("test paths under both maxima")
+    axes[0].legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    return fig

@@ -330,13 +330,14 @@ def plot_training(data_dir: Path = DATA):
     return ra.plot_training_beside(TRAINED, data_dir, "e_x charged", REFERENCE, "eq. 6")
 
 
-def reward_at(runs, steps=(1_000_000, 2_000_000), window: int = 100_000) -> pd.DataFrame:
-    """Per run trained here: its training steps and the mean of its logged mean episodic training reward over
-    the `window` steps up to each of `steps` (NaN where the run stopped before), from its committed curve."""
+def reward_at(runs, steps=(1_000_000, 2_000_000), window: int = 100_000, data_dir: Path = DATA) -> pd.DataFrame:
+    """Per run trained here (or in data_dir, by a VARIANTS prefix): its training steps and the mean of its
+    logged mean episodic training reward over the `window` steps up to each of `steps` (NaN where the run
+    stopped before), from its committed curve."""
     import numpy as np
     rows = []
     for run in runs:
-        c = logs.read_table(DATA / f"{run}-curve.parquet")
+        c = logs.read_table(Path(data_dir) / f"{run}-curve.parquet")
         row = {"controller": run, "train_steps": steps_of(run)}
         for s in steps:
             sel = c[(c["step"] > s - window) & (c["step"] <= s)]

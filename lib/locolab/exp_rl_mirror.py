@@ -116,11 +116,13 @@ def load(kind: str = "test", root: Path | None = None) -> pd.DataFrame:
     return exp_rl_aim.load_runs(NAME, tasks(False), kind, root)
 
 
-def pairs(start: str, root: Path | None = None, rollouts: tuple | None = None) -> pd.DataFrame:
+def pairs(start: str, root: Path | None = None, rollouts: tuple | None = None,
+          plain: pd.DataFrame | None = None) -> pd.DataFrame:
     """Per policy and aim, one start: validation rollouts under both bars and their mean worst_over_bar, the
     aim choose_aim takes (chosen), and test trajectories under both maxima (test_below_paper), under the
     mirror rule; beside them the test count without it (rl-aim's or rl-start's, plain_test_below_paper).
-    rollouts: (load("validation", root), load("test", root)), if already read."""
+    rollouts: (load("validation", root), load("test", root)), plain: that start's
+    exp_rl_aim.validation_against_test, if already read."""
     v, t = (load("validation", root), load("test", root)) if rollouts is None else rollouts
     v, t = v[v["start"] == start], t[t["start"] == start]
     g = v.groupby(["controller", "aim_m"], sort=False).agg(
@@ -129,8 +131,9 @@ def pairs(start: str, root: Path | None = None, rollouts: tuple | None = None) -
     chosen = t[t["chosen"]].groupby("controller", sort=False)["aim_m"].first()
     g["chosen"] = g["aim_m"] == g["controller"].map(chosen)
     tb = t.groupby(["controller", "aim_m"], sort=False)["below_paper"].sum().astype(int).rename("test_below_paper")
-    plain = exp_rl_aim.load_test(root, chosen_only=False, experiment=STARTS[start]).groupby(
-        ["controller", "aim_m"], sort=False)["below_paper"].sum().astype(int).rename("plain_test_below_paper")
+    if plain is None:
+        plain = exp_rl_aim.validation_against_test(root, experiment=STARTS[start])
+    plain = plain.set_index(["controller", "aim_m"])["test_below_paper"].rename("plain_test_below_paper")
     return g.join(tb, on=["controller", "aim_m"]).join(plain, on=["controller", "aim_m"])
 
 
@@ -144,9 +147,10 @@ def mirror_table(root: Path | None = None) -> pd.DataFrame:
     (exp_rl_aim.choose_policy_of) and its test count; and the most at any aim (choosing on the test)."""
     rows, rollouts = [], (load("validation", root), load("test", root))
     for s, x in STARTS.items():
-        p = pairs(s, root, rollouts)
+        vt = exp_rl_aim.validation_against_test(root, experiment=x)       # without the rule: rl-aim's or rl-start's
+        p = pairs(s, root, rollouts, vt)
         at = p[p["chosen"]]
-        plain = exp_rl_aim.aim_table(root, experiment=x)["test_below_paper"]
+        plain = vt.loc[vt["chosen"], "test_below_paper"]
         pick = exp_rl_aim.choose_policy_of(p)
         rows.append({"start": s, "policies_all_four": int((at["test_below_paper"] == 4).sum()),
                      "policies_best": int(at["test_below_paper"].max()), "policies_sum": int(at["test_below_paper"].sum()),

@@ -111,7 +111,7 @@ def errors_rows() -> list[dict]:
                  "ours": "; ".join(f"{label}: {c['controller']} at {c['aim_m'] * 100:.0f} cm, "
                                    f"{int(c['test_below_paper'])} of 4" for label, c in picks),
                  "notebook": "05-rl-tracking"})
-    from . import exp_rl_ensemble, exp_rl_mirror, exp_rl_unseen
+    from . import exp_rl_confirm, exp_rl_ensemble, exp_rl_mirror, exp_rl_unseen
     rows.append(_rl_row("... the mean action of one training's seeds that learned (rl-ensemble), aim chosen on the "
                         "validation paths", exp_rl_ensemble.ensemble_table,
                         lambda t: "; ".join(f"{r.ensemble} ({r.n_members} seeds) {r.start}: {r.test_below_paper} of 4"
@@ -126,6 +126,11 @@ def errors_rows() -> list[dict]:
                                             f"policies on all 4; the pair chosen among all, {r.chosen} at "
                                             f"{r.chosen_aim_m * 100:.0f} cm, {r.chosen_test_below_paper} of 4"
                                             for r in t.itertuples())))
+    rows.append(_rl_row("... fresh seeds of that policy's training, judged by rl-unseen's rule fixed before they "
+                        "were trained (rl-confirm)", exp_rl_confirm.confirm_table,
+                        lambda t: "; ".join(f"{_side(r.start)}: {r.chosen} at {r.chosen_aim_m * 100:.0f} cm, "
+                                            f"{r.test_below_paper} of 4 ({r.seeds_all_four} of {r.seeds} seeds on "
+                                            f"all 4)" for r in t[t.seeds_set == "fresh"].itertuples())))
     return rows
 
 

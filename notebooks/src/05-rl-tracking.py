@@ -42,6 +42,9 @@ if REGENERATE:  # hours of CPU: trains PPO x3, SAC, TD3, DDPG (resuming from che
     runner.regenerate("rl-ensemble", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-unseen", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-mirror", workers=2, command="notebook 05-rl-tracking REGENERATE=True")
+    from locolab import exp_rl_confirm
+    for ids in (exp_rl_confirm.POLICIES, [t["id"] for t in exp_rl_confirm.eval_tasks()]):   # train, then judge
+        runner.regenerate("rl-confirm", workers=2, only=list(ids), command="notebook 05-rl-tracking REGENERATE=True")
     runner.regenerate("rl-joints", command="notebook 05-rl-tracking REGENERATE=True")
 
 # %% [markdown]
@@ -1502,6 +1505,43 @@ print(rlm.errors().round(3).to_string(index=False))
 #   single miss was −22.5° (as the estimate from the test said it would be).
 
 # %% [markdown]
+# ### A blind test of that choice: fresh seeds
+# `rl-unseen`'s pass facing +x is qualified above because nothing in it was blind: the procedure came after
+# the test's misses were seen, and the pair it took was known to pass. Experiment `rl-confirm`
+# (`locolab.exp_rl_confirm`) asks the same question of policies nobody had seen: six fresh seeds (8–13) of
+# the training the rule chose (`ppow2trail30e6p`; `rl-lag` trained seeds 0–7), trained exactly as `rl-lag`
+# trains it, then `rl-unseen`'s procedure unchanged — each seed at the six aims on the same 30 unseen-angle
+# paths, facing +x and along the path, and the four test trajectories at every aim, read only through the
+# rule's choice. The seeds, the procedure and the question (is the pair the rule takes over the fresh seeds
+# under both maxima on all four test paths facing +x?) were committed before any seed was trained. Below:
+# the pair chosen over the fresh seeds and, for comparison (not blind), over the eight committed ones; then
+# each fresh seed at its own unseen-chosen aim.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+from locolab import exp_rl_confirm as rlc
+
+print(rlc.confirm_table().round(2).to_string(index=False))
+print(rlc.per_seed().round(3).to_string(index=False))
+
+# %%
+figures.save(rlc.plot_seeds(), "rl-confirm-seeds");
+
+# %% [markdown]
+# * **The answer to the question asked: no.** Facing +x the rule takes `ppow2trail30e6p-s11` at 3 cm over
+#   the fresh seeds, with 11 of the 30 unseen paths under both bars (the committed `-s0` had 19), and it is
+#   under both of the paper's maxima on one test path of four. No fresh seed is under all four at the aim its
+#   unseen paths choose: together they are under both on 3 of 24 test paths facing +x and 3 of 24 along the
+#   path (the pair chosen along the path, `-s11` at 4 cm, on two). One fresh seed of six does not learn
+#   (`-s9`, mean training reward −164 over its last 10⁵ steps), as two of the eight committed seeds did not.
+# * **What this says about `rl-unseen`'s pass.** Of the 14 seeds of this training, one (`-s0`) is under all
+#   four maxima at its unseen-chosen aim facing +x, and it is also the one with by far the most unseen
+#   paths under both bars (19; the next, committed `-s5`, 14; fresh, at most 11). The rule did what it is
+#   for, taking the best seed it was shown; the pass rests on that one seed of the training, not on the
+#   training or the procedure. A fresh draw of six seeds through the same training and the same rule does
+#   not reach the target.
+
+# %% [markdown]
 # ## Beyond the paper: grounds the policies never saw
 # The paper's closing section names "environments with variable friction coefficients" as future work,
 # and its introduction argues that LOS guidance is "insufficient for snake-like robots moving in complex
@@ -2053,7 +2093,10 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   facing +x: the target, met by a PPO policy and aim chosen without reading the test, but with three
 #   qualifications. That choice was the third procedure tried, designed after seeing that the misses fall
 #   on −22.5° and the combined path; the pair it takes was already known to be one of the two of 312 under all
-#   four; and along the path the same rule takes a pair under both on two. And the policy is not PPO with the
+#   four; and along the path the same rule takes a pair under both on two. A blind test does not confirm
+#   it: six fresh seeds of the same training, trained and judged by the same rule fixed before they were
+#   trained (`rl-confirm`), give a chosen pair under both on one of four, and no fresh seed is under all
+#   four; of the 14 seeds of that training, only `-s0` is. And the policy is not PPO with the
 #   paper's settings (those are under both on none of the four): it is trained on paths that turn, with
 #   charges on the errors along and across the path, aiming 3 cm behind the point, with a wave twice as
 #   fast as ours and the wave's phase in its state. Mirroring the policies on paths that turn right first (`rl-mirror`,
