@@ -19,6 +19,9 @@ Fixed and committed before any of its runs was trained:
   unseen-chosen aim, and the sum of their counts; and the same over the 8 committed seeds of that training
   (rl-unseen's rollouts, for comparison: not blind).
 Whatever the answer, it is reported; no seed is added or dropped after the first result is seen.
+[Written after it ran, the rule unchanged: no. Facing +x the rule takes ppow2trail30e6p-s11 at 3 cm, under both
+maxima on 1 of 4; no fresh seed is under all four at its own aim (per_seed, plot_seeds: added afterwards, to
+describe). Of the 14 seeds of the training only -s0 is, so rl-unseen's pass rests on that one seed.]
 Tasks: one per fresh seed (training), then one per seed and start (evaluation: it reads the committed model,
 models/rl-confirm/<seed id>.zip, and is refused until that exists); data/rl-confirm/<id>-curve, -episodes, -run
 (training, as rl-lag's) and <id>-<start>-validation and -test (rl-aim's columns).
