@@ -125,6 +125,22 @@ def _ranked(g: pd.DataFrame) -> pd.DataFrame:
     return g.sort_values(["under_bars", "worst_over_bar", "aim_m"], ascending=[False, True, True], kind="mergesort")
 
 
+def pair_counts(val: pd.DataFrame) -> pd.DataFrame:
+    """Per (policy, aim) of a validation frame, in its order: the rollouts under both bars (under_bars), their
+    mean worst_over_bar, and the paths."""
+    g = val.groupby(["controller", "aim_m"], sort=False).agg(
+        under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean"),
+        paths=("path", "count")).reset_index()
+    g["under_bars"] = g["under_bars"].astype(int)
+    return g
+
+
+def test_counts(test: pd.DataFrame) -> pd.Series:
+    """Per (policy, aim) of a test frame, in its order: the trajectories under both of the paper's maxima
+    (test_below_paper), indexed by controller and aim_m."""
+    return test.groupby(["controller", "aim_m"], sort=False)["below_paper"].sum().astype(int).rename("test_below_paper")
+
+
 def choose_aim(val: pd.DataFrame) -> float:
     """The aim (m) of a validation frame with the most rollouts under both bars, then the smallest mean
     worst_over_bar, then the smallest aim (_ranked)."""
@@ -267,8 +283,7 @@ def aim_table(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
 def validation_against_test(root: Path | None = None, experiment: str = NAME) -> pd.DataFrame:
     """Per policy and aim (by_aim's rows): its validation rollouts under both bars beside its test trajectories
     under both of the paper's maxima (column test_below_paper; choosing on it would be tuning on the test)."""
-    t = load_test(root, chosen_only=False, experiment=experiment).groupby(["controller", "aim_m"], sort=False)[
-        "below_paper"].sum().astype(int).rename("test_below_paper").reset_index()
+    t = test_counts(load_test(root, chosen_only=False, experiment=experiment)).reset_index()
     return by_aim(root, experiment).merge(t, on=["controller", "aim_m"], validate="one_to_one")
 
 

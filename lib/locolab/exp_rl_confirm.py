@@ -93,24 +93,25 @@ registry.experiment(Experiment(
     tasks, run, None, config=CONFIG, notebook="05-rl-tracking"))
 
 
-def pairs(start: str, root: Path | None = None) -> pd.DataFrame:
-    """Per fresh seed and aim, one start: its unseen-path rollouts under both bars (under_bars), their mean
-    worst_over_bar, and its test trajectories under both of the paper's maxima (test_below_paper)."""
+def _rollouts(start: str, root: Path | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The fresh seeds' (validation, test) rollouts from one start."""
     tl = [t for t in eval_tasks() if t["start"] == start]
-    v = exp_rl_aim.load_runs(NAME, tl, "validation", root)
-    t = exp_rl_aim.load_runs(NAME, tl, "test", root)
-    g = v.groupby(["controller", "aim_m"], sort=False).agg(
-        under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean"),
-        paths=("path", "count")).reset_index()
-    g["under_bars"] = g["under_bars"].astype(int)
-    b = t.groupby(["controller", "aim_m"], sort=False)["below_paper"].sum().astype(int).rename(
-        "test_below_paper").reset_index()
-    return g.merge(b, on=["controller", "aim_m"], validate="one_to_one")
+    return exp_rl_aim.load_runs(NAME, tl, "validation", root), exp_rl_aim.load_runs(NAME, tl, "test", root)
 
 
-def committed_pairs(start: str, root: Path | None = None) -> pd.DataFrame:
-    """rl-unseen's pairs of the committed seeds of the same training (COMMITTED), one start."""
-    p = exp_rl_unseen.pairs(start, root)
+def pairs(start: str, root: Path | None = None, rollouts: tuple | None = None) -> pd.DataFrame:
+    """Per fresh seed and aim, one start: its unseen-path rollouts under both bars (under_bars), their mean
+    worst_over_bar, and its test trajectories under both of the paper's maxima (test_below_paper). rollouts:
+    _rollouts(start, root), if already read."""
+    v, t = _rollouts(start, root) if rollouts is None else rollouts
+    return exp_rl_aim.pair_counts(v).merge(exp_rl_aim.test_counts(t).reset_index(), on=["controller", "aim_m"],
+                                           validate="one_to_one")
+
+
+def committed_pairs(start: str, root: Path | None = None, rollouts: pd.DataFrame | None = None) -> pd.DataFrame:
+    """rl-unseen's pairs of the committed seeds of the same training (COMMITTED), one start. rollouts:
+    exp_rl_unseen.load(root), if already read."""
+    p = exp_rl_unseen.pairs(start, root, rollouts)
     return p[p["controller"].isin(COMMITTED)].drop(columns=["old_under_bars", "old_worst_over_bar"]).reset_index(drop=True)
 
 
@@ -128,9 +129,9 @@ def confirm_table(root: Path | None = None) -> pd.DataFrame:
     """One row per start and set of seeds (fresh: this experiment's; committed: rl-lag's 8, from rl-unseen): the
     pair the rule takes over them, its unseen paths under both bars (of 30) and test trajectories under both
     maxima (of 4); the seeds under all four at their own unseen-chosen aim, and the sum of their counts."""
-    rows = []
+    rows, unseen = [], exp_rl_unseen.load(root)
     for s in STARTS:
-        for seeds, p in (("fresh", pairs(s, root)), ("committed", committed_pairs(s, root))):
+        for seeds, p in (("fresh", pairs(s, root)), ("committed", committed_pairs(s, root, unseen))):
             rows.append({"start": s, "seeds_set": seeds, **_summary(p)})
     return pd.DataFrame(rows)
 
@@ -144,9 +145,8 @@ def per_seed(root: Path | None = None) -> pd.DataFrame:
     reward = exp_rl_lag.reward_at(POLICIES, steps=(1_000_000,), data_dir=d).set_index("controller")["reward_at_1e6"]
     out = []
     for s in STARTS:
-        tl = [t for t in eval_tasks() if t["start"] == s]
-        t = exp_rl_aim.load_runs(NAME, tl, "test", root)
-        each = exp_rl_unseen.best_of_each(pairs(s, root))
+        v, t = _rollouts(s, root)
+        each = exp_rl_unseen.best_of_each(pairs(s, root, (v, t)))
         for r in each.itertuples():
             x = t[(t["controller"] == r.controller) & (t["aim_m"] == r.aim_m)]
             out.append({"start": s, "controller": r.controller, "reward_at_1e6": float(reward[r.controller]),
@@ -163,8 +163,9 @@ def plot_seeds(root: Path | None = None):
     against test trajectories under both maxima (of 4), the committed seeds beside the fresh ones."""
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, len(STARTS), figsize=(8, 3.2), sharey=True)
+    unseen = exp_rl_unseen.load(root)
     for ax, s in zip(axes, STARTS):
-        for label, p, style in (("committed (seeds 0-7)", committed_pairs(s, root), dict(marker="o", color="0.5")),
+        for label, p, style in (("committed (seeds 0-7)", committed_pairs(s, root, unseen), dict(marker="o", color="0.5")),
                                 ("fresh (seeds 8-13)", pairs(s, root), dict(marker="s", color="tab:red"))):
             b = exp_rl_unseen.best_of_each(p)
             ax.plot(b["under_bars"], b["test_below_paper"], ls="none", mfc="none", ms=8, label=label, **style)

@@ -125,12 +125,10 @@ def pairs(start: str, root: Path | None = None, rollouts: tuple | None = None,
     exp_rl_aim.validation_against_test, if already read."""
     v, t = (load("validation", root), load("test", root)) if rollouts is None else rollouts
     v, t = v[v["start"] == start], t[t["start"] == start]
-    g = v.groupby(["controller", "aim_m"], sort=False).agg(
-        under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean")).reset_index()
-    g["under_bars"] = g["under_bars"].astype(int)
+    g = exp_rl_aim.pair_counts(v).drop(columns="paths")
     chosen = t[t["chosen"]].groupby("controller", sort=False)["aim_m"].first()
     g["chosen"] = g["aim_m"] == g["controller"].map(chosen)
-    tb = t.groupby(["controller", "aim_m"], sort=False)["below_paper"].sum().astype(int).rename("test_below_paper")
+    tb = exp_rl_aim.test_counts(t)
     if plain is None:
         plain = exp_rl_aim.validation_against_test(root, experiment=STARTS[start])
     plain = plain.set_index(["controller", "aim_m"])["test_below_paper"].rename("plain_test_below_paper")

@@ -107,10 +107,7 @@ def pairs(start: str, root: Path | None = None, rollouts: pd.DataFrame | None = 
     already read."""
     v = load(root) if rollouts is None else rollouts
     v = v[v["start"] == start]
-    g = v.groupby(["controller", "aim_m"], sort=False).agg(
-        under_bars=("under_bars", "sum"), worst_over_bar=("worst_over_bar", "mean"),
-        paths=("path", "count")).reset_index()
-    g["under_bars"] = g["under_bars"].astype(int)
+    g = exp_rl_aim.pair_counts(v)
     old = exp_rl_aim.validation_against_test(root, experiment=STARTS[start])[
         ["controller", "aim_m", "under_bars", "worst_over_bar", "test_below_paper"]].rename(
         columns={"under_bars": "old_under_bars", "worst_over_bar": "old_worst_over_bar"})
