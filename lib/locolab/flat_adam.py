@@ -1,0 +1,122 @@
+"""torch's Adam (its single-tensor update, the one it takes on CPU) done on one flat float32 copy of all
+parameters instead of one tensor at a time: PPO's policy has 13 small tensors, and torch's per-tensor loop
+costs about 0.44 ms per minibatch on this machine, a quarter of SB3's PPO update; over the flat copy it is
+a few operations. Every element goes through the same float32 operations with the same Python-float
+constants (lerp, mul + addcmul, sqrt / c + eps, addcdiv), so the parameters and moments are bit-identical
+to torch's (tests/test_flat_adam.py; the committed-run slice tests of test_rl_training.py train through
+it). state_dict() and load_state_dict() keep torch Adam's format, so a saved model or checkpoint is the
+same file, and a plain Adam loads it.
+"""
+from __future__ import annotations
+
+import torch
+
+
+class FlatAdam(torch.optim.Adam):
+    """Adam whose step() works on flat copies when it can (one group of float32 CPU parameters, all with a
+    gradient; no weight decay, amsgrad, maximize, capturable, differentiable or fused); otherwise torch's."""
+
+    def __init__(self, params, **kwargs):
+        super().__init__(params, **kwargs)
+        self._flat = None       # flat buffers over the parameters in group order, and views of them
+
+    def _can_flatten(self) -> bool:
+        """The group's settings allow the flat update (checked every step: they are plain dict entries)."""
+        if len(self.param_groups) != 1:
+            return False
+        g = self.param_groups[0]
+        return not (g["weight_decay"] or g["amsgrad"] or g["maximize"] or g["capturable"] or g["differentiable"]
+                    or g["fused"] or torch.is_tensor(g["lr"]) or torch.is_tensor(g["betas"][0])
+                    or torch.is_tensor(g["betas"][1]))
+
+    def _build_flat(self) -> bool:
+        """Moments (and step counts) as views of flat tensors, taking over any state already there (from a
+        load). False, and nothing changed, where the parameters' step counts differ."""
+        params = self.param_groups[0]["params"]
+        if not all(p.dtype == torch.float32 and p.device.type == "cpu" and not p.is_sparse for p in params):
+            return False
+        states = [self.state[p] for p in params]
+        if any(s and set(s) != {"step", "exp_avg", "exp_avg_sq"} for s in states):
+            return False
+        counts = {float(s["step"]) for s in states if s} | ({0.0} if not all(states) else set())
+        if len(counts) != 1:
+            return False
+        n = sum(p.numel() for p in params)
+        m, v = torch.zeros(n), torch.zeros(n)
+        steps = torch.full((len(params),), counts.pop(), dtype=torch.float32)
+        off = 0
+        for i, (p, s) in enumerate(zip(params, states)):
+            k = p.numel()
+            if s:
+                m[off:off + k] = s["exp_avg"].reshape(-1)
+                v[off:off + k] = s["exp_avg_sq"].reshape(-1)
+            # the order torch's _init_group writes them, so state_dict() keeps torch's layout
+            self.state[p] = {"step": steps[i], "exp_avg": m[off:off + k].view_as(p),
+                             "exp_avg_sq": v[off:off + k].view_as(p)}
+            off += k
+        theta, grad = torch.empty(n), torch.empty(n)
+        cut = lambda flat: [t.view_as(p) for p, t in zip(params, flat.split([p.numel() for p in params]))]
+        self._flat = (m, v, steps, theta, grad, torch.empty(n), cut(theta), cut(grad), list(params))
+        return True
+
+    @torch.no_grad()
+    def step(self, closure=None):
+        if closure is not None or not self._can_flatten() or (self._flat is None and not self._build_flat()):
+            return self._torch_step(closure)
+        g = self.param_groups[0]
+        m, v, steps, theta, grad, denom, theta_views, grad_views, params = self._flat
+        grads = [p.grad for p in params]
+        if any(x is None or x.is_sparse for x in grads):     # torch's step skips a parameter without one
+            return self._torch_step(closure)
+        beta1, beta2 = g["betas"]
+        lr, eps = g["lr"], g["eps"]
+        torch._foreach_copy_(grad_views, grads)
+        torch._foreach_copy_(theta_views, params)
+        steps += 1
+        step = steps[0].item()
+        m.lerp_(grad, 1 - beta1)
+        v.mul_(beta2).addcmul_(grad, grad, value=1 - beta2)
+        bias_correction1 = 1 - beta1 ** step
+        bias_correction2 = 1 - beta2 ** step
+        step_size = lr / bias_correction1
+        bias_correction2_sqrt = bias_correction2 ** 0.5
+        torch.sqrt(v, out=denom).div_(bias_correction2_sqrt).add_(eps)
+        theta.addcdiv_(m, denom, value=-step_size)
+        torch._foreach_copy_(params, theta_views)
+        return None
+
+    def _torch_step(self, closure):
+        """torch's own step, on the same state (the views); the flat buffers are rebuilt from that state
+        at the next flat step, since torch's may advance some parameters' step counts and not others."""
+        self._flat = None
+        return super().step(closure)
+
+    def state_dict(self):
+        """torch Adam's state dict, each tensor a copy of its own (a view would save the whole flat tensor)."""
+        sd = super().state_dict()
+        sd["state"] = {k: {n: t.clone() if torch.is_tensor(t) else t for n, t in s.items()}
+                       for k, s in sd["state"].items()}
+        return sd
+
+    def load_state_dict(self, state_dict) -> None:
+        super().load_state_dict(state_dict)
+        self._flat = None       # rebuilt from the loaded state at the next step
+
+    def add_param_group(self, param_group) -> None:
+        super().add_param_group(param_group)
+        self._flat = None
+
+
+def install(policy) -> bool:
+    """Replace `policy.optimizer` (a torch Adam) by a FlatAdam with the same settings and state. Returns False
+    and changes nothing for another optimiser."""
+    opt = policy.optimizer
+    if type(opt) is not torch.optim.Adam:
+        return False
+    groups = [{k: v for k, v in g.items()} for g in opt.param_groups]
+    new = FlatAdam(groups[0]["params"], **{k: v for k, v in groups[0].items() if k != "params"})
+    for g in groups[1:]:
+        new.add_param_group(g)
+    new.load_state_dict(opt.state_dict())
+    policy.optimizer = new
+    return True

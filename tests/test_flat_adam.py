@@ -1,0 +1,104 @@
+"""flat_adam: torch's Adam over one flat copy gives torch's parameters, moments and saved state bit for bit."""
+import io
+
+import pytest
+import torch
+
+from locolab import flat_adam
+
+SHAPES = [(64, 23), (64,), (64, 64), (64,), (17, 64), (17,), (1, 64), (1,), (17,)]
+
+
+def _params(seed=0):
+    g = torch.Generator().manual_seed(seed)
+    return [torch.nn.Parameter(torch.randn(s, generator=g)) for s in SHAPES]
+
+
+def _grads(n, seed=1):
+    g = torch.Generator().manual_seed(seed)
+    # gradients over eight orders of magnitude, so that eps and the bias corrections all matter
+    return [[torch.randn(s, generator=g) * 10.0 ** (4 * torch.rand((), generator=g).item() - 6) for s in SHAPES]
+            for _ in range(n)]
+
+
+def _train(cls, grads, reload_at=None, drop_grad_at=None, **kw):
+    ps = _params()
+    opt = cls(ps, lr=3e-4, eps=1e-5, **kw)
+    for i, gs in enumerate(grads):
+        for j, (p, g) in enumerate(zip(ps, gs)):
+            p.grad = None if (i == drop_grad_at and j == 3) else g.clone()
+        if i == len(grads) // 2:
+            opt.param_groups[0]["lr"] = 3e-5        # as SB3's schedule sets it
+        if i == reload_at:                           # a save and load, as a checkpoint does
+            sd = opt.state_dict()
+            opt = cls(ps, lr=3e-4, eps=1e-5, **kw)
+            opt.load_state_dict(sd)
+        opt.step()
+    return ps, opt
+
+
+def _bytes(obj) -> bytes:
+    f = io.BytesIO()
+    torch.save(obj, f)
+    return f.getvalue()
+
+
+def _saved(opt) -> dict:
+    """opt's state dict through a file, as a checkpoint holds it (torch's own shares its live tensors)."""
+    return torch.load(io.BytesIO(_bytes(opt.state_dict())))
+
+
+@pytest.mark.parametrize("case", [{}, {"reload_at": 60}, {"drop_grad_at": 40}])
+def test_steps_are_bit_identical_to_torch_adam(case):
+    grads = _grads(120)
+    (pa, oa), (pb, ob) = _train(torch.optim.Adam, grads, **case), _train(flat_adam.FlatAdam, grads, **case)
+    assert all(torch.equal(a, b) for a, b in zip(pa, pb))
+    assert _bytes(oa.state_dict()) == _bytes(ob.state_dict())       # the same saved file
+    assert not torch.equal(pa[0], _params()[0])                      # it did train
+
+
+def test_it_takes_the_flat_path():
+    """The flat buffers exist after a step, and moving them moves the saved state: the update went there."""
+    ps, opt = _train(flat_adam.FlatAdam, _grads(3))
+    assert opt._flat is not None
+    m = opt._flat[0]
+    m.add_(1.0)
+    assert torch.equal(opt.state_dict()["state"][0]["exp_avg"].reshape(-1), m[:SHAPES[0][0] * SHAPES[0][1]])
+
+
+def test_a_plain_adam_loads_its_state_and_the_other_way():
+    grads = _grads(30)
+    _, fa = _train(flat_adam.FlatAdam, grads[:20])
+    ps_a = [p.detach().clone() for p in _train(flat_adam.FlatAdam, grads[:20])[0]]
+    pa = [torch.nn.Parameter(p.clone()) for p in ps_a]
+    plain = torch.optim.Adam(pa, lr=3e-4, eps=1e-5)
+    plain.load_state_dict(_saved(fa))
+    pb = [torch.nn.Parameter(p.clone()) for p in ps_a]
+    flat = flat_adam.FlatAdam(pb, lr=3e-4, eps=1e-5)
+    flat.load_state_dict(_saved(plain))
+    for gs in grads[20:]:
+        for p, q, g in zip(pa, pb, gs):
+            p.grad, q.grad = g.clone(), g.clone()
+        plain.step()
+        flat.step()
+    assert all(torch.equal(a, b) for a, b in zip(pa, pb))
+
+
+def test_other_settings_fall_back_to_torch():
+    grads = _grads(20)
+    for kw in ({"weight_decay": 0.01}, {"amsgrad": True}):
+        (pa, _), (pb, ob) = _train(torch.optim.Adam, grads, **kw), _train(flat_adam.FlatAdam, grads, **kw)
+        assert all(torch.equal(a, b) for a, b in zip(pa, pb))
+        assert ob._flat is None
+
+
+def test_install_replaces_a_plain_adam_only():
+    class P:
+        pass
+    pol = P()
+    ps = _params()
+    pol.optimizer = torch.optim.Adam(ps, lr=1e-3, eps=1e-5)
+    assert flat_adam.install(pol) and type(pol.optimizer) is flat_adam.FlatAdam
+    assert pol.optimizer.param_groups[0]["lr"] == 1e-3 and pol.optimizer.param_groups[0]["eps"] == 1e-5
+    pol.optimizer = torch.optim.SGD(ps, lr=1e-3)
+    assert not flat_adam.install(pol) and type(pol.optimizer) is torch.optim.SGD
