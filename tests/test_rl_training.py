@@ -309,3 +309,39 @@ def test_env_kwargs_reach_every_environment_and_stay_out_of_the_model(tmp_path):
         assert model.n_steps == 1024
     finally:
         venv.close()
+
+
+def test_ppo_with_the_torch_update_steps_through_flat_adam(tmp_path):
+    """SB3's update gets the flat Adam (bit-identical, faster); the numpy update keeps the plain Adam whose
+    state it shares, and an off-policy algorithm's optimisers are left alone."""
+    from locolab.flat_adam import FlatAdam
+    import torch
+    venv = rt.make_vec_env(2, tmp_path / "m")
+    try:
+        ppo = rt.build_model(rt.load_hparams("ppo"), venv, 0, None)
+        assert type(ppo.policy.optimizer) is FlatAdam
+        ppof = rt.build_model(dict(rt.load_hparams("ppo"), **rt.VARIANTS["ppof"][1]), venv, 0, None)
+        assert type(ppof.policy.optimizer) is torch.optim.Adam
+    finally:
+        venv.close()
+    venv = rt.make_vec_env(1, tmp_path / "s")
+    try:
+        td3 = rt.build_model(dict(rt.load_hparams("td3"), **SMALL_BUFFER), venv, 0, None)
+        assert type(td3.actor.optimizer) is torch.optim.Adam and type(td3.critic.optimizer) is torch.optim.Adam
+    finally:
+        venv.close()
+
+
+def test_a_resumed_ppo_run_steps_through_flat_adam_with_the_saved_state(tmp_path):
+    from locolab.flat_adam import FlatAdam
+    killed = _run(tmp_path, "ppo", "k", total_timesteps=4096, checkpoint_every=2048, kill_after_checkpoint=2048)
+    assert killed["killed"]
+    hp = rt.load_hparams("ppo")
+    model, venv, _ = rt.load_checkpoint(hp, tmp_path / "scratch" / "k" / "ckpt", tmp_path / "mon", None)
+    try:
+        opt = model.policy.optimizer
+        assert type(opt) is FlatAdam
+        steps = {float(s["step"]) for s in opt.state_dict()["state"].values()}
+        assert steps == {320.0}     # one update: 10 epochs x 32 minibatches of 64
+    finally:
+        venv.close()
