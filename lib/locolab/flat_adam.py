@@ -1,7 +1,7 @@
 """torch's Adam (its single-tensor update, the one it takes on CPU) done on one flat float32 copy of all
 parameters instead of one tensor at a time: PPO's policy has 13 small tensors, and torch's per-tensor loop
-costs about 0.44 ms per minibatch on this machine, a quarter of SB3's PPO update; over the flat copy it is
-a few operations. Every element goes through the same float32 operations with the same Python-float
+costs about 0.53 ms per minibatch on this machine, over the flat copy 0.13 ms (about a tenth off SB3's PPO
+update). Every element goes through the same float32 operations with the same Python-float
 constants (lerp, mul + addcmul, sqrt / c + eps, addcdiv), so the parameters and moments are bit-identical
 to torch's (tests/test_flat_adam.py; the committed-run slice tests of test_rl_training.py train through
 it). state_dict() and load_state_dict() keep torch Adam's format, so a saved model or checkpoint is the

@@ -292,9 +292,9 @@ print(cmp_f.assign(minutes_per_1e6_steps=cmp_f.hours_per_1e6_steps * 60)[["run",
 # update, at under twice the physics floor, against about three times for SB3's. The torch update is under
 # 15 minutes only when the machine is at its fastest (14.3 min in one bench run, 16.0 in another); the numpy
 # one was at 9.6–9.7 min in both. With Adam's step over one flat copy of the parameters (`locolab.flat_adam`,
-# bit-identical) the numpy update is 1.35 times as fast as SB3's instead of 1.5–1.65; on a day when the bare
-# physics ran 1.6 times slower than on the machine that trained these runs, that was 19.4 min for SB3's and
-# 14.4 for the numpy one. The committed runs of Fig 3, Table 2 and the error table stay SB3's:
+# bit-identical) the numpy update is 1.35 times as fast as SB3's instead of 1.5–1.65. That bench ran on a
+# day when the bare physics was 1.6 times slower than in the one before (952 against 606 µs per step), and
+# gave 19.4 min for SB3's update and 14.4 for the numpy one. The committed runs of Fig 3, Table 2 and the error table stay SB3's:
 # the paper used the Stable-Baselines library, and these runs are a second implementation of its PPO, not
 # a replacement.
 
@@ -2120,8 +2120,8 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   (`locolab.lean_policy`), with the same numbers bit for bit (tests compare outputs and gradients), and
 #   Adam's step runs over one flat copy of the policy's 13 parameter tensors instead of one tensor at a time
 #   (`locolab.flat_adam`: the same float32 operations on every element, so the parameters and the saved
-#   optimiser state are bit-identical; 0.53 → 0.13 ms per minibatch on this machine, about a tenth of
-#   the update). `python -m locolab bench rl` times it, and beside it the
+#   optimiser state are bit-identical; 0.53 → 0.13 ms per minibatch on this machine, which takes about a
+#   tenth off the update's time). `python -m locolab bench rl` times it, and beside it the
 #   physics alone: the bare mj_step of 10⁶ steps in two threads, a floor no PPO implementation can beat.
 #   Above the floor SB3's time goes mostly into torch's per-operation overhead on these tiny networks; the
 #   same algorithm in numpy (`locolab.numpy_ppo`, the `ppof` runs above) takes under twice the floor.
