@@ -102,3 +102,15 @@ def test_install_replaces_a_plain_adam_only():
     assert pol.optimizer.param_groups[0]["lr"] == 1e-3 and pol.optimizer.param_groups[0]["eps"] == 1e-5
     pol.optimizer = torch.optim.SGD(ps, lr=1e-3)
     assert not flat_adam.install(pol) and type(pol.optimizer) is torch.optim.SGD
+
+
+def test_uninstall_gives_back_torch_adam_with_the_state():
+    class P:
+        pass
+    pol = P()
+    ps, pol.optimizer = _train(flat_adam.FlatAdam, _grads(10))
+    before = _bytes(pol.optimizer.state_dict())
+    flat_adam.uninstall(pol)
+    assert type(pol.optimizer) is torch.optim.Adam and _bytes(pol.optimizer.state_dict()) == before
+    flat_adam.uninstall(pol)                      # a plain Adam stays as it is
+    assert type(pol.optimizer) is torch.optim.Adam

@@ -107,16 +107,28 @@ class FlatAdam(torch.optim.Adam):
         self._flat = None
 
 
-def install(policy) -> bool:
-    """Replace `policy.optimizer` (a torch Adam) by a FlatAdam with the same settings and state. Returns False
-    and changes nothing for another optimiser."""
+def _replace(policy, cls) -> None:
+    """policy.optimizer rebuilt as a `cls` with the same groups, settings and state."""
     opt = policy.optimizer
-    if type(opt) is not torch.optim.Adam:
-        return False
-    groups = [{k: v for k, v in g.items()} for g in opt.param_groups]
-    new = FlatAdam(groups[0]["params"], **{k: v for k, v in groups[0].items() if k != "params"})
+    groups = [dict(g) for g in opt.param_groups]
+    new = cls(groups[0]["params"], **{k: v for k, v in groups[0].items() if k != "params"})
     for g in groups[1:]:
         new.add_param_group(g)
     new.load_state_dict(opt.state_dict())
     policy.optimizer = new
+
+
+def install(policy) -> bool:
+    """Replace `policy.optimizer` (a torch Adam) by a FlatAdam with the same settings and state. Returns False
+    and changes nothing for another optimiser."""
+    if type(policy.optimizer) is not torch.optim.Adam:
+        return False
+    _replace(policy, FlatAdam)
     return True
+
+
+def uninstall(policy) -> None:
+    """A FlatAdam at `policy.optimizer` back to torch's Adam, the same settings and state (for code that
+    takes over Adam's state itself: locolab.numpy_ppo); anything else is left as it is."""
+    if type(policy.optimizer) is FlatAdam:
+        _replace(policy, torch.optim.Adam)

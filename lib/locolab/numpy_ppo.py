@@ -283,6 +283,8 @@ def supported(model) -> str | None:
 def install(model, adv_norm: str = "minibatch") -> NumpyPPO:
     """Make `model` (an SB3 PPO) collect and train with numpy; raises ValueError if it cannot.
     adv_norm: standardise the advantages per "minibatch" (SB3) or over the whole "rollout" (ppo1)."""
+    from . import flat_adam
+    flat_adam.uninstall(model.policy)       # this update keeps Adam's state itself, in torch's Adam
     why = supported(model)
     if why:
         raise ValueError(f"numpy PPO update: {why}")
