@@ -68,8 +68,8 @@ def test_it_takes_the_flat_path():
 
 def test_a_plain_adam_loads_its_state_and_the_other_way():
     grads = _grads(30)
-    _, fa = _train(flat_adam.FlatAdam, grads[:20])
-    ps_a = [p.detach().clone() for p in _train(flat_adam.FlatAdam, grads[:20])[0]]
+    ps, fa = _train(flat_adam.FlatAdam, grads[:20])
+    ps_a = [p.detach().clone() for p in ps]
     pa = [torch.nn.Parameter(p.clone()) for p in ps_a]
     plain = torch.optim.Adam(pa, lr=3e-4, eps=1e-5)
     plain.load_state_dict(_saved(fa))

@@ -38,7 +38,7 @@ class FlatAdam(torch.optim.Adam):
         states = [self.state[p] for p in params]
         if any(s and set(s) != {"step", "exp_avg", "exp_avg_sq"} for s in states):
             return False
-        counts = {float(s["step"]) for s in states if s} | ({0.0} if not all(states) else set())
+        counts = {float(s["step"]) if s else 0.0 for s in states}
         if len(counts) != 1:
             return False
         n = sum(p.numel() for p in params)
