@@ -114,3 +114,57 @@ def test_uninstall_gives_back_torch_adam_with_the_state():
     assert type(pol.optimizer) is torch.optim.Adam and _bytes(pol.optimizer.state_dict()) == before
     flat_adam.uninstall(pol)                      # a plain Adam stays as it is
     assert type(pol.optimizer) is torch.optim.Adam
+
+
+def _clip_train(fused: bool, grads, max_norm):
+    """Steps as SB3's PPO takes them: clip_grad_norm_ then step(), or FlatAdam.clip_and_step."""
+    ps = _params()
+    opt = flat_adam.FlatAdam(ps, lr=3e-4, eps=1e-5)
+    norms = []
+    for gs in grads:
+        for p, g in zip(ps, gs):
+            p.grad = g.clone()
+        norms.append(torch.linalg.vector_norm(torch.cat([g.reshape(-1) for g in gs])).item())
+        if fused:
+            opt.clip_and_step(ps, max_norm)
+        else:
+            torch.nn.utils.clip_grad_norm_(ps, max_norm)
+            opt.step()
+    return ps, opt, norms
+
+
+def test_clip_and_step_is_clip_grad_norm_then_step_bit_for_bit():
+    grads = _grads(80)
+    (pa, oa, norms), (pb, ob, _) = _clip_train(False, grads, 0.5), _clip_train(True, grads, 0.5)
+    assert all(torch.equal(a, b) for a, b in zip(pa, pb))
+    assert _bytes(oa.state_dict()) == _bytes(ob.state_dict())
+    # both sides of the clip were taken: some steps scaled down, some left as they were
+    assert min(norms) < 0.5 < max(norms)
+    assert ob._flat is not None
+
+
+def test_clip_and_step_clips():
+    """One step with a huge gradient moves each parameter by about lr whatever max_norm is (Adam), so look
+    at the first moment instead: it holds (1 - beta1) times the clipped gradient."""
+    ps = _params()
+    opt = flat_adam.FlatAdam(ps, lr=3e-4, eps=1e-5)
+    for p in ps:
+        p.grad = torch.full_like(p, 10.0)
+    opt.clip_and_step(ps, 1.0)
+    m = opt._flat[0]
+    assert torch.linalg.vector_norm(m).item() == pytest.approx(0.1 * 1.0, rel=1e-5)
+
+
+def test_clip_and_step_in_another_order_falls_back_to_torch():
+    grads = _grads(10)
+    ps = _params()
+    opt = flat_adam.FlatAdam(ps, lr=3e-4, eps=1e-5)
+    ref = _params()
+    ref_opt = torch.optim.Adam(ref, lr=3e-4, eps=1e-5)
+    for gs in grads:
+        for p, q, g in zip(ps, ref, gs):
+            p.grad, q.grad = g.clone(), g.clone()
+        opt.clip_and_step(ps[::-1], 0.5)            # not the group's order: clip_grad_norm_ + step
+        torch.nn.utils.clip_grad_norm_(ref[::-1], 0.5)
+        ref_opt.step()
+    assert all(torch.equal(a, b) for a, b in zip(ps, ref))

@@ -5,7 +5,8 @@ update). Every element goes through the same float32 operations with the same Py
 constants (lerp, mul + addcmul, sqrt / c + eps, addcdiv), so the parameters and moments are bit-identical
 to torch's (tests/test_flat_adam.py; the committed-run slice tests of test_rl_training.py train through
 it). state_dict() and load_state_dict() keep torch Adam's format, so a saved model or checkpoint is the
-same file, and a plain Adam loads it.
+same file, and a plain Adam loads it. clip_and_step() is clip_grad_norm_ and step() in one call, the clipping
+done on the flat gradient (locolab.lean_update's PPO loop calls it).
 """
 from __future__ import annotations
 
@@ -59,18 +60,46 @@ class FlatAdam(torch.optim.Adam):
         self._flat = (m, v, steps, theta, grad, torch.empty(n), cut(theta), cut(grad), list(params))
         return True
 
+    def _flat_ready(self) -> bool:
+        """Whether the flat update can take this step: settings, buffers, and a dense gradient everywhere."""
+        if not self._can_flatten() or (self._flat is None and not self._build_flat()):
+            return False
+        return all(p.grad is not None and not p.grad.is_sparse for p in self._flat[-1])
+
     @torch.no_grad()
     def step(self, closure=None):
-        if closure is not None or not self._can_flatten() or (self._flat is None and not self._build_flat()):
+        if closure is not None or not self._flat_ready():   # torch's step skips a parameter without a gradient
             return self._torch_step(closure)
+        torch._foreach_copy_(self._flat[7], [p.grad for p in self._flat[-1]])
+        self._flat_step()
+        return None
+
+    @torch.no_grad()
+    def clip_and_step(self, parameters: list, max_norm: float) -> None:
+        """torch.nn.utils.clip_grad_norm_(parameters, max_norm) followed by step(), as SB3's PPO calls them,
+        with the clipping done on the flat gradient: the same per-tensor norms (torch._foreach_norm), the
+        same total and coefficient, and one multiplication by it, so the step is bit-identical. `parameters`
+        must be the group's, in its order (a policy's parameters()); otherwise, or where the flat update
+        cannot run, the two torch calls. The parameters' own .grad stay unclipped (SB3 discards them)."""
+        if not self._flat_ready() or len(parameters) != len(self._flat[-1]) or any(
+                a is not b for a, b in zip(parameters, self._flat[-1])):
+            torch.nn.utils.clip_grad_norm_(parameters, max_norm)
+            self.step()
+            return
+        grad, grad_views = self._flat[4], self._flat[7]
+        torch._foreach_copy_(grad_views, [p.grad for p in parameters])
+        # torch 2.13's _get_total_norm and _clip_grads_with_norm_ for one device and dtype, norm_type 2
+        total_norm = torch.linalg.vector_norm(torch.stack(torch._foreach_norm(grad_views, 2.0)), 2.0)
+        clip_coef = float(max_norm) / (total_norm + 1e-6)
+        grad.mul_(torch.clamp(clip_coef, max=1.0))
+        self._flat_step()
+
+    def _flat_step(self) -> None:
+        """Adam's single-tensor update over the flat buffers, the gradient already in the flat one."""
         g = self.param_groups[0]
         m, v, steps, theta, grad, denom, theta_views, grad_views, params = self._flat
-        grads = [p.grad for p in params]
-        if any(x is None or x.is_sparse for x in grads):     # torch's step skips a parameter without one
-            return self._torch_step(closure)
         beta1, beta2 = g["betas"]
         lr, eps = g["lr"], g["eps"]
-        torch._foreach_copy_(grad_views, grads)
         torch._foreach_copy_(theta_views, params)
         steps += 1
         step = steps[0].item()
@@ -83,7 +112,6 @@ class FlatAdam(torch.optim.Adam):
         torch.sqrt(v, out=denom).div_(bias_correction2_sqrt).add_(eps)
         theta.addcdiv_(m, denom, value=-step_size)
         torch._foreach_copy_(params, theta_views)
-        return None
 
     def _torch_step(self, closure):
         """torch's own step, on the same state (the views); the flat buffers are rebuilt from that state

@@ -289,7 +289,8 @@ def build_model(hp: dict, venv, seed: int, tb_dir: Path | None):
 def _install_update(model, hp: dict) -> None:
     """`update: numpy` (PPO only): PPO's update and rollout-step policy call in numpy (locolab.numpy_ppo),
     with `adv_norm` (minibatch or rollout) and `max_grad_norm: null` (no clipping) available;
-    `update: torch` or none: SB3's own, PPO's with its Adam step done by locolab.flat_adam (bit-identical)."""
+    `update: torch` or none: SB3's own, PPO's with its Adam step done by locolab.flat_adam and its train
+    loop by locolab.lean_update (both bit-identical)."""
     update = hp.get("update", "torch")
     if update not in ("torch", "numpy"):
         raise UsageError(f"update must be 'torch' or 'numpy', not {update!r}")
@@ -297,9 +298,10 @@ def _install_update(model, hp: dict) -> None:
         if hp.get("adv_norm", "minibatch") != "minibatch" or ("max_grad_norm" in hp and hp["max_grad_norm"] is None):
             raise UsageError("adv_norm: rollout and max_grad_norm: null need update: numpy (SB3's own update has "
                              "neither)")
-        if hp["algo"] == "PPO":     # torch's Adam over one flat copy of the policy, bit-identical
-            from . import flat_adam
+        if hp["algo"] == "PPO":     # torch's Adam over one flat copy of the policy, and SB3's train loop
+            from . import flat_adam, lean_update    # without its bookkeeping: bit-identical
             flat_adam.install(model.policy)
+            lean_update.install(model)
         return
     from . import numpy_ppo
     try:
