@@ -147,11 +147,11 @@ def fig5(obstacle: str = "ledge", approach: str = "head_to_tail", trial: int = 1
     from .recording_figures import CAM, _grid, _render_many
     df = load(root)
     n0, q0 = original_overhang(obstacle, approach, trial, root)
-    qs, titles = [q0], [f"(a) original: {n0} modules off the top"]
+    qs, titles = [q0], [f"(a) original: {n0} links off the top"]
     for tag, v in (("(b)", "reduced"), ("(c)", "refined")):
         r = df[(df.obstacle == obstacle) & (df.approach == approach) & (df.variant == v) & (df.trial == trial)].iloc[0]
         qs.append([r[f"qpos_{i:02d}"] for i in range(len(q0))])
-        titles.append(f"{tag} {v}: {int(r.overhang_modules)} modules off the top, "
+        titles.append(f"{tag} {v}: {int(r.overhang_modules)} links off the top, "
                       f"{'success' if r.success else 'failure'}")
     ims = _render_many(obstacle, qs, CAM[obstacle], 400, 300)
     if all(i is None for i in ims):

@@ -39,7 +39,8 @@ print("\ntotal: " + ", ".join(f"{v} {tot[v + '_successes']}/{tot[v + '_trials']}
 
 # %% [markdown]
 # ## Fig 5 — final pose of "head to tail" onto the ledge: original, reduction, refined reduction
-# Counted: module centres that end off the ledge's top (behind its near face), in trial 1.
+# Counted: links (the 17 rigid bodies between and beyond the 16 joints) whose centres end off the ledge's
+# top (behind its near face), in trial 1.
 
 # %%
 fig = rt.fig5("ledge", "head_to_tail", trial=1)

@@ -245,7 +245,8 @@ figures.save(fig, "elm_cut");
 # breaks four that the paper's training got right (2 and 3 do not return, 6 is erratic, 8 freezes): 6 of
 # 10 against 9. So
 # the pattern of the sensitivity sweep holds once more: the training change moves the failures to other
-# seeds, and one controller in four to seven fails whichever way it is trained. A restart in the training
+# seeds, and with the paper's training or the better placements one controller in four to seven fails
+# (the worse placements fail more often). A restart in the training
 # data is not what the failing controllers lack; the issue's target, every seed stable, stays unmet.
 
 # %% [markdown]
@@ -322,7 +323,7 @@ print(cutlen["returns"].value_counts().reindex(["always", "sometimes", "never", 
 # (3 erratic, 1 fixed point). Those, and the one that does not come back after 0.25 s, keep even the
 # shortest cut from "every seed stable". The reported seeds 0-9 come back after a 0.25 s cut in 9 of 10.
 #
-# Do the two findings add up? The weak ridge (`elm-ridge`, next section) took away most erratic and fixed-point
+# Do the two findings add up? The weak ridge (`elm-ridge`, two sections on) took away most erratic and fixed-point
 # failures, and a short cut most *no return* ones. Before running it, we fixed one test of both together
 # on 50 seeds used for nothing else (1400-1449): a 0.25 s cut, with the controller trained from P = I and
 # from P = 1000 I.
@@ -531,7 +532,8 @@ figures.save(fig, "elm_fig5_training_mse");
 
 # %% [markdown]
 # The paper (Sec. VI) reads a high training MSE as the sign of a controller that will fail. Over all our
-# trot runs, the MSE of the last gait period of training (rad²), per outcome:
+# trot runs trained the paper's way (the sensitivity sweep's variants left out),
+# the MSE of the last gait period of training (rad²), per outcome:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -664,7 +666,8 @@ print(elm_figures.equal_n_pooled(summary).to_string(index=False))
 # kinds (every p above is large), and pooled, the buffered controllers' edge is within what 60 and 85 runs
 # can show. So our data agree with the paper's claim that N decides, and they add what one controller
 # per configuration could not show: N decides *how often* a controller works, not whether it does. Above
-# N ≈ 150 the stable fraction stops rising (the two top bands above); even at N = 1101 a seed in ten fails.
+# N ≈ 150 the stable fraction stops rising (the two top bands above); even at N = 1101, 3 of 20 seeds
+# fail (1 of 10 with B = 0, 2 of 10 with H = 100, B = 10).
 
 # %% [markdown]
 # Pick a cell of the logged map (H, B) to see its seeds:
