@@ -494,10 +494,11 @@ def _physics_floor(ctrls, resets, n_threads: int) -> tuple[float, list]:
     return dt / (n_threads * len(ctrls)), [d.qpos.copy() for _, d in pairs]
 
 
-def _training_rate(algo: str, warm: int, n: int, hp_overrides: dict | None = None) -> float:
+def _training_rate(algo: str, warm: int, n: int, hp_overrides: dict | None = None, sb3_train: bool = False) -> float:
     """Training steps per second of `algo` with its YAML settings (updated by hp_overrides), steady state:
     the model is built and trained `warm` steps (imports, first rollout, replay warm-up) before `n` more
-    steps are timed."""
+    steps are timed. sb3_train: PPO's update through SB3's own PPO.train instead of locolab.lean_update's
+    copy of it (the same numbers; for timing the copy against it)."""
     import tempfile
     import torch
     from stable_baselines3.common.utils import set_random_seed
@@ -510,6 +511,10 @@ def _training_rate(algo: str, warm: int, n: int, hp_overrides: dict | None = Non
         venv = rl_training.make_vec_env(hp.get("n_envs", 1), Path(tmp) / "monitor")
         try:
             model = rl_training.build_model(hp, venv, 0, None)
+            if sb3_train:
+                import types
+                from stable_baselines3 import PPO
+                model.train = types.MethodType(PPO.train, model)
             model.learn(warm)
             t0 = time.perf_counter()
             model.learn(n, reset_num_timesteps=False)
@@ -531,12 +536,15 @@ def bench() -> list:
     out = [BenchResult("env_step", ratio, "<= 1.3x bare mj_step", ratio <= 1.3,
                        f"{ratio:.2f}x bare mj_step ({best[0] * 1e6:.0f} us vs {best[1] * 1e6:.0f} us per 64 ms step)",
                        {"env_step_us": best[0] * 1e6, "bare_us": best[1] * 1e6})]
-    # SB3's torch update and the numpy one, timed in turn three times each, the best of each: this shared
-    # machine's speed drifts by tens of percent within minutes, and a 16k-step run lasts about 15 s
-    best_rates: dict[str, float] = {"ppo": 0.0, "ppof": 0.0}
+    # SB3's torch update (through lean_update's copy of PPO.train, and through SB3's own) and the numpy one,
+    # timed in turn three times each, the best of each: this shared machine's speed drifts by tens of
+    # percent within minutes, and a 16k-step run lasts about 15 s
+    best_rates: dict[str, float] = {"ppo": 0.0, "ppof": 0.0, "ppo_sb3_train": 0.0}
     for _ in range(BENCH_REPEATS):
         best_rates["ppo"] = max(best_rates["ppo"], _training_rate("ppo", 2048, 16384))
         best_rates["ppof"] = max(best_rates["ppof"], _training_rate("ppo", 2048, 16384, VARIANTS["ppof"][1]))
+        best_rates["ppo_sb3_train"] = max(best_rates["ppo_sb3_train"], _training_rate("ppo", 2048, 16384,
+                                                                                     sb3_train=True))
     rates = {"ppo": best_rates["ppo"],
              **{algo: _training_rate(algo, warm, n)
                 for algo, warm, n in (("sac", 1000, 2000), ("td3", 1000, 2000), ("ddpg", 1000, 2000))}}
@@ -550,6 +558,12 @@ def bench() -> list:
     out.append(BenchResult("ppo_physics_floor_minutes", floor_min, "reported (the physics alone, 1e6 steps)", True,
                            f"{floor_min:.1f} min for the bare mj_step of 1e6 steps in {STEP_THREADS} threads "
                            f"(PPO takes {ppo_min / floor_min:.2f}x that)"))
+    rs = best_rates["ppo_sb3_train"]
+    out.append(BenchResult("ppo_sb3_train_1e6_minutes", 1e6 / rs / 60.0,
+                           "reported (SB3's own PPO.train in place of locolab.lean_update's copy)", True,
+                           f"{1e6 / rs / 60.0:.1f} min per 1e6 PPO steps through SB3's own PPO.train ({rs:.0f} steps/s, "
+                           f"best of {BENCH_REPEATS}); its line-for-line copy makes the whole run "
+                           f"{rates['ppo'] / rs:.2f}x as fast"))
     rf = best_rates["ppof"]
     ppof_min = 1e6 / rf / 60.0
     out.append(BenchResult("ppof_1e6_minutes", ppof_min, "<= 15 min for 1e6 PPO steps (numpy update)",

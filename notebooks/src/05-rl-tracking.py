@@ -114,8 +114,8 @@ print(t2.round(3).to_string(index=False))
 
 # %% [markdown]
 # As in the paper, PPO has the highest mean reward of the four and the same order follows: SAC, TD3, then
-# DDPG. DDPG's statistics come close to the paper's; SAC's and TD3's means stay about 20 below the
-# paper's, with a similar spread. SAC learned late (its mean reward stayed near −115 for the first 400k
+# DDPG. DDPG's mean comes close to the paper's, with about twice its spread; SAC's and TD3's means stay
+# about 20 below the paper's, with a similar spread. SAC learned late (its mean reward stayed near −115 for the first 400k
 # steps, Fig 3), which pulls its mean over all 1000 logged values down.
 #
 # The same statistics over the steps every run has reached (like for like; with every run complete this
@@ -137,6 +137,12 @@ if tests["kruskal"]:
     print(f"Kruskal-Wallis: H = {k['H']:.1f}, p = {'<0.001' if k['p'] < 0.001 else round(k['p'], 3)}")
     print("Dunn, Bonferroni-adjusted p (paper: < 0.001 for every pair):")
     print(tests["dunn"].map(lambda p: "<0.001" if p < 0.001 else f"{p:.3f}").to_string())
+
+# %% [markdown]
+# As in the paper, no algorithm's logged rewards are normal and Kruskal–Wallis separates the four. Dunn's
+# tests separate every pair at p < 0.001, as the paper reports, except TD3 against DDPG (p = 0.017 after
+# Bonferroni's correction): our TD3 spent much of its run at DDPG's level (medians −113.0 and −111.8 in
+# Table 2 above), which the paper's did not (its median −65.1, against DDPG's −107.0).
 
 # %% [markdown]
 # ## Fig 4 — the robot on the 0° trajectory, every 10 steps
@@ -294,7 +300,12 @@ print(cmp_f.assign(minutes_per_1e6_steps=cmp_f.hours_per_1e6_steps * 60)[["run",
 # one was at 9.6–9.7 min in both. With Adam's step over one flat copy of the parameters (`locolab.flat_adam`,
 # bit-identical) the numpy update is 1.35 times as fast as SB3's instead of 1.5–1.65. That bench ran on a
 # day when the bare physics was 1.6 times slower than in the one before (952 against 606 µs per step), and
-# gave 19.4 min for SB3's update and 14.4 for the numpy one. The committed runs of Fig 3, Table 2 and the error table stay SB3's:
+# gave 19.4 min for SB3's update and 14.4 for the numpy one. SB3's PPO.train itself then runs as a line-for-line
+# copy without its per-minibatch bookkeeping (`locolab.lean_update`, bit-identical: the same parameters,
+# Adam state and logged values), which takes about 0.72 of SB3's time per update, alternated in one process;
+# over a whole run, where the update is a quarter to a third of the time, the bench measured 1.04 times as fast.
+# That bench ran on a slower day still: 25.0 min for SB3's update, 16.9 for the numpy one (both short of
+# the target) over a physics floor of 7.5 min. The committed runs of Fig 3, Table 2 and the error table stay SB3's:
 # the paper used the Stable-Baselines library, and these runs are a second implementation of its PPO, not
 # a replacement.
 
@@ -401,7 +412,7 @@ print(done[done.controller.isin(pairs)].round(2).to_string(index=False))
 
 # %% [markdown]
 # The filter, not the layout, is what raises the training reward: on the paper's layout it gives the
-# highest of any PPO we trained for 10⁶ steps, −20.6 (SD 2.1) over three seeds against −28.6 (SD 2.9) without it
+# highest of any PPO of the paper's 8-joint robot we trained for 10⁶ steps, −20.6 (SD 2.1) over three seeds against −28.6 (SD 2.9) without it
 # (the paper: −18.1; `ppon-s2` alone −18.7). It does not bring the test errors down. No `ppon` run is under
 # the paper's maximum errors on any test trajectory (the table of every run, above): their y errors are
 # the larger ones (mean of the four maxima 0.063–0.104 m, against 0.048–0.063 m without the filter), and
@@ -762,7 +773,13 @@ for _ in range(3):
 # %% [markdown]
 # `ppow2turns30-s0..s2` is `ppow2along30` trained on such paths, and `ppow3turns30-s0..s2` the same with the
 # wave three times as fast as ours (ω = 0.3, a 1.3 s period), where the open-loop wave comes to the reference
-# speed at a smaller amplitude still (α 0.3, β 1.2: 0.11 m/s with 0.4 cm of sway; `rlg.open_loop_waves`).
+# speed at a smaller amplitude still (α 0.3, β 1.2; the wave open loop, simulated here):
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print(rlg.open_loop_waves(omegas=(0.3,), alphas=(0.3,), betas=(1.2,)).round(3).to_string(index=False))
+
+# %% [markdown]
 # Their errors on the four paths, where the combined path's maxima fall, and how much of each is sway:
 
 # %%
@@ -1433,8 +1450,8 @@ print(rlu.turn_side().round(3).to_string(index=False))
 # * **How much that says.** It is the first choice made without reading the test that lands on a pair under
 #   all four maxima. Three things weaken it. It is the third way of choosing tried on these 52 policies (per
 #   policy on the training angles, over all policies on them, now on unseen angles), and its design came after
-#   seeing where the test's misses fall. The pair it takes was already known to be one of the two of 312 under
-#   all four (found above by choosing on the test). And it holds for one of the two readings of the start.
+#   seeing where the test's misses fall. The pair it takes was already known to be one of the two pairs under
+#   all four (one of each start's 312, found above by choosing on the test). And it holds for one of the two readings of the start.
 #   What it does show is that the unseen paths rank the pairs better than the training-angle paths do:
 #   Spearman ρ is 0.72 against 0.62 facing +x, 0.75 against 0.72 along the path, and no pair with fewer
 #   than half the unseen paths under both bars is under all four maxima.
@@ -1496,12 +1513,13 @@ print(rlm.errors().round(3).to_string(index=False))
 #   start no policy is (at most 3 of 4). Over all 52 policies the rule takes `ppow2trail30e6x2-s4` at 3 cm
 #   facing +x (1 of 4) and `ppow2trail30e6x2-s2` at 2 cm along the path (2 of 4).
 # * **The mirror trades one path for its mirror image, and that is all.** Mirroring changes only the paths
-#   that turn right first, and on −22.5° it makes a policy's result its +22.5° one, which is as often worse
+#   that turn right first, and on −22.5° it drives a policy as on +22.5°, mirrored (the rollout still ends by
+#   eq. 6's own rule, which is not mirrored, so the two can end differently), which is as often worse
 #   as better: over the 312 pairs −22.5° goes from a miss to under both maxima 24 times and the other way 24
 #   times facing +x (32 and 34 times along the path). In all, at the chosen aims, 45 of 208 test paths are
 #   under both maxima facing +x (42 without the rule) and 51 along the path (52). Every policy under both on
 #   three paths misses the combined path, which turns left first and is driven as in `rl-aim`.
-# * **Reading.** The physics is mirror-symmetric to 1e-12 m, so a policy's left–right difference is its own:
+# * **Reading.** The physics is mirror-symmetric to 1e-9 m (the check above), so a policy's left–right difference is its own:
 #   something it learned from a wave that always starts the same way, not a property of the robot. Over all
 #   policies the two sides are level (`rl-unseen` above), and so mirroring the right turns helps as many
 #   policies as it harms. The one policy that it brings to all four, `ppow2trail30e6-s2`, is the one whose
@@ -1646,7 +1664,8 @@ fig = rf.plot(("ppor-s0", "ppor-s1", "ppor-s2", "los"))
 #
 # So with this state (errors, heading and the serpenoid coefficients, no measure of the ground) PPO trades
 # accuracy for robustness much as the classical controller does; it does not find a policy that is both.
-# A state that lets the policy see how the body actually moves might; the next section tries one.
+# A state that lets the policy see how the body actually moves might; "a state that shows how the body
+# moves", three sections on, tries one.
 
 # %% [markdown]
 # ## Beyond the paper: posts the policies never saw
@@ -1758,7 +1777,8 @@ print(rsl.by_kind().pivot_table(index=["kind", "rise_y_deg"], columns="rise_x_de
 #   that pass the reference point on the flat ground.
 # * **Downhill** it speeds up: 0.11–0.13 m/s at −2.5°, and 0.2–0.3 m/s at −10°. Eq. 6 then ends most
 #   rollouts by a pass. Let go on past the reference point, they still reach the end of 39 of 40 paths at
-#   −2.5° without a side slope and, at −5°, of half or more (LOS all four): they steer but do not brake.
+#   −2.5° without a side slope and, at −5°, of half or more over all of them (23 of 40; from none to all four per
+#   policy; LOS all four): they steer but do not brake.
 #   Nothing in the paper's state gives a policy its speed, and LOS's speed law (the phase shift β) cannot slow
 #   the wave enough.
 # * **Side slopes** cost PPO trained on random friction (`ppor`) everything: at 10° none of its 84
@@ -2018,8 +2038,8 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   against 11–30 rad/s² per run). A policy learns the dynamics of its own interface, and the CPG is a different one.
 # * **PPO trained through the CPG (`ppoc`) is the most reliable PPO here, and the least accurate.** All 12
 #   of its rollouts reach the end under either drive. That is every rollout, against 6 for `ppo` and 8 for
-#   `ppof`, and as many as LOS. Its commands are the smoothest of any PPO (1.41–1.51 rad/s² RMS through the
-#   CPG, largest 10–14). But it keeps behind the reference point: 0.094 m/s, worst x errors 0.26–0.37 m,
+#   `ppof`, and as many as LOS. Its commands are among the smoothest of any PPO (1.41–1.51 rad/s² RMS through the
+#   CPG, largest 10–14; `ppocs`, below, is as smooth). But it keeps behind the reference point: 0.094 m/s, worst x errors 0.26–0.37 m,
 #   against 0.13–0.16 m for `ppof`. Its training reward ends lower too (−12, −13, −12 against −6, −12 and −5
 #   for `ppof`). Eq. 6 charges −100 for a pass and only the squared error for lagging, and with a lagging
 #   interface the policy buys safety from passes with distance.
@@ -2028,8 +2048,8 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   The training reward ends at −8, −14 and −9. With the wave its joints receive in its state the policy
 #   still keeps behind, so the lag is not a state the policy could not see. It is the policy's answer to
 #   eq. 6 when its interface responds late.
-# * **Energy.** Every PPO policy spends 2–3 times LOS's mechanical power per metre (cost of transport
-#   0.43–0.65 per run against 0.20). Its waves bend the body more: on the 0° path the mean β of `ppo-s0..s2`
+# * **Energy.** Every PPO policy spends 2–4 times LOS's mechanical power per metre (cost of transport
+#   0.43–0.80 per run against 0.20; the table above). Its waves bend the body more: on the 0° path the mean β of `ppo-s0..s2`
 #   and `ppof-s0` is 1.0–1.2 rad against LOS's 0.82, with amplitudes of 0.41–0.64 against 0.40 rad. Eq. 6 has no term for
 #   effort, and the CPG does not add one.
 #
@@ -2095,15 +2115,15 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   policy and aim over all 52 is `ppow2trail30e6p-s0` at 1 cm, under both maxima on all four test paths
 #   facing +x: the target, met by a PPO policy and aim chosen without reading the test, but with three
 #   qualifications. That choice was the third procedure tried, designed after seeing that the misses fall
-#   on −22.5° and the combined path; the pair it takes was already known to be one of the two of 312 under all
-#   four; and along the path the same rule takes a pair under both on two. A blind test does not confirm
+#   on −22.5° and the combined path; the pair it takes was already known to be one of the two pairs (one per start,
+#   each of 312) under all four; and along the path the same rule takes a pair under both on two. A blind test does not confirm
 #   it: six fresh seeds of the same training, trained and judged by the same rule fixed before they were
 #   trained (`rl-confirm`), give a chosen pair under both on one of four, and no fresh seed is under all
 #   four; of the 14 seeds of that training, only `-s0` is. And the policy is not PPO with the
 #   paper's settings (those are under both on none of the four): it is trained on paths that turn, with
 #   charges on the errors along and across the path, aiming 3 cm behind the point, with a wave twice as
 #   fast as ours and the wave's phase in its state. Mirroring the policies on paths that turn right first (`rl-mirror`,
-#   the same physics to 1e-12 m) brings `ppow2trail30e6-s2` to all four facing +x (foreseen from the test
+#   the same physics to 1e-9 m) brings `ppow2trail30e6-s2` to all four facing +x (foreseen from the test
 #   rollouts before the rule was fixed), but trades −22.5° for +22.5°, which helps as many policies as it
 #   harms.
 # - **Start heading**: the robot starts at rest facing +x, so on ±22.5° it turns onto its path first; the
@@ -2121,7 +2141,10 @@ print(err.pivot_table(index=["controller", "drive"], columns="trajectory", value
 #   Adam's step runs over one flat copy of the policy's 13 parameter tensors instead of one tensor at a time
 #   (`locolab.flat_adam`: the same float32 operations on every element, so the parameters and the saved
 #   optimiser state are bit-identical; 0.53 → 0.13 ms per minibatch on this machine, which takes about a
-#   tenth off the update's time). `python -m locolab bench rl` times it, and beside it the
+#   tenth off the update's time). SB3's PPO.train runs as a line-for-line copy (`locolab.lean_update`:
+#   minibatches gathered from tensors of the whole rollout, gradient clipping and Adam's step in one call
+#   on the flat copy; bit-identical, about 0.72 of SB3's update time). `python -m locolab bench rl` times it,
+#   against SB3's own PPO.train, and beside it the
 #   physics alone: the bare mj_step of 10⁶ steps in two threads, a floor no PPO implementation can beat.
 #   Above the floor SB3's time goes mostly into torch's per-operation overhead on these tiny networks; the
 #   same algorithm in numpy (`locolab.numpy_ppo`, the `ppof` runs above) takes under twice the floor.
