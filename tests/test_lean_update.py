@@ -91,5 +91,5 @@ def test_it_is_not_saved(tmp_path):
         venv.close()
     with zipfile.ZipFile(tmp_path / "model.zip") as z:
         data = z.read("data").decode()
-    assert '"train"' not in data and "_lean_update" not in data and "_excluded_save_params" not in data
+    assert '"train"' not in data and "_excluded_save_params" not in data
     assert '"n_steps"' in data                                   # the file does hold the model's settings

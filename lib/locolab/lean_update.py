@@ -110,15 +110,19 @@ def train(self) -> None:
     self.logger.record("train/clip_range", clip_range)
 
 
+def replace_train(model, fn) -> None:
+    """model.train = fn on this instance, kept out of the saved zip (SB3 saves an instance's attributes);
+    this update's install and locolab.numpy_ppo's both put theirs in through it."""
+    model.train = fn
+    keep_out = model._excluded_save_params
+    model._excluded_save_params = lambda: [*keep_out(), "train", "_excluded_save_params"]
+
+
 def install(model) -> bool:
     """Make `model.train` this update (on this instance, never saved). Returns False and changes nothing
     for a model it does not support (supported)."""
     if supported(model) is not None:
         return False
-    if getattr(model, "_lean_update", False):
-        return True
-    model.train = types.MethodType(train, model)
-    keep_out = model._excluded_save_params
-    model._excluded_save_params = lambda: [*keep_out(), "train", "_excluded_save_params", "_lean_update"]
-    model._lean_update = True
+    if getattr(model.train, "__func__", None) is not train:     # not already installed
+        replace_train(model, types.MethodType(train, model))
     return True

@@ -283,7 +283,7 @@ def supported(model) -> str | None:
 def install(model, adv_norm: str = "minibatch") -> NumpyPPO:
     """Make `model` (an SB3 PPO) collect and train with numpy; raises ValueError if it cannot.
     adv_norm: standardise the advantages per "minibatch" (SB3) or over the whole "rollout" (ppo1)."""
-    from . import flat_adam
+    from . import flat_adam, lean_update
     flat_adam.uninstall(model.policy)       # this update keeps Adam's state itself, in torch's Adam
     why = supported(model)
     if why:
@@ -291,7 +291,5 @@ def install(model, adv_norm: str = "minibatch") -> NumpyPPO:
     npp = NumpyPPO(model, adv_norm)
     model.policy.forward = types.MethodType(lambda self, obs, deterministic=False: npp.forward(obs, deterministic),
                                             model.policy)
-    model.train = npp.train
-    keep_out = model._excluded_save_params
-    model._excluded_save_params = lambda: [*keep_out(), "train", "_excluded_save_params"]   # not saved
+    lean_update.replace_train(model, npp.train)         # not saved
     return npp
